@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.20)
+project(greenpack VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GREENPACK_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
+option(GREENPACK_TESTS "Build the test suite" ON)
+option(GREENPACK_BENCH "Build the benchmarks" ON)
+
+# Bit-exactness against LAMMPS needs IEEE arithmetic with no contraction into FMA
+# and no reassociation: every formula is evaluated in the order written.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+if(GREENPACK_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+if(GREENPACK_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GREENPACK_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,49 @@
+// greenpack: command-line entry point. Subcommands live in their own files.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "greenpack_version.hpp"
+#include "io/config.hpp"
+
+namespace greenpack {
+int simulate_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out);
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"greenpack: stress response of frictional granular packings (DEM, Goldhirsch coarse graining, analysis)"};
+  app.set_version_flag("--version", std::string("greenpack ") + greenpack::version);
+  app.require_subcommand(1);
+  bool progress = false, quiet = false;
+  app.add_flag("--progress", progress, "show progress on stderr even when it is not a terminal");
+  app.add_flag("--quiet", quiet, "no progress output");
+
+  std::string config, out = "out/simulate";
+  std::vector<std::string> sets;
+  auto* sim = app.add_subcommand("simulate", "build a packing (optionally swell its centre) and run N steps of the engine");
+  sim->add_option("config", config, "TOML configuration (default: the built-in demo configuration)")->check(CLI::ExistingFile);
+  sim->add_option("--set", sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  sim->add_option("-o,--output", out, "output directory")->capture_default_str();
+  sim->footer("Configuration keys (defaults):\n" + greenpack::Config::describe_keys());
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  greenpack::Progress::set_default(quiet ? 0 : (progress ? 1 : -1));
+  try {
+    if (*sim) return greenpack::simulate_command(config, sets, out);
+  } catch (const greenpack::Error& e) {
+    std::fprintf(stderr, "greenpack: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "greenpack: error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

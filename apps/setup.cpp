@@ -1,0 +1,43 @@
+#include "setup.hpp"
+
+#include "packing/compression.hpp"
+#include "packing/disorder.hpp"
+
+namespace greenpack {
+
+EngineParams engine_params(const Config& c) {
+  EngineParams e;
+  auto& k = e.contact;
+  k.kn = c.contact.kn;
+  k.kt = c.contact.kt_over_kn * c.contact.kn;
+  // reference pair: two unit-diameter particles, meff = m/2 (DESIGN.md section 1)
+  const double m = c.contact.density * 3.14159265358979323846 / 6.0;
+  k.gamman = ContactParams::gamman_for_restitution(c.contact.restitution, k.kn, 0.5 * m);
+  k.gammat = c.contact.gammat_over_gamman * k.gamman;
+  k.friction = c.contact.friction;
+  k.dt = c.integration.dt;
+  e.skin = c.integration.skin;
+  e.threads = int(c.integration.threads);
+  e.sort_every = int(c.integration.sort_every);
+  return e;
+}
+
+Packing make_packing(const Config& c) {
+  const double phi0 = c.packing.protocol == "compress" ? c.packing.phi_start : c.packing.phi;
+  Packing p = make_fcc(int(c.packing.cells), phi0, 1.0, c.contact.density);
+  Disorder d;
+  d.jitter = c.packing.jitter;
+  d.polydispersity = c.packing.polydispersity;
+  d.vacancies = c.packing.vacancies;
+  d.seed = std::uint64_t(c.packing.seed);
+  d.density = c.contact.density;
+  if (d.jitter > 0 || d.polydispersity > 0 || d.vacancies > 0) apply_disorder(p, d);
+  if (c.packing.protocol == "compress") {
+    CompressionParams cp;
+    cp.stages = int(c.packing.compression_stages);
+    p = compress(std::move(p), c.packing.phi, engine_params(c), cp);
+  }
+  return p;
+}
+
+}  // namespace greenpack

@@ -1,0 +1,29 @@
+#include "dem/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace greenpack {
+
+void CellList::build(const std::vector<Vec3>& x, const Box& box, double cutoff) {
+  cells_per_side = std::max(1, int(std::floor(box.length / cutoff)));
+  cell_size = box.length / cells_per_side;
+  const int nc = cells_per_side;
+  const std::size_t ncell = std::size_t(nc) * nc * nc;
+  const std::size_t n = x.size();
+  cell_of.resize(n);
+  start.assign(ncell + 1, 0);
+  const double inv = 1.0 / cell_size;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto c = [&](double v) { return std::clamp(int(v * inv), 0, nc - 1); };
+    const int k = cell_index(c(x[i].x), c(x[i].y), c(x[i].z));
+    cell_of[i] = k;
+    ++start[k + 1];
+  }
+  for (std::size_t k = 0; k < ncell; ++k) start[k + 1] += start[k];
+  members.resize(n);
+  std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = std::int32_t(i);
+}
+
+}  // namespace greenpack

@@ -1,0 +1,124 @@
+#pragma once
+// Linear spring-dashpot contact with Coulomb friction and tangential history:
+// the model of LAMMPS `pair_style gran/hooke/history kn kt gn gt mu 1`.
+//
+// For a pair in contact (r = |del| < Ri + Rj), del = xi - xj, vr = vi - vj,
+// meff = mi mj / (mi + mj):
+//   ccel = kn (Ri + Rj - r)/r - meff gn (vr.del)/r^2          F_n = ccel del
+//   vt   = vr - (vr.del) del / r^2
+//   vtr  = vt - ((Ri wi + Rj wj)/r) x del                       (contact slip)
+//   s   += vtr dt ; |s| taken ; s -= (s.del/r^2) del            (update flag only)
+//   F_t  = -(kt s + meff gt vtr)
+//   Coulomb: fn = mu |ccel r|; if |F_t| > fn:
+//     s = (fn/|F_t|)(s + meff gt vtr/kt) - meff gt vtr/kt ; F_t *= fn/|F_t|
+//     (F_t = 0 when |s| was 0)
+//   force on i: F = F_n + F_t (on j: -F); torque on i: -Ri c, on j: -Rj c,
+//   with c = (del x F_t)/r.
+// The arithmetic below is written in LAMMPS's operation order so that results
+// agree to the last bit for the same inputs; it is a value type with no
+// allocation or I/O so one definition serves any loop (CPU now, GPU later).
+#include <cmath>
+
+namespace greenpack {
+
+struct ContactParams {
+  double kn = 1.0;
+  double kt = 1.0;
+  double gamman = 2.0 * 1.4142135623730951;  // critical damping for m = 1
+  double gammat = 1.4142135623730951;
+  double friction = 0.0;  // mu
+  double dt = 0.05;
+
+  // gamma_n for restitution e of a pair of effective mass meff (e = 0: critical).
+  static double gamman_for_restitution(double e, double kn, double meff) {
+    if (e <= 0.0) return 2.0 * std::sqrt(kn / meff);
+    const double le = std::log(e);
+    return -2.0 * le * std::sqrt(kn / meff) / std::sqrt(3.14159265358979323846 * 3.14159265358979323846 + le * le);
+  }
+};
+
+struct PairResult {
+  double fx, fy, fz;     // force on i
+  double tx, ty, tz;     // c = (del x F_t)/r; torque_i -= Ri c, torque_j -= Rj c
+};
+
+struct HookeHistory {
+  ContactParams p;
+
+  // Evaluate one touching pair (caller checked rsq < (Ri+Rj)^2).
+  // shear is the pair's history, updated in place.
+  inline PairResult evaluate(double delx, double dely, double delz, double rsq,
+                             double radi, double radj, double vr1, double vr2, double vr3,
+                             const double* wi, const double* wj, double mi, double mj,
+                             double* shear, bool shear_update) const {
+    const double radsum = radi + radj;
+    const double r = std::sqrt(rsq);
+    const double rinv = 1.0 / r;
+    const double rsqinv = 1.0 / rsq;
+
+    const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
+    const double vn1 = delx * vnnr * rsqinv;
+    const double vn2 = dely * vnnr * rsqinv;
+    const double vn3 = delz * vnnr * rsqinv;
+    const double vt1 = vr1 - vn1;
+    const double vt2 = vr2 - vn2;
+    const double vt3 = vr3 - vn3;
+
+    const double wr1 = (radi * wi[0] + radj * wj[0]) * rinv;
+    const double wr2 = (radi * wi[1] + radj * wj[1]) * rinv;
+    const double wr3 = (radi * wi[2] + radj * wj[2]) * rinv;
+
+    const double meff = mi * mj / (mi + mj);
+    const double damp = meff * p.gamman * vnnr * rsqinv;
+    const double ccel = p.kn * (radsum - r) * rinv - damp;
+
+    const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
+    const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
+    const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
+
+    if (shear_update) {
+      shear[0] += vtr1 * p.dt;
+      shear[1] += vtr2 * p.dt;
+      shear[2] += vtr3 * p.dt;
+    }
+    const double shrmag = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+    if (shear_update) {
+      const double rsht = (shear[0] * delx + shear[1] * dely + shear[2] * delz) * rsqinv;
+      shear[0] -= rsht * delx;
+      shear[1] -= rsht * dely;
+      shear[2] -= rsht * delz;
+    }
+
+    double fs1 = -(p.kt * shear[0] + meff * p.gammat * vtr1);
+    double fs2 = -(p.kt * shear[1] + meff * p.gammat * vtr2);
+    double fs3 = -(p.kt * shear[2] + meff * p.gammat * vtr3);
+
+    const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+    const double fn = p.friction * std::fabs(ccel * r);
+    if (fs > fn) {
+      if (shrmag != 0.0) {
+        const double ratio = fn / fs;
+        const double mg = meff * p.gammat;
+        shear[0] = ratio * (shear[0] + mg * vtr1 / p.kt) - mg * vtr1 / p.kt;
+        shear[1] = ratio * (shear[1] + mg * vtr2 / p.kt) - mg * vtr2 / p.kt;
+        shear[2] = ratio * (shear[2] + mg * vtr3 / p.kt) - mg * vtr3 / p.kt;
+        fs1 *= ratio;
+        fs2 *= ratio;
+        fs3 *= ratio;
+      } else {
+        fs1 = fs2 = fs3 = 0.0;
+      }
+    }
+
+    PairResult out;
+    out.fx = delx * ccel + fs1;
+    out.fy = dely * ccel + fs2;
+    out.fz = delz * ccel + fs3;
+    out.tx = rinv * (dely * fs3 - delz * fs2);
+    out.ty = rinv * (delz * fs1 - delx * fs3);
+    out.tz = rinv * (delx * fs2 - dely * fs1);
+    return out;
+  }
+};
+
+}  // namespace greenpack

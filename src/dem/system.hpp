@@ -1,0 +1,78 @@
+#pragma once
+// The DEM engine: particles in a periodic box, the contact list with history,
+// the Hooke-history contact law and the nve/sphere integrator. No files, no
+// analysis: callers own I/O.
+#include <cstdint>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "dem/contact_list.hpp"
+#include "dem/hooke_history.hpp"
+#include "dem/integrator.hpp"
+
+namespace greenpack {
+
+struct EngineParams {
+  ContactParams contact;
+  double skin = 0.2;
+  int threads = 0;       // 0: OpenMP default
+  int sort_every = 0;    // re-sort particles spatially every this many list builds (0: never)
+};
+
+class System {
+ public:
+  System(Particles particles, Box box, EngineParams params);
+
+  // Prepare a fresh run like LAMMPS `run` setup: wrap, build the list,
+  // evaluate forces without advancing the tangential history.
+  void setup();
+  // Resume from a saved state: forces, torques, the list's reference positions
+  // and the history are those saved, so the continuation equals an unbroken run.
+  void restore(std::vector<Vec3> reference, const ContactHistory& history, std::int64_t step);
+
+  void step();
+  void run(std::int64_t steps);
+
+  const Particles& particles() const { return p_; }
+  Particles& particles_mut() { return p_; }
+  const Box& box() const { return box_; }
+  const EngineParams& params() const { return params_; }
+  void set_friction(double mu) { law_.p.friction = mu; params_.contact.friction = mu; }
+  const ContactList& contacts() const { return list_; }
+  ContactHistory history() const { ContactHistory h; list_.history(p_, h); return h; }
+  std::int64_t step_count() const { return step_; }
+  std::int64_t list_builds() const { return list_.builds_; }
+  std::size_t touching() const { return touching_; }
+  // Particles have changed size or position by the caller: rebuild before the next step.
+  void invalidate() { needs_build_ = true; }
+  // Maximum list cutoff: largest contact distance + skin.
+  double list_cutoff() const;
+
+  double max_force() const;
+  double max_torque_over_radius() const;  // max R|T| (a force scale)
+  double kinetic_energy() const;          // translational + rotational
+  double elastic_energy() const;          // sum kn delta^2 / 2 + kt |s|^2 / 2
+  Vec3 momentum() const;
+
+ private:
+  void rebuild(bool wrap);
+  void compute_forces(bool shear_update);
+  void gather_and(bool final_kick);
+  void sort_particles();
+  int nthreads() const;
+
+  Particles p_;
+  Box box_;
+  EngineParams params_;
+  HookeHistory law_;
+  NveSphere nve_;
+  ContactList list_;
+  ContactHistory scratch_history_;
+  std::int64_t step_ = 0;
+  std::size_t touching_ = 0;
+  bool needs_build_ = true;
+  std::vector<Vec3> scratch_ref_;
+};
+
+}  // namespace greenpack

@@ -1,0 +1,171 @@
+#include "io/checkpoint.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+namespace {
+
+constexpr char magic[8] = {'G', 'P', 'C', 'K', 'P', 'T', '0', '1'};
+constexpr std::size_t header_bytes = 8 + 4 + 4 + 8 + 8;
+
+std::uint64_t fnv1a(const unsigned char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t i = 0; i < n; ++i) { h ^= p[i]; h *= 1099511628211ULL; }
+  return h;
+}
+
+struct Writer {
+  std::vector<unsigned char> buf;
+  template <class T> void put(const T& v) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&v);
+    buf.insert(buf.end(), p, p + sizeof(T));
+  }
+  template <class T> void put_array(const std::vector<T>& v) {
+    const auto* p = reinterpret_cast<const unsigned char*>(v.data());
+    buf.insert(buf.end(), p, p + v.size() * sizeof(T));
+  }
+};
+
+struct Reader {
+  const unsigned char* p;
+  std::size_t n, at = 0;
+  const std::string& path;
+  template <class T> T get() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, p + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  template <class T> void get_array(std::vector<T>& v, std::size_t count) {
+    need(count * sizeof(T));
+    v.resize(count);
+    std::memcpy(v.data(), p + at, count * sizeof(T));
+    at += count * sizeof(T);
+  }
+  void need(std::size_t k) {
+    if (at + k > n) throw Error("checkpoint " + path + ": payload is inconsistent (record runs past its end)");
+  }
+};
+
+}  // namespace
+
+Checkpoint Checkpoint::capture(const System& s) {
+  Checkpoint c;
+  c.step = s.step_count();
+  c.box = s.box();
+  c.engine = s.params();
+  c.particles = s.particles();
+  c.reference = s.contacts().reference_;
+  c.history = s.history();
+  return c;
+}
+
+System Checkpoint::resume(int threads) const {
+  EngineParams e = engine;
+  e.threads = threads;
+  System s(particles, box, e);
+  s.restore(reference, history, step);
+  return s;
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  Writer w;
+  const auto& p = c.particles;
+  const std::uint64_t n = p.size();
+  w.put(c.step); w.put(n); w.put(c.box.length);
+  const auto& k = c.engine.contact;
+  for (double v : {k.kn, k.kt, k.gamman, k.gammat, k.friction, k.dt, c.engine.skin}) w.put(v);
+  w.put(std::int64_t(c.engine.sort_every));
+  w.put_array(p.position); w.put_array(p.velocity); w.put_array(p.omega);
+  w.put_array(p.force); w.put_array(p.torque); w.put_array(c.reference);
+  w.put_array(p.radius); w.put_array(p.mass); w.put_array(p.id);
+  const std::uint64_t nh = c.history.size();
+  w.put(nh);
+  for (std::size_t i = 0; i + 1 < c.history.offset.size(); ++i)
+    for (std::int64_t e = c.history.offset[i]; e < c.history.offset[i + 1]; ++e) {
+      w.put(std::int64_t(i)); w.put(c.history.partner_id[e]);
+      for (int d = 0; d < 3; ++d) w.put(c.history.shear[3 * e + d]);
+    }
+  Writer h;
+  for (char ch : magic) h.put(ch);
+  h.put(checkpoint_version); h.put(std::uint32_t(0x01020304));
+  h.put(std::uint64_t(w.buf.size())); h.put(fnv1a(w.buf.data(), w.buf.size()));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("checkpoint " + path + ": cannot open " + tmp + " for writing");
+    out.write(reinterpret_cast<const char*>(h.buf.data()), std::streamsize(h.buf.size()));
+    out.write(reinterpret_cast<const char*>(w.buf.data()), std::streamsize(w.buf.size()));
+    out.flush();
+    if (!out) throw Error("checkpoint " + path + ": write failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("checkpoint " + path + ": cannot rename " + tmp + ": " + ec.message());
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("checkpoint " + path + ": cannot open for reading");
+  std::vector<unsigned char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (all.size() < header_bytes || std::memcmp(all.data(), magic, 8) != 0)
+    throw Error("checkpoint " + path + ": not a greenpack checkpoint (bad magic)");
+  std::uint32_t version, endian;
+  std::uint64_t size, sum;
+  std::memcpy(&version, &all[8], 4);
+  std::memcpy(&endian, &all[12], 4);
+  std::memcpy(&size, &all[16], 8);
+  std::memcpy(&sum, &all[24], 8);
+  if (endian != 0x01020304) throw Error("checkpoint " + path + ": written on a machine of other byte order");
+  if (version != checkpoint_version)
+    throw Error("checkpoint " + path + ": format version " + std::to_string(version) +
+                " is not supported (this build reads version " + std::to_string(checkpoint_version) + ")");
+  if (all.size() - header_bytes < size)
+    throw Error("checkpoint " + path + ": truncated: " + std::to_string(all.size()) + " bytes, expected " +
+                std::to_string(header_bytes + size));
+  if (all.size() - header_bytes > size)
+    throw Error("checkpoint " + path + ": " + std::to_string(all.size() - header_bytes - size) +
+                " unexpected trailing bytes");
+  if (fnv1a(all.data() + header_bytes, size) != sum)
+    throw Error("checkpoint " + path + ": checksum mismatch (the file is corrupt)");
+
+  Reader r{all.data() + header_bytes, size, 0, path};
+  Checkpoint c;
+  c.step = r.get<std::int64_t>();
+  const std::uint64_t n = r.get<std::uint64_t>();
+  if (n == 0 || n > (std::uint64_t(1) << 30)) throw Error("checkpoint " + path + ": bad particle count");
+  c.box.length = r.get<double>();
+  auto& k = c.engine.contact;
+  k.kn = r.get<double>(); k.kt = r.get<double>(); k.gamman = r.get<double>(); k.gammat = r.get<double>();
+  k.friction = r.get<double>(); k.dt = r.get<double>(); c.engine.skin = r.get<double>();
+  c.engine.sort_every = int(r.get<std::int64_t>());
+  auto& p = c.particles;
+  r.get_array(p.position, n); r.get_array(p.velocity, n); r.get_array(p.omega, n);
+  r.get_array(p.force, n); r.get_array(p.torque, n); r.get_array(c.reference, n);
+  r.get_array(p.radius, n); r.get_array(p.mass, n); r.get_array(p.id, n);
+  const std::uint64_t nh = r.get<std::uint64_t>();
+  c.history.offset.assign(n + 1, 0);
+  c.history.partner_id.resize(nh);
+  c.history.shear.resize(3 * nh);
+  std::int64_t prev = -1;
+  for (std::uint64_t e = 0; e < nh; ++e) {
+    const auto idi = r.get<std::int64_t>();
+    if (idi < prev || idi < 0 || std::uint64_t(idi) >= n) throw Error("checkpoint " + path + ": bad history record");
+    prev = idi;
+    ++c.history.offset[idi + 1];
+    c.history.partner_id[e] = r.get<std::int64_t>();
+    for (int d = 0; d < 3; ++d) c.history.shear[3 * e + d] = r.get<double>();
+  }
+  for (std::uint64_t i = 0; i < n; ++i) c.history.offset[i + 1] += c.history.offset[i];
+  if (r.at != size) throw Error("checkpoint " + path + ": payload has unread bytes");
+  return c;
+}
+
+}  // namespace greenpack

@@ -1,0 +1,190 @@
+#include "io/config.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <variant>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+namespace {
+
+struct Key {
+  std::string name;
+  std::variant<double*, std::int64_t*, std::string*> target;
+  double lo, hi;           // allowed range (numbers)
+  bool lo_open, hi_open;   // exclusive bounds
+  std::vector<std::string> choices;  // allowed strings (empty: any)
+  std::string help;
+};
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+std::vector<Key> schema(Config& c) {
+  return {
+      {"packing.cells", &c.packing.cells, 2, 400, false, false, {}, "FCC cells per side n (N = 4 n^3)"},
+      {"packing.phi", &c.packing.phi, 0, 1, true, true, {}, "packing fraction"},
+      {"packing.jitter", &c.packing.jitter, 0, 0.5, false, true, {}, "position jitter, uniform per coordinate, in d"},
+      {"packing.polydispersity", &c.packing.polydispersity, 0, 1, false, true, {}, "diameters uniform in d[1-p, 1+p]"},
+      {"packing.vacancies", &c.packing.vacancies, 0, 1, false, true, {}, "fraction of lattice sites left empty"},
+      {"packing.seed", &c.packing.seed, 0, 9.2e18, false, false, {}, "random seed for disorder"},
+      {"packing.protocol", &c.packing.protocol, 0, 0, false, false, {"lattice", "compress"}, "place at phi, or compress isotropically from phi_start"},
+      {"packing.phi_start", &c.packing.phi_start, 0, 1, true, true, {}, "packing fraction where compression starts"},
+      {"packing.compression_stages", &c.packing.compression_stages, 1, 10000, false, false, {}, "affine compression stages"},
+      {"contact.kn", &c.contact.kn, 0, inf, true, false, {}, "normal stiffness"},
+      {"contact.kt_over_kn", &c.contact.kt_over_kn, 0, inf, false, false, {}, "kt / kn"},
+      {"contact.restitution", &c.contact.restitution, 0, 1, false, true, {}, "normal restitution e (0: critical damping)"},
+      {"contact.gammat_over_gamman", &c.contact.gammat_over_gamman, 0, inf, false, false, {}, "gamma_t / gamma_n"},
+      {"contact.friction", &c.contact.friction, 0, 10000, false, false, {}, "friction coefficient mu"},
+      {"contact.density", &c.contact.density, 0, inf, true, false, {}, "particle density (6/pi gives m = 1 for d = 1)"},
+      {"integration.dt", &c.integration.dt, 0, 1, true, false, {}, "time step in tau"},
+      {"integration.skin", &c.integration.skin, 0, 10, false, false, {}, "neighbour list skin in d"},
+      {"integration.threads", &c.integration.threads, 0, 4096, false, false, {}, "OpenMP threads (0: all)"},
+      {"integration.sort_every", &c.integration.sort_every, 0, 1e9, false, false, {}, "spatial re-sort every this many list builds (0: never)"},
+      {"perturbation.cluster_fraction", &c.perturbation.cluster_fraction, 0, 1, false, false, {}, "largest fraction of N in the swollen cluster (complete shells)"},
+      {"perturbation.cluster_radius", &c.perturbation.cluster_radius, 0, inf, false, false, {}, "swell within this radius of c0 instead (0: use cluster_fraction)"},
+      {"perturbation.swelling", &c.perturbation.swelling, -1, 10, true, false, {}, "swelling s: d -> d(1+s) (0: none)"},
+      {"simulate.steps", &c.simulate.steps, 0, 1e15, false, false, {}, "time steps to run"},
+      {"simulate.checkpoint_every", &c.simulate.checkpoint_every, 0, 1e15, false, false, {}, "write a checkpoint every this many steps (0: only at the end)"},
+      {"simulate.restart", &c.simulate.restart, 0, 0, false, false, {}, "continue from this checkpoint file"},
+  };
+}
+
+std::string range_text(const Key& k) {
+  if (std::holds_alternative<std::string*>(k.target)) {
+    if (k.choices.empty()) return "a string";
+    std::string s = "one of";
+    for (const auto& c : k.choices) s += " \"" + c + "\"";
+    return s;
+  }
+  std::ostringstream o;
+  o << (std::holds_alternative<std::int64_t*>(k.target) ? "an integer in " : "a number in ");
+  o << (k.lo_open ? "(" : "[") << k.lo << ", ";
+  if (std::isinf(k.hi)) o << "inf)"; else o << k.hi << (k.hi_open ? ")" : "]");
+  return o.str();
+}
+
+void assign(const Key& k, const toml::node& node, const std::string& where) {
+  const std::string pre = where + k.name + ": ";
+  auto check_range = [&](double v) {
+    const bool ok = (k.lo_open ? v > k.lo : v >= k.lo) && (k.hi_open ? v < k.hi : v <= k.hi);
+    if (!ok || std::isnan(v)) {
+      std::ostringstream o;
+      o << pre << "value " << v << " is out of range; allowed: " << range_text(k);
+      throw Error(o.str());
+    }
+  };
+  if (auto* d = std::get_if<double*>(&k.target)) {
+    double v;
+    if (auto f = node.value_exact<double>()) v = *f;
+    else if (auto i = node.value_exact<std::int64_t>()) v = double(*i);
+    else throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    check_range(v);
+    **d = v;
+  } else if (auto* i = std::get_if<std::int64_t*>(&k.target)) {
+    auto iv = node.value_exact<std::int64_t>();
+    if (!iv) throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    check_range(double(*iv));
+    **i = *iv;
+  } else {
+    auto sv = node.value_exact<std::string>();
+    if (!sv) throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    if (!k.choices.empty()) {
+      bool ok = false;
+      for (const auto& c : k.choices) ok = ok || c == *sv;
+      if (!ok) throw Error(pre + "value \"" + *sv + "\" is not allowed; allowed: " + range_text(k));
+    }
+    *std::get<std::string*>(k.target) = *sv;
+  }
+}
+
+void apply(Config& c, const std::string& key, const toml::node& node, const std::string& where) {
+  auto keys = schema(c);
+  for (const auto& k : keys)
+    if (k.name == key) return assign(k, node, where);
+  // unknown: list the keys of the same section
+  const std::string section = key.substr(0, key.find('.'));
+  std::string known;
+  for (const auto& k : keys)
+    if (k.name.substr(0, k.name.find('.')) == section) known += (known.empty() ? "" : ", ") + k.name;
+  if (known.empty())
+    for (const auto& k : keys) {
+      const std::string s = k.name.substr(0, k.name.find('.'));
+      if (known.find(s) == std::string::npos) known += (known.empty() ? "" : ", ") + s;
+    }
+  throw Error(where + "unknown key \"" + key + "\"; known " +
+              (known.find('.') == std::string::npos ? "sections: " : "keys: ") + known);
+}
+
+void walk(Config& c, const toml::table& t, const std::string& prefix, const std::string& where) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (auto* sub = v.as_table()) walk(c, *sub, key, where);
+    else apply(c, key, v, where);
+  }
+}
+
+}  // namespace
+
+Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
+  Config c;
+  if (!path.empty()) {
+    toml::table t;
+    try {
+      t = toml::parse_file(path);
+    } catch (const toml::parse_error& e) {
+      std::ostringstream o;
+      o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+      throw Error(o.str());
+    }
+    walk(c, t, "", path + ": ");
+  }
+  for (const auto& o : overrides) c.set(o);
+  return c;
+}
+
+void Config::set(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error("--set " + kv + ": expected KEY=VALUE, e.g. --set contact.friction=0.1");
+  const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  toml::table t;
+  try {
+    t = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    t = toml::table{{"v", value}};  // a bare word is a string
+  }
+  apply(*this, key, *t.get("v"), "--set ");
+}
+
+nlohmann::json Config::to_json() const {
+  nlohmann::json j;
+  auto keys = schema(const_cast<Config&>(*this));
+  for (const auto& k : keys) {
+    const auto dot = k.name.find('.');
+    auto& sec = j[k.name.substr(0, dot)];
+    const std::string leaf = k.name.substr(dot + 1);
+    std::visit([&](auto* p) { sec[leaf] = *p; }, k.target);
+  }
+  return j;
+}
+
+std::string Config::describe_keys() {
+  Config c;
+  std::ostringstream o;
+  for (const auto& k : schema(c)) {
+    o << "  " << k.name << " = ";
+    std::visit([&](auto* p) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(*p)>, std::string>) o << '"' << *p << '"';
+      else o << *p;
+    }, k.target);
+    o << "    # " << k.help << "; " << range_text(k) << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace greenpack

@@ -1,0 +1,47 @@
+#pragma once
+// Configuration: dotted TOML keys (the same in files and in --set), each with
+// a type, a default (DESIGN.md section 1) and an allowed range. Unknown keys,
+// wrong types and out-of-range values are errors naming the key and what is allowed.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace greenpack {
+
+struct Config {
+  struct {
+    std::int64_t cells = 20;
+    double phi = 0.742;
+    double jitter = 0, polydispersity = 0, vacancies = 0;
+    std::int64_t seed = 1;
+    std::string protocol = "lattice";  // "lattice" (placed at phi) or "compress"
+    double phi_start = 0.70;           // compression start
+    std::int64_t compression_stages = 10;
+  } packing;
+  struct {
+    double kn = 1, kt_over_kn = 1, restitution = 0, gammat_over_gamman = 0.5, friction = 0.05;
+    double density = 1.909859317102744;  // 6/pi: unit mass for unit diameter
+  } contact;
+  struct {
+    double dt = 0.05, skin = 0.2;
+    std::int64_t threads = 0, sort_every = 0;
+  } integration;
+  struct {
+    double cluster_fraction = 0.003, cluster_radius = 0, swelling = 0;
+  } perturbation;
+  struct {
+    std::int64_t steps = 1000, checkpoint_every = 0;
+    std::string restart;
+  } simulate;
+
+  // Loads a TOML file (empty path: built-in defaults), then applies KEY=VALUE overrides.
+  static Config load(const std::string& path, const std::vector<std::string>& overrides);
+  void set(const std::string& key_eq_value);  // one "key=value" override
+  nlohmann::json to_json() const;
+  // Every known key with its allowed range, for --help and error messages.
+  static std::string describe_keys();
+};
+
+}  // namespace greenpack

@@ -1,0 +1,30 @@
+#pragma once
+// The swelling source: particles near the centre grow by (1 + s) with density
+// kept (mass ~ d^3). Cluster selection by complete shells and F_app
+// calibration build on this.
+#include <cstddef>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/particles.hpp"
+
+namespace greenpack {
+
+// Index of the particle nearest the box centre (lowest id on ties).
+std::size_t centre_particle(const Particles& p, const Box& box);
+
+// Indices of particles whose centre lies within `radius` of particle c0 (minimum image).
+std::vector<std::size_t> cluster_within(const Particles& p, const Box& box, std::size_t c0, double radius);
+
+// The largest set of complete distance shells around c0 whose count does not
+// exceed fraction * N (shells: distances equal within 1e-9 d). Complete shells
+// keep the cubic symmetry of the source.
+std::vector<std::size_t> cluster_by_fraction(const Particles& p, const Box& box, std::size_t c0, double fraction);
+
+// Distance from c0 of the farthest cluster member.
+double cluster_radius(const Particles& p, const Box& box, std::size_t c0, const std::vector<std::size_t>& cluster);
+
+// Multiplies each listed particle's diameter by (1 + s); mass = rho (pi/6) d^3.
+void swell(Particles& p, const std::vector<std::size_t>& cluster, double s, double density);
+
+}  // namespace greenpack
