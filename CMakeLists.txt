@@ -15,7 +15,8 @@ option(GREENPACK_BENCH "Build the benchmarks" ON)
 
 # Bit-exactness against LAMMPS needs IEEE arithmetic with no contraction into FMA
 # and no reassociation: every formula is evaluated in the order written.
-add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+# (-fno-math-errno only lets sqrt compile to the instruction; results are unchanged.)
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math -fno-math-errno)
 if(GREENPACK_NATIVE)
   add_compile_options(-march=native)
 endif()

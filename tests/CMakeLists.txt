@@ -1,1 +1,17 @@
-
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(greenpack_tests
+  test_contact_law.cpp
+  test_conservation.cpp
+  test_contact_list.cpp
+  test_packing.cpp
+  test_determinism.cpp
+  test_config.cpp
+  test_lammps.cpp
+  ../apps/setup.cpp
+)
+target_include_directories(greenpack_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+target_link_libraries(greenpack_tests PRIVATE greenpack GTest::gtest_main)
+target_compile_definitions(greenpack_tests PRIVATE GREENPACK_CLI="$<TARGET_FILE:greenpack_cli>")
+add_dependencies(greenpack_tests greenpack_cli)
+gtest_discover_tests(greenpack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "dem/hooke_history.hpp"
+
 namespace greenpack {
 
 void ContactHistory::lookup(std::int64_t id_i, std::int64_t id_j, double* s) const {
@@ -83,7 +85,11 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
     std::int32_t k = offset_[i];
     for_each_candidate(cells_, reference_, p, box, cut2, i, [&](std::int32_t j) { partner_[k++] = j; });
     sort_row(&partner_[offset_[i]], &partner_[offset_[i + 1]], [&](std::int32_t j) { return p.id[j]; });
-    for (k = offset_[i]; k < offset_[i + 1]; ++k) history.lookup(p.id[i], p.id[partner_[k]], &shear_[3 * k]);
+    for (k = offset_[i]; k < offset_[i + 1]; ++k) {
+      double sk[3];
+      history.lookup(p.id[i], p.id[partner_[k]], sk);
+      for (int c = 0; c < 3; ++c) shear_[c * np + k] = sk[c];
+    }
   }
 
   // Gather rows: each particle's pairs, ordered by partner id.
@@ -101,10 +107,13 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
       gather_[count_[i]++] = 2 * k;
       gather_[count_[partner_[k]]++] = 2 * k + 1;
     }
-  // owner of each pair, for the sort key of j-side entries
   owner_.resize(np);
+  meff_.resize(np);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k) owner_[k] = std::int32_t(i);
+    for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      owner_[k] = std::int32_t(i);
+      meff_[k] = HookeHistory::effective_mass(p.mass[i], p.mass[partner_[k]]);
+    }
 #pragma omp parallel for schedule(static)
   for (std::size_t q = 0; q < n; ++q) {
     sort_row(&gather_[gather_offset_[q]], &gather_[gather_offset_[q + 1]], [&](std::int32_t e) {
@@ -118,9 +127,7 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
 void ContactList::history(const Particles& p, ContactHistory& h) const {
   const std::size_t n = p.size();
   h.offset.assign(n + 1, 0);
-  auto nonzero = [&](std::int32_t k) {
-    return shear_[3 * k] != 0.0 || shear_[3 * k + 1] != 0.0 || shear_[3 * k + 2] != 0.0;
-  };
+  auto nonzero = [&](std::int32_t k) { return shear(k, 0) != 0.0 || shear(k, 1) != 0.0 || shear(k, 2) != 0.0; };
   for (std::size_t i = 0; i < n && i + 1 < offset_.size(); ++i)
     for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k)
       if (nonzero(k)) ++h.offset[p.id[i] + 1];
@@ -132,7 +139,7 @@ void ContactList::history(const Particles& p, ContactHistory& h) const {
     for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k)
       if (nonzero(k)) {
         h.partner_id[e] = p.id[partner_[k]];
-        for (int c = 0; c < 3; ++c) h.shear[3 * e + c] = shear_[3 * k + c];
+        for (int c = 0; c < 3; ++c) h.shear[3 * e + c] = shear(k, c);
         ++e;
       }
   }

@@ -39,10 +39,15 @@ class ContactList {
 
   std::size_t pair_count() const { return partner_.size(); }
 
-  // CSR rows by particle index: pairs k in [offset[i], offset[i+1]) are (i, partner[k]).
-  std::vector<std::int32_t> offset_, partner_;
-  std::vector<double> shear_;       // 3 per pair
+  // CSR rows by particle index: pairs k in [offset[i], offset[i+1]) are
+  // (owner[k] = i, partner[k]). Per-pair arrays are component-major
+  // (component c of pair k at c * pair_count() + k) so the pair loop reads
+  // and writes them contiguously.
+  std::vector<std::int32_t> offset_, owner_, partner_;
+  std::vector<double> meff_;        // effective mass of each pair, fixed between builds
+  std::vector<double> shear_;       // 3 components per pair
   std::vector<double> pair_force_;  // 6 per pair: force on i, then (del x F_t)/r
+  double shear(std::size_t k, int c) const { return shear_[c * partner_.size() + k]; }
   // gather rows: entry = 2*pair + (1 if the particle is the pair's j)
   std::vector<std::int32_t> gather_offset_, gather_;
   std::vector<Vec3> reference_;     // positions at build (for the skin check)
@@ -50,7 +55,7 @@ class ContactList {
 
  private:
   CellList cells_;
-  std::vector<std::int32_t> count_, owner_;  // build scratch, kept to reuse capacity
+  std::vector<std::int32_t> count_;  // build scratch, kept to reuse capacity
 };
 
 }  // namespace greenpack

@@ -16,7 +16,8 @@
 //   with c = (del x F_t)/r.
 // The arithmetic below is written in LAMMPS's operation order so that results
 // agree to the last bit for the same inputs; it is a value type with no
-// allocation or I/O so one definition serves any loop (CPU now, GPU later).
+// allocation, I/O or branches, so one definition serves any loop: the
+// vectorised CPU pair loop now, a GPU kernel later.
 #include <cmath>
 
 namespace greenpack {
@@ -40,17 +41,23 @@ struct ContactParams {
 struct PairResult {
   double fx, fy, fz;     // force on i
   double tx, ty, tz;     // c = (del x F_t)/r; torque_i -= Ri c, torque_j -= Rj c
+  double s1, s2, s3;     // the updated history
+  bool sliding;          // the Coulomb limit was applied
 };
 
 struct HookeHistory {
   ContactParams p;
 
-  // Evaluate one touching pair (caller checked rsq < (Ri+Rj)^2).
-  // shear is the pair's history, updated in place.
+  static double effective_mass(double mi, double mj) { return mi * mj / (mi + mj); }
+
+  // Evaluate one touching pair (the caller checked rsq < (Ri+Rj)^2) with
+  // history (s1, s2, s3); meff = effective_mass(mi, mj). Branch-free (selects instead of jumps) so that a
+  // loop over pairs vectorises; each lane computes exactly the scalar values.
+  template <bool ShearUpdate>
   inline PairResult evaluate(double delx, double dely, double delz, double rsq,
                              double radi, double radj, double vr1, double vr2, double vr3,
-                             const double* wi, const double* wj, double mi, double mj,
-                             double* shear, bool shear_update) const {
+                             double wi1, double wi2, double wi3, double wj1, double wj2, double wj3,
+                             double meff, double s1, double s2, double s3) const {
     const double radsum = radi + radj;
     const double r = std::sqrt(rsq);
     const double rinv = 1.0 / r;
@@ -64,11 +71,10 @@ struct HookeHistory {
     const double vt2 = vr2 - vn2;
     const double vt3 = vr3 - vn3;
 
-    const double wr1 = (radi * wi[0] + radj * wj[0]) * rinv;
-    const double wr2 = (radi * wi[1] + radj * wj[1]) * rinv;
-    const double wr3 = (radi * wi[2] + radj * wj[2]) * rinv;
+    const double wr1 = (radi * wi1 + radj * wj1) * rinv;
+    const double wr2 = (radi * wi2 + radj * wj2) * rinv;
+    const double wr3 = (radi * wi3 + radj * wj3) * rinv;
 
-    const double meff = mi * mj / (mi + mj);
     const double damp = meff * p.gamman * vnnr * rsqinv;
     const double ccel = p.kn * (radsum - r) * rinv - damp;
 
@@ -76,39 +82,35 @@ struct HookeHistory {
     const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
     const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
 
-    if (shear_update) {
-      shear[0] += vtr1 * p.dt;
-      shear[1] += vtr2 * p.dt;
-      shear[2] += vtr3 * p.dt;
+    if constexpr (ShearUpdate) {
+      s1 += vtr1 * p.dt;
+      s2 += vtr2 * p.dt;
+      s3 += vtr3 * p.dt;
     }
-    const double shrmag = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-    if (shear_update) {
-      const double rsht = (shear[0] * delx + shear[1] * dely + shear[2] * delz) * rsqinv;
-      shear[0] -= rsht * delx;
-      shear[1] -= rsht * dely;
-      shear[2] -= rsht * delz;
+    const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
+    if constexpr (ShearUpdate) {
+      const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv;
+      s1 -= rsht * delx;
+      s2 -= rsht * dely;
+      s3 -= rsht * delz;
     }
 
-    double fs1 = -(p.kt * shear[0] + meff * p.gammat * vtr1);
-    double fs2 = -(p.kt * shear[1] + meff * p.gammat * vtr2);
-    double fs3 = -(p.kt * shear[2] + meff * p.gammat * vtr3);
+    double fs1 = -(p.kt * s1 + meff * p.gammat * vtr1);
+    double fs2 = -(p.kt * s2 + meff * p.gammat * vtr2);
+    double fs3 = -(p.kt * s3 + meff * p.gammat * vtr3);
 
     const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
     const double fn = p.friction * std::fabs(ccel * r);
-    if (fs > fn) {
-      if (shrmag != 0.0) {
-        const double ratio = fn / fs;
-        const double mg = meff * p.gammat;
-        shear[0] = ratio * (shear[0] + mg * vtr1 / p.kt) - mg * vtr1 / p.kt;
-        shear[1] = ratio * (shear[1] + mg * vtr2 / p.kt) - mg * vtr2 / p.kt;
-        shear[2] = ratio * (shear[2] + mg * vtr3 / p.kt) - mg * vtr3 / p.kt;
-        fs1 *= ratio;
-        fs2 *= ratio;
-        fs3 *= ratio;
-      } else {
-        fs1 = fs2 = fs3 = 0.0;
-      }
-    }
+    const bool sliding = fs > fn;
+    const bool rescale = sliding && shrmag != 0.0;
+    const double ratio = fn / fs;
+    const double mg = meff * p.gammat;
+    s1 = rescale ? ratio * (s1 + mg * vtr1 / p.kt) - mg * vtr1 / p.kt : s1;
+    s2 = rescale ? ratio * (s2 + mg * vtr2 / p.kt) - mg * vtr2 / p.kt : s2;
+    s3 = rescale ? ratio * (s3 + mg * vtr3 / p.kt) - mg * vtr3 / p.kt : s3;
+    fs1 = rescale ? fs1 * ratio : (sliding ? 0.0 : fs1);
+    fs2 = rescale ? fs2 * ratio : (sliding ? 0.0 : fs2);
+    fs3 = rescale ? fs3 * ratio : (sliding ? 0.0 : fs3);
 
     PairResult out;
     out.fx = delx * ccel + fs1;
@@ -117,6 +119,8 @@ struct HookeHistory {
     out.tx = rinv * (dely * fs3 - delz * fs2);
     out.ty = rinv * (delz * fs1 - delx * fs3);
     out.tz = rinv * (delx * fs2 - dely * fs1);
+    out.s1 = s1; out.s2 = s2; out.s3 = s3;
+    out.sliding = sliding;
     return out;
   }
 };

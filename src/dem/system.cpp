@@ -69,53 +69,61 @@ void System::rebuild(bool wrap) {
   needs_build_ = false;
 }
 
-void System::compute_forces(bool shear_update) {
-  const std::size_t n = p_.size();
-  const Vec3* x = p_.position.data();
-  const Vec3* v = p_.velocity.data();
-  const Vec3* w = p_.omega.data();
-  const double* rad = p_.radius.data();
-  const double* mass = p_.mass.data();
-  const std::int32_t* off = list_.offset_.data();
-  const std::int32_t* partner = list_.partner_.data();
-  double* shear = list_.shear_.data();
-  double* pf = list_.pair_force_.data();
-  const HookeHistory law = law_;
-  const Box box = box_;
-  std::size_t touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching) num_threads(nthreads())
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = x[i], vi = v[i];
-    const double radi = rad[i], mi = mass[i];
-    for (std::int32_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::int32_t j = partner[k];
-      const Vec3 xj = x[j];
-      const double delx = xi.x - (xj.x + box.image_shift(xi.x, xj.x));
-      const double dely = xi.y - (xj.y + box.image_shift(xi.y, xj.y));
-      const double delz = xi.z - (xj.z + box.image_shift(xi.z, xj.z));
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radj = rad[j];
-      const double radsum = radi + radj;
-      double* s = shear + 3 * k;
-      double* out = pf + 6 * k;
-      if (rsq >= radsum * radsum) {
-        s[0] = s[1] = s[2] = 0.0;
-        for (int c = 0; c < 6; ++c) out[c] = 0.0;
-        continue;
-      }
-      ++touching;
-      const Vec3 vj = v[j];
-      const PairResult r = law.evaluate(delx, dely, delz, rsq, radi, radj, vi.x - vj.x, vi.y - vj.y,
-                                        vi.z - vj.z, &w[i].x, &w[j].x, mi, mass[j], s, shear_update);
-      out[0] = r.fx; out[1] = r.fy; out[2] = r.fz;
-      out[3] = r.tx; out[4] = r.ty; out[5] = r.tz;
-    }
+namespace {
+
+// The pair loop: one flat, branch-free loop over all pairs, vectorised.
+template <bool ShearUpdate>
+void pair_loop(const HookeHistory law, const Box box, std::size_t np, const std::int32_t* owner,
+               const std::int32_t* partner, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+               const double* meff, double* shear, double* pf, int threads, std::size_t& touching,
+               std::size_t& sliding) {
+  double* s1 = shear;
+  double* s2 = shear + np;
+  double* s3 = shear + 2 * np;
+  std::size_t touch = 0, slide = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : touch, slide) num_threads(threads)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::int32_t i = owner[k], j = partner[k];
+    const double delx = x[i].x - (x[j].x + box.image_shift(x[i].x, x[j].x));
+    const double dely = x[i].y - (x[j].y + box.image_shift(x[i].y, x[j].y));
+    const double delz = x[i].z - (x[j].z + box.image_shift(x[i].z, x[j].z));
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    const double radsum = rad[i] + rad[j];
+    const bool in_contact = rsq < radsum * radsum;
+    // lanes out of contact are evaluated at a harmless separation, then discarded
+    const double rsq_eval = in_contact ? rsq : radsum * radsum;
+    const PairResult r = law.evaluate<ShearUpdate>(
+        delx, dely, delz, rsq_eval, rad[i], rad[j], v[i].x - v[j].x, v[i].y - v[j].y, v[i].z - v[j].z,
+        w[i].x, w[i].y, w[i].z, w[j].x, w[j].y, w[j].z, meff[k], s1[k], s2[k], s3[k]);
+    s1[k] = in_contact ? r.s1 : 0.0;
+    s2[k] = in_contact ? r.s2 : 0.0;
+    s3[k] = in_contact ? r.s3 : 0.0;
+    pf[k] = in_contact ? r.fx : 0.0;
+    pf[np + k] = in_contact ? r.fy : 0.0;
+    pf[2 * np + k] = in_contact ? r.fz : 0.0;
+    pf[3 * np + k] = in_contact ? r.tx : 0.0;
+    pf[4 * np + k] = in_contact ? r.ty : 0.0;
+    pf[5 * np + k] = in_contact ? r.tz : 0.0;
+    touch += in_contact ? 1 : 0;
+    slide += (in_contact && r.sliding) ? 1 : 0;
   }
-  touching_ = touching;
+  touching = touch;
+  sliding = slide;
+}
+
+}  // namespace
+
+void System::compute_forces(bool shear_update) {
+  const std::size_t np = list_.pair_count();
+  auto* loop = shear_update ? &pair_loop<true> : &pair_loop<false>;
+  loop(law_, box_, np, list_.owner_.data(), list_.partner_.data(), p_.position.data(), p_.velocity.data(),
+       p_.omega.data(), p_.radius.data(), list_.meff_.data(), list_.shear_.data(), list_.pair_force_.data(),
+       nthreads(), touching_, sliding_);
 }
 
 void System::gather_and(bool final_kick) {
   const std::size_t n = p_.size();
+  const std::size_t np = list_.pair_count();
   const std::int32_t* goff = list_.gather_offset_.data();
   const std::int32_t* g = list_.gather_.data();
   const double* pf = list_.pair_force_.data();
@@ -125,10 +133,11 @@ void System::gather_and(bool final_kick) {
     const double rq = p_.radius[q];
     double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
     for (std::int32_t e = goff[q]; e < goff[q + 1]; ++e) {
-      const double* c = pf + 6 * (g[e] >> 1);
-      if (g[e] & 1) { fx -= c[0]; fy -= c[1]; fz -= c[2]; }
-      else          { fx += c[0]; fy += c[1]; fz += c[2]; }
-      tx -= rq * c[3]; ty -= rq * c[4]; tz -= rq * c[5];
+      const std::size_t k = std::size_t(g[e] >> 1);
+      // f += (+-1) F is bit-identical to f +- F, and has no unpredictable branch
+      const double sign = (g[e] & 1) ? -1.0 : 1.0;
+      fx += sign * pf[k]; fy += sign * pf[np + k]; fz += sign * pf[2 * np + k];
+      tx -= rq * pf[3 * np + k]; ty -= rq * pf[4 * np + k]; tz -= rq * pf[5 * np + k];
     }
     p_.force[q] = {fx, fy, fz};
     p_.torque[q] = {tx, ty, tz};
@@ -207,8 +216,8 @@ double System::elastic_energy() const {
       const Vec3 d = box_.min_image(p_.position[i], p_.position[j]);
       const double delta = p_.radius[i] + p_.radius[j] - norm(d);
       if (delta <= 0) continue;
-      const double* s = &L.shear_[3 * k];
-      e += 0.5 * law_.p.kn * delta * delta + 0.5 * law_.p.kt * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+      const double s1 = L.shear(k, 0), s2 = L.shear(k, 1), s3 = L.shear(k, 2);
+      e += 0.5 * law_.p.kn * delta * delta + 0.5 * law_.p.kt * (s1 * s1 + s2 * s2 + s3 * s3);
     }
   return e;
 }

@@ -43,7 +43,9 @@ class System {
   ContactHistory history() const { ContactHistory h; list_.history(p_, h); return h; }
   std::int64_t step_count() const { return step_; }
   std::int64_t list_builds() const { return list_.builds_; }
+  // contacts closed / at the Coulomb limit in the last force evaluation
   std::size_t touching() const { return touching_; }
+  std::size_t sliding() const { return sliding_; }
   // Particles have changed size or position by the caller: rebuild before the next step.
   void invalidate() { needs_build_ = true; }
   // Maximum list cutoff: largest contact distance + skin.
@@ -70,7 +72,7 @@ class System {
   ContactList list_;
   ContactHistory scratch_history_;
   std::int64_t step_ = 0;
-  std::size_t touching_ = 0;
+  std::size_t touching_ = 0, sliding_ = 0;
   bool needs_build_ = true;
   std::vector<Vec3> scratch_ref_;
 };

@@ -1,0 +1,45 @@
+// Engine benchmark on the input of DESIGN.md section 11 (bench/lammps/fcc_swollen.in):
+// FCC n x n x n cells at phi = 0.742, particles within 3 d of the box centre
+// swollen to diameter 1.02, `steps` steps of gran/hooke/history + nve/sphere.
+// Prints one line: threads, N, steps, seconds, atom-steps/s.
+// Usage: engine_bench [cells=40] [steps=200] [threads=1] [mu=0.05]
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "dem/system.hpp"
+#include "packing/fcc.hpp"
+#include "perturb/swelling.hpp"
+
+using namespace greenpack;
+
+int main(int argc, char** argv) {
+  const int cells = argc > 1 ? std::atoi(argv[1]) : 40;
+  const long steps = argc > 2 ? std::atol(argv[2]) : 200;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  const double mu = argc > 4 ? std::atof(argv[4]) : 0.05;
+
+  Packing pk = make_fcc(cells, 0.742);
+  // The LAMMPS input swells every atom within 3 d of the geometric box centre.
+  std::vector<std::size_t> blob;
+  const Vec3 c = pk.box.centre();
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    const Vec3 d = pk.box.min_image(pk.particles.position[i], c);
+    if (dot(d, d) <= 9.0) blob.push_back(i);
+  }
+  swell(pk.particles, blob, 0.02, unit_density);
+  EngineParams e;
+  e.contact.friction = mu;
+  e.threads = threads;
+  System sys(std::move(pk.particles), pk.box, e);
+  sys.setup();  // list build and first forces, outside the timed loop as LAMMPS's "Loop time"
+  const auto t0 = std::chrono::steady_clock::now();
+  sys.run(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double n = double(sys.particles().size());
+  std::printf("greenpack threads=%d N=%.0f swollen=%zu steps=%ld seconds=%.3f atom_steps_per_s=%.4g max_force=%.6e\n",
+              threads, n, blob.size(), steps, s, n * double(steps) / s, sys.max_force());
+  return 0;
+}
