@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   CLI::App app{"greenpack: stress response of frictional granular packings (DEM, Goldhirsch coarse graining, analysis)"};
   app.set_version_flag("--version", std::string("greenpack ") + greenpack::version);
   app.require_subcommand(1);
+  app.fallthrough();  // global flags may follow the subcommand
   bool progress = false, quiet = false;
   app.add_flag("--progress", progress, "show progress on stderr even when it is not a terminal");
   app.add_flag("--quiet", quiet, "no progress output");

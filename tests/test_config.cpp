@@ -1,1 +1,120 @@
+// Configuration: defaults, overrides and the errors for bad input; the CLI's exit codes.
+#include <cstdio>
+#include <fstream>
+
 #include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "helpers.hpp"
+#include "io/config.hpp"
+#include "setup.hpp"
+
+using namespace greenpack;
+
+namespace {
+
+std::string error_of(const std::string& path, std::vector<std::string> sets) {
+  try {
+    Config::load(path, sets);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct Cli {
+  int rc;
+  std::string out;
+};
+
+Cli run_cli(const std::string& args) {
+  const std::string cmd = std::string(GREENPACK_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+}  // namespace
+
+TEST(Config, DefaultsFollowTheDesign) {
+  const Config c = Config::load("", {});
+  EXPECT_EQ(c.packing.cells, 20);
+  EXPECT_DOUBLE_EQ(c.packing.phi, 0.742);
+  EXPECT_DOUBLE_EQ(c.integration.dt, 0.05);
+  const EngineParams e = engine_params(c);
+  EXPECT_NEAR(e.contact.gamman, 2.0 * std::sqrt(2.0), 1e-12);  // e = 0: critical
+  EXPECT_NEAR(e.contact.gammat, std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(e.contact.kt, 1.0);
+}
+
+TEST(Config, FileAndOverrides) {
+  const std::string path = test::temp_dir("cfg") + "/c.toml";
+  std::ofstream(path) << "[packing]\ncells = 6\nphi = 0.74\n[contact]\nfriction = 1\n";
+  const Config c = Config::load(path, {"contact.friction=0.25", "packing.protocol=compress"});
+  EXPECT_EQ(c.packing.cells, 6);
+  EXPECT_DOUBLE_EQ(c.packing.phi, 0.74);
+  EXPECT_DOUBLE_EQ(c.contact.friction, 0.25);
+  EXPECT_EQ(c.packing.protocol, "compress");
+}
+
+TEST(Config, BadInputNamesTheKeyAndWhatIsAllowed) {
+  std::string e = error_of("", {"packing.cellz=4"});
+  EXPECT_NE(e.find("packing.cellz"), std::string::npos) << e;
+  EXPECT_NE(e.find("packing.cells"), std::string::npos) << e;
+  e = error_of("", {"packing.cells=\"many\""});
+  EXPECT_NE(e.find("packing.cells"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  e = error_of("", {"packing.cells=2.5"});
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  e = error_of("", {"packing.phi=1.5"});
+  EXPECT_NE(e.find("packing.phi"), std::string::npos) << e;
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("(0, 1)"), std::string::npos) << e;
+  e = error_of("", {"contact.friction=-1"});
+  EXPECT_NE(e.find("contact.friction"), std::string::npos) << e;
+  e = error_of("", {"packing.protocol=squash"});
+  EXPECT_NE(e.find("\"lattice\""), std::string::npos) << e;
+  e = error_of("", {"nonsense"});
+  EXPECT_NE(e.find("KEY=VALUE"), std::string::npos) << e;
+  const std::string path = test::temp_dir("cfg_bad") + "/bad.toml";
+  std::ofstream(path) << "[pakcing]\ncells = 6\n";
+  e = error_of(path, {});
+  EXPECT_NE(e.find(path), std::string::npos) << e;
+  EXPECT_NE(e.find("pakcing.cells"), std::string::npos) << e;
+  std::ofstream(path) << "[packing\ncells = 6\n";
+  e = error_of(path, {});
+  EXPECT_NE(e.find(path + ":1"), std::string::npos) << e;
+}
+
+TEST(Cli, ErrorsExitNonZeroAndNameTheKey) {
+  Cli r = run_cli("simulate --set packing.phi=2 -o " + test::temp_dir("cli_bad"));
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("packing.phi"), std::string::npos) << r.out;
+  r = run_cli("simulate /nonexistent/config.toml");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.out.find("/nonexistent/config.toml"), std::string::npos) << r.out;
+  r = run_cli("--version");
+  EXPECT_EQ(r.rc, 0);
+  EXPECT_NE(r.out.find("greenpack 0."), std::string::npos);
+  r = run_cli("simulate --help");
+  EXPECT_EQ(r.rc, 0);
+  EXPECT_NE(r.out.find("contact.friction"), std::string::npos);
+}
+
+TEST(Cli, SimulateRestartEqualsUnbrokenRunByteForByte) {
+  const std::string d = test::temp_dir("cli_restart");
+  const std::string common = " --set packing.cells=4 --set perturbation.swelling=0.02 --set perturbation.cluster_radius=1.2 --quiet";
+  ASSERT_EQ(run_cli("simulate --set simulate.steps=80 -o " + d + "/full" + common).rc, 0);
+  ASSERT_EQ(run_cli("simulate --set simulate.steps=40 -o " + d + "/half" + common).rc, 0);
+  ASSERT_EQ(run_cli("simulate --set simulate.steps=40 --set simulate.restart=" + d + "/half/final.ckpt -o " + d + "/rest" + common).rc, 0);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string a = slurp(d + "/full/final.ckpt"), b = slurp(d + "/rest/final.ckpt");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "restarted checkpoint differs from the unbroken run's";
+}
