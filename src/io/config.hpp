@@ -29,7 +29,7 @@ struct Config {
     std::int64_t threads = 0, sort_every = 0;
   } integration;
   struct {
-    double cluster_fraction = 0.003, cluster_radius = 0, swelling = 0;
+    double cluster_fraction = 0.003, cluster_radius = 0, swelling = 0.01;
   } perturbation;
   struct {
     std::int64_t steps = 1000, checkpoint_every = 0;

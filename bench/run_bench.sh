@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# `make bench`: greenpack against LAMMPS, side by side on the same input
+# (bench/lammps/fcc_swollen.in; DESIGN.md section 11), on 1 and 2 cores.
+# Prints a table of atom-steps/s, ratios and peak memory per particle.
+# Environment: CELLS (default 40 -> N = 256000), STEPS (200), MU (0.05).
+set -euo pipefail
+BUILD=${1:-build}
+HERE=$(cd "$(dirname "$0")" && pwd)
+CELLS=${CELLS:-40}; STEPS=${STEPS:-200}; MU=${MU:-0.05}
+N=$((4 * CELLS * CELLS * CELLS))
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+TIME=/usr/bin/time
+
+gp() {  # threads -> "rate peak_kb"
+  $TIME -v "$BUILD/bench/engine_bench" "$CELLS" "$STEPS" "$1" "$MU" >"$TMP/gp.out" 2>"$TMP/gp.time"
+  local rate kb
+  rate=$(sed -n 's/.*atom_steps_per_s=\([^ ]*\).*/\1/p' "$TMP/gp.out")
+  kb=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/gp.time")
+  echo "$rate $kb"
+}
+lmp_run() {  # ranks -> "rate peak_kb(sum over ranks)"
+  (cd "$TMP" && $TIME -v mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in "$HERE/lammps/fcc_swollen.in" \
+      -var n "$CELLS" -var mu "$MU" -var steps "$STEPS" -log none -screen lmp.screen >/dev/null 2>lmp.time)
+  local loop kb
+  loop=$(sed -n 's/^Loop time of \([^ ]*\) .*/\1/p' "$TMP/lmp.screen" | tail -1)
+  kb=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/lmp.time")
+  # mpirun's own RSS is reported; LAMMPS's per-rank memory line is the honest figure
+  local mem
+  mem=$(sed -n 's/^Per MPI rank memory allocation (min\/avg\/max) = .* \([0-9.]*\) Mbytes$/\1/p' "$TMP/lmp.screen" | tail -1)
+  awk -v n="$N" -v s="$STEPS" -v t="$loop" -v m="$mem" -v r="$1" 'BEGIN { printf "%.4g %.0f\n", n*s/t, m*1024*r }'
+}
+
+echo "greenpack vs LAMMPS: FCC n=$CELLS (N=$N), phi=0.742, mu=$MU, centre swollen 2 % within 3 d, $STEPS steps"
+echo "machine: $(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"
+read -r g1 g1kb <<<"$(gp 1)"
+read -r g2 g2kb <<<"$(gp 2)"
+read -r l1 l1kb <<<"$(lmp_run 1)"
+read -r l2 l2kb <<<"$(lmp_run 2)"
+grep -h "Setting atom values" -A1 "$TMP/lmp.screen" | tail -1 | sed 's/^/LAMMPS swelling: /' || true
+awk -v n="$N" -v g1="$g1" -v g2="$g2" -v l1="$l1" -v l2="$l2" -v g1kb="$g1kb" -v g2kb="$g2kb" -v l1kb="$l1kb" -v l2kb="$l2kb" 'BEGIN {
+  printf "%-22s %16s %12s %16s\n", "", "atom-steps/s", "vs LAMMPS", "bytes/particle"
+  printf "%-22s %16.4g %12.2f %16.0f\n", "greenpack 1 thread", g1, g1 / l1, g1kb * 1024 / n
+  printf "%-22s %16.4g %12.2f %16.0f\n", "greenpack 2 threads", g2, g2 / l2, g2kb * 1024 / n
+  printf "%-22s %16.4g %12s %16.0f\n", "LAMMPS 1 rank", l1, "1", l1kb * 1024 / n
+  printf "%-22s %16.4g %12s %16.0f\n", "LAMMPS 2 ranks", l2, "1", l2kb * 1024 / n
+}'
+echo "(greenpack memory: peak RSS of the whole process; LAMMPS: its per-rank allocation report x ranks)"
