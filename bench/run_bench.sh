@@ -33,10 +33,18 @@ lmp_run() {  # ranks -> "rate peak_kb(sum over ranks)"
 
 echo "greenpack vs LAMMPS: FCC n=$CELLS (N=$N), phi=0.742, mu=$MU, centre swollen 2 % within 3 d, $STEPS steps"
 echo "machine: $(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"
-read -r g1 g1kb <<<"$(gp 1)"
-read -r g2 g2kb <<<"$(gp 2)"
-read -r l1 l1kb <<<"$(lmp_run 1)"
-read -r l2 l2kb <<<"$(lmp_run 2)"
+# Best of REPS runs each, interleaved, since timings on a shared machine drift.
+REPS=${REPS:-3}
+best() { awk 'BEGIN { b = 0 } { if ($1 > b) { b = $1; m = $2 } } END { print b, m }'; }
+: >"$TMP/g1"; : >"$TMP/g2"; : >"$TMP/l1"; : >"$TMP/l2"
+for _ in $(seq "$REPS"); do
+  gp 1 >>"$TMP/g1"; lmp_run 1 >>"$TMP/l1"; gp 2 >>"$TMP/g2"; lmp_run 2 >>"$TMP/l2"
+done
+read -r g1 g1kb <<<"$(best <"$TMP/g1")"
+read -r g2 g2kb <<<"$(best <"$TMP/g2")"
+read -r l1 l1kb <<<"$(best <"$TMP/l1")"
+read -r l2 l2kb <<<"$(best <"$TMP/l2")"
+echo "best of $REPS runs each, interleaved"
 grep -h "Setting atom values" -A1 "$TMP/lmp.screen" | tail -1 | sed 's/^/LAMMPS swelling: /' || true
 awk -v n="$N" -v g1="$g1" -v g2="$g2" -v l1="$l1" -v l2="$l2" -v g1kb="$g1kb" -v g2kb="$g2kb" -v l1kb="$l1kb" -v l2kb="$l2kb" 'BEGIN {
   printf "%-22s %16s %12s %16s\n", "", "atom-steps/s", "vs LAMMPS", "bytes/particle"
@@ -46,3 +54,11 @@ awk -v n="$N" -v g1="$g1" -v g2="$g2" -v l1="$l1" -v l2="$l2" -v g1kb="$g1kb" -v
   printf "%-22s %16.4g %12s %16.0f\n", "LAMMPS 2 ranks", l2, "1", l2kb * 1024 / n
 }'
 echo "(greenpack memory: peak RSS of the whole process; LAMMPS: its per-rank allocation report x ranks)"
+b1=$("$BUILD/bench/stream_triad" 1 | sed -n 's/.*GB_per_s=\([^ ]*\).*/\1/p')
+b2=$("$BUILD/bench/stream_triad" 2 | sed -n 's/.*GB_per_s=\([^ ]*\).*/\1/p')
+bpa=$(sed -n 's/.*bytes_per_atom_step=\([^ ]*\).*/\1/p' "$TMP/gp.out")
+awk -v b1="$b1" -v b2="$b2" -v bpa="$bpa" -v g1="$g1" -v g2="$g2" 'BEGIN {
+  printf "memory bound: triad %.1f GB/s (1 core), %.1f GB/s (2 cores); greenpack moves ~%.0f bytes per atom-step\n", b1, b2, bpa
+  printf "  -> bound %.3g atom-steps/s on 1 core (reached %.0f %%), %.3g on 2 cores (reached %.0f %%)\n",
+         b1 * 1e9 / bpa, 100 * g1 / (b1 * 1e9 / bpa), b2 * 1e9 / bpa, 100 * g2 / (b2 * 1e9 / bpa)
+}'
