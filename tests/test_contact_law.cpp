@@ -127,7 +127,7 @@ TEST(ContactLaw, ObliqueCollisionTorqueAndSpin) {
       ++contact_steps;
       sliding_steps += s.sliding();
       EXPECT_LE(norm(ft), mu * norm(fn) * (1 + 1e-12));
-      if (s.sliding()) EXPECT_NEAR(norm(ft), mu * norm(fn), 1e-12 * norm(fn));
+      if (s.sliding()) { EXPECT_NEAR(norm(ft), mu * norm(fn), 1e-12 * norm(fn)); }
       jn += norm(fn) * e.contact.dt;
       jt_mag += norm(ft) * e.contact.dt;
       spin_impulse += -R * cross(n, ft).z * e.contact.dt;

@@ -118,7 +118,7 @@ TEST(Packing, SwellingClusterIsCompleteShells) {
     const auto cl = cluster_by_fraction(pk.particles, pk.box, c0, 0.003);
     EXPECT_EQ(cl.size(), expected);
     const double R = cluster_radius(pk.particles, pk.box, c0, cl);
-    if (cells == 40) EXPECT_LT(R, 5.0);
+    if (cells == 40) { EXPECT_LT(R, 5.0); }
     // complete: every particle within R is in the cluster; cubic symmetry: x<->y<->z, x -> -x
     EXPECT_EQ(cluster_within(pk.particles, pk.box, c0, R + 1e-9).size(), cl.size());
     std::set<std::tuple<long, long, long>> pts;

@@ -22,8 +22,8 @@ void CellList::build(const std::vector<Vec3>& x, const Box& box, double cutoff) 
   }
   for (std::size_t k = 0; k < ncell; ++k) start[k + 1] += start[k];
   members.resize(n);
-  std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = std::int32_t(i);
+  fill_.assign(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) members[fill_[cell_of[i]]++] = std::int32_t(i);
 }
 
 }  // namespace greenpack

@@ -20,6 +20,9 @@ struct CellList {
   int cell_index(int cx, int cy, int cz) const {
     return (cz * cells_per_side + cy) * cells_per_side + cx;
   }
+
+ private:
+  std::vector<std::int32_t> fill_;  // scratch, kept so rebuilds do not allocate
 };
 
 }  // namespace greenpack
