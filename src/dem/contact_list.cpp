@@ -8,10 +8,13 @@ namespace greenpack {
 
 void ContactHistory::lookup(std::int64_t id_i, std::int64_t id_j, double* s) const {
   s[0] = s[1] = s[2] = 0.0;
-  if (id_i < 0 || std::size_t(id_i) + 1 >= offset.size()) return;
-  for (std::int64_t e = offset[id_i]; e < offset[id_i + 1]; ++e) {
-    if (partner_id[e] == id_j) {
-      s[0] = shear[3 * e]; s[1] = shear[3 * e + 1]; s[2] = shear[3 * e + 2];
+  // stored from the lower id; the other orientation is the exact negative
+  const double sign = id_i < id_j ? 1.0 : -1.0;
+  const std::int64_t lo = id_i < id_j ? id_i : id_j, hi = id_i < id_j ? id_j : id_i;
+  if (lo < 0 || std::size_t(lo) + 1 >= offset.size()) return;
+  for (std::int64_t e = offset[lo]; e < offset[lo + 1]; ++e) {
+    if (partner_id[e] == hi) {
+      s[0] = sign * shear[3 * e]; s[1] = sign * shear[3 * e + 1]; s[2] = sign * shear[3 * e + 2];
       return;
     }
   }
@@ -19,14 +22,13 @@ void ContactHistory::lookup(std::int64_t id_i, std::int64_t id_j, double* s) con
 
 namespace {
 
-// Calls fn(j) for every candidate partner j of i with id[j] > id[i] within cutoff.
+// Calls fn(j) for every candidate partner j > i within cutoff.
 template <class Fn>
-void for_each_candidate(const CellList& cells, const std::vector<Vec3>& ref, const Particles& p,
+void for_each_candidate(const CellList& cells, const std::vector<Vec3>& ref,
                         const Box& box, double cut2, std::size_t i, Fn&& fn) {
   const Vec3 xi = ref[i];
-  const std::int64_t idi = p.id[i];
   auto consider = [&](std::int32_t j) {
-    if (p.id[j] <= idi) return;
+    if (std::size_t(j) <= i) return;
     const Vec3 d = box.min_image(xi, ref[j]);
     if (dot(d, d) < cut2) fn(j);
   };
@@ -70,7 +72,7 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t c = 0;
-    for_each_candidate(cells_, reference_, p, box, cut2, i, [&](std::int32_t) { ++c; });
+    for_each_candidate(cells_, reference_, box, cut2, i, [&](std::int32_t) { ++c; });
     count_[i + 1] = c;
   }
   offset_.assign(n + 1, 0);
@@ -78,13 +80,12 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
   const std::size_t np = std::size_t(offset_[n]);
   partner_.resize(np);
   shear_.resize(3 * np);
-  pair_force_.assign(6 * np, 0.0);
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t k = offset_[i];
-    for_each_candidate(cells_, reference_, p, box, cut2, i, [&](std::int32_t j) { partner_[k++] = j; });
-    sort_row(&partner_[offset_[i]], &partner_[offset_[i + 1]], [&](std::int32_t j) { return p.id[j]; });
+    for_each_candidate(cells_, reference_, box, cut2, i, [&](std::int32_t j) { partner_[k++] = j; });
+    sort_row(&partner_[offset_[i]], &partner_[offset_[i + 1]], [](std::int32_t j) { return j; });
     for (k = offset_[i]; k < offset_[i + 1]; ++k) {
       double sk[3];
       history.lookup(p.id[i], p.id[partner_[k]], sk);
@@ -92,21 +93,6 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
     }
   }
 
-  // Gather rows: each particle's pairs, ordered by partner id.
-  gather_offset_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
-      ++gather_offset_[i + 1];
-      ++gather_offset_[partner_[k] + 1];
-    }
-  for (std::size_t i = 0; i < n; ++i) gather_offset_[i + 1] += gather_offset_[i];
-  gather_.resize(2 * np);
-  count_.assign(gather_offset_.begin(), gather_offset_.end());  // fill cursors
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
-      gather_[count_[i]++] = 2 * k;
-      gather_[count_[partner_[k]]++] = 2 * k + 1;
-    }
   owner_.resize(np);
   meff_.resize(np);
   for (std::size_t i = 0; i < n; ++i)
@@ -114,12 +100,33 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
       owner_[k] = std::int32_t(i);
       meff_[k] = HookeHistory::effective_mass(p.mass[i], p.mass[partner_[k]]);
     }
-#pragma omp parallel for schedule(static)
-  for (std::size_t q = 0; q < n; ++q) {
-    sort_row(&gather_[gather_offset_[q]], &gather_[gather_offset_[q + 1]], [&](std::int32_t e) {
-      const std::int32_t k = e >> 1;
-      return p.id[(e & 1) ? owner_[k] : partner_[k]];
-    });
+
+  // Blocks of a size fixed by N; each block's halo spans the partners beyond it.
+  const std::size_t bs = block_size(n);
+  blocks_.clear();
+  std::int64_t pool = 0;
+  for (std::size_t first = 0; first < n; first += bs) {
+    ForceBlock b;
+    b.first = std::int32_t(first);
+    b.last = std::int32_t(std::min(n, first + bs));
+    std::int32_t reach = b.last - 1;
+    for (std::int32_t k = offset_[b.first]; k < offset_[b.last]; ++k) reach = std::max(reach, partner_[k]);
+    b.halo_first = b.last;
+    b.halo_len = reach - b.last + 1;
+    b.halo_at = pool;
+    pool += b.halo_len;
+    blocks_.push_back(b);
+  }
+  halo_.resize(std::size_t(6 * pool));
+  incoming_offset_.assign(blocks_.size() + 1, 0);
+  incoming_.clear();
+  for (std::size_t t = 0; t < blocks_.size(); ++t) {
+    for (std::size_t s = 0; s < t; ++s) {
+      const ForceBlock& b = blocks_[s];
+      if (b.halo_len > 0 && b.halo_first < blocks_[t].last && b.halo_first + b.halo_len > blocks_[t].first)
+        incoming_.push_back(std::int32_t(s));
+    }
+    incoming_offset_[t + 1] = std::int32_t(incoming_.size());
   }
   ++builds_;
 }
@@ -128,20 +135,22 @@ void ContactList::history(const Particles& p, ContactHistory& h) const {
   const std::size_t n = p.size();
   h.offset.assign(n + 1, 0);
   auto nonzero = [&](std::int32_t k) { return shear(k, 0) != 0.0 || shear(k, 1) != 0.0 || shear(k, 2) != 0.0; };
-  for (std::size_t i = 0; i < n && i + 1 < offset_.size(); ++i)
-    for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k)
-      if (nonzero(k)) ++h.offset[p.id[i] + 1];
+  auto lower = [&](std::int32_t k) { return std::min(p.id[owner_[k]], p.id[partner_[k]]); };
+  const std::size_t np = pair_count();
+  for (std::size_t k = 0; k < np; ++k)
+    if (nonzero(std::int32_t(k))) ++h.offset[lower(std::int32_t(k)) + 1];
   for (std::size_t i = 0; i < n; ++i) h.offset[i + 1] += h.offset[i];
   h.partner_id.resize(std::size_t(h.offset[n]));
   h.shear.resize(3 * h.partner_id.size());
-  for (std::size_t i = 0; i < n && i + 1 < offset_.size(); ++i) {
-    std::int64_t e = h.offset[p.id[i]];
-    for (std::int32_t k = offset_[i]; k < offset_[i + 1]; ++k)
-      if (nonzero(k)) {
-        h.partner_id[e] = p.id[partner_[k]];
-        for (int c = 0; c < 3; ++c) h.shear[3 * e + c] = shear(k, c);
-        ++e;
-      }
+  count_.assign(n, 0);  // fill cursor per row
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!nonzero(std::int32_t(k))) continue;
+    const std::int64_t a = p.id[owner_[k]], b = p.id[partner_[k]];
+    const std::int64_t lo = std::min(a, b);
+    const double sign = a < b ? 1.0 : -1.0;
+    const std::int64_t e = h.offset[lo] + count_[lo]++;
+    h.partner_id[e] = std::max(a, b);
+    for (int c = 0; c < 3; ++c) h.shear[3 * e + c] = sign * shear(k, c);
   }
 }
 

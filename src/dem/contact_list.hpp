@@ -1,12 +1,16 @@
 #pragma once
-// Verlet half list of candidate contacts with per-contact tangential history.
+// Verlet half list of candidate contacts with per-contact tangential history,
+// and the fixed block decomposition that makes force sums deterministic.
 //
-// Pairs are oriented by particle id (the lower id is "i"), stored in CSR rows by
-// the index of i. Each particle also has a gather row: its pairs sorted by the
-// partner's id. Forces are summed per particle along that row, so the sum
-// order depends only on ids -- not on threads, on when the list was built, or
-// on how particles are ordered in memory -- and results are bit-identical
-// across all three.
+// Pairs (i, j) have i < j by index and sit in CSR rows by i, partners
+// ascending. Particles are cut into blocks of a size that depends on N only.
+// A block owns the rows of its particles: it sums the pair forces of its
+// rows, in row order, straight into its own particles and into a halo buffer
+// for partners beyond the block. A particle's force is then its block's sum
+// plus the halo sums of earlier blocks, in block order. That expression does
+// not depend on the number of threads, so results are bit-identical for any
+// thread count, and a list rebuilt from the same reference positions (a
+// restart) gives the same sums bit for bit.
 #include <cstdint>
 #include <vector>
 
@@ -17,15 +21,23 @@
 namespace greenpack {
 
 // Tangential history keyed by particle ids, independent of memory order:
-// row `id` lists the partners with larger id that carry a non-zero history.
+// row `id` lists the partners with larger id that carry a non-zero history,
+// each oriented from the lower id to the higher.
 struct ContactHistory {
   std::vector<std::int64_t> offset;      // N + 1
   std::vector<std::int64_t> partner_id;
   std::vector<double> shear;             // 3 per entry
 
-  // Copies the history of (id_i < id_j) into s, or zero if there is none.
+  // The history of the pair oriented from id_i to id_j (either order), or zero.
   void lookup(std::int64_t id_i, std::int64_t id_j, double* s) const;
   std::size_t size() const { return partner_id.size(); }
+};
+
+struct ForceBlock {
+  std::int32_t first, last;          // particles [first, last), rows of pairs [offset[first], offset[last])
+  std::int32_t halo_first = 0;       // halo covers particles [halo_first, halo_first + halo_len)
+  std::int32_t halo_len = 0;
+  std::int64_t halo_at = 0;          // start of its slots in the halo pool
 };
 
 class ContactList {
@@ -38,24 +50,27 @@ class ContactList {
   void history(const Particles& p, ContactHistory& out) const;
 
   std::size_t pair_count() const { return partner_.size(); }
+  static std::size_t block_size(std::size_t n) { return n / 16 + 1 > 4096 ? n / 16 + 1 : 4096; }
 
   // CSR rows by particle index: pairs k in [offset[i], offset[i+1]) are
-  // (owner[k] = i, partner[k]). Per-pair arrays are component-major
+  // (owner[k] = i, partner[k] > i). Per-pair arrays are component-major
   // (component c of pair k at c * pair_count() + k) so the pair loop reads
   // and writes them contiguously.
   std::vector<std::int32_t> offset_, owner_, partner_;
   std::vector<double> meff_;        // effective mass of each pair, fixed between builds
   std::vector<double> shear_;       // 3 components per pair
-  std::vector<double> pair_force_;  // 6 per pair: force on i, then (del x F_t)/r
   double shear(std::size_t k, int c) const { return shear_[c * partner_.size() + k]; }
-  // gather rows: entry = 2*pair + (1 if the particle is the pair's j)
-  std::vector<std::int32_t> gather_offset_, gather_;
+
+  std::vector<ForceBlock> blocks_;
+  std::vector<double> halo_;        // 6 per slot: force, then torque
+  // for each block, the earlier blocks whose halos reach into it (ascending)
+  std::vector<std::int32_t> incoming_offset_, incoming_;
   std::vector<Vec3> reference_;     // positions at build (for the skin check)
   std::int64_t builds_ = 0;
 
  private:
   CellList cells_;
-  std::vector<std::int32_t> count_;  // build scratch, kept to reuse capacity
+  mutable std::vector<std::int32_t> count_;  // scratch, kept to reuse capacity
 };
 
 }  // namespace greenpack

@@ -71,84 +71,153 @@ void System::rebuild(bool wrap) {
 
 namespace {
 
-// The pair loop: one flat, branch-free loop over all pairs, vectorised.
+constexpr int chunk = 2048;  // pairs evaluated together (vector lanes x unroll), then summed in order
+
+// Sums a chunk's pair forces in pair order. Scalar on purpose: each force
+// component is read and written as one double, so stores forward to later
+// loads (mixing 16-byte and 8-byte accesses to the same particle stalls).
+__attribute__((optimize("no-tree-slp-vectorize"), noinline)) void accumulate(
+    const double (*F)[chunk], int m, std::size_t k0, const std::int32_t* owner,
+    const std::int32_t* partner, const double* rad, const ForceBlock& b, double* force, double* torque,
+    double* halo) {
+  // Rows are contiguous: the owner's running sum stays in registers (the same
+  // additions in the same order as through memory, without the store chain).
+  std::int32_t cur = owner[k0];
+  double fx = force[3 * cur], fy = force[3 * cur + 1], fz = force[3 * cur + 2];
+  double tx = torque[3 * cur], ty = torque[3 * cur + 1], tz = torque[3 * cur + 2];
+  double ri = rad[cur];
+  for (int c = 0; c < m; ++c) {
+    const std::size_t k = k0 + std::size_t(c);
+    const std::int32_t i = owner[k], j = partner[k];
+    if (i != cur) {
+      force[3 * cur] = fx; force[3 * cur + 1] = fy; force[3 * cur + 2] = fz;
+      torque[3 * cur] = tx; torque[3 * cur + 1] = ty; torque[3 * cur + 2] = tz;
+      cur = i;
+      fx = force[3 * i]; fy = force[3 * i + 1]; fz = force[3 * i + 2];
+      tx = torque[3 * i]; ty = torque[3 * i + 1]; tz = torque[3 * i + 2];
+      ri = rad[i];
+    }
+    fx += F[0][c]; fy += F[1][c]; fz += F[2][c];
+    tx -= ri * F[3][c]; ty -= ri * F[4][c]; tz -= ri * F[5][c];
+    double* fj;
+    double* tj;
+    if (j < b.last) {
+      fj = force + 3 * std::size_t(j);
+      tj = torque + 3 * std::size_t(j);
+    } else {
+      fj = halo + 6 * std::size_t(j - b.halo_first);
+      tj = fj + 3;
+    }
+    const double rj = rad[j];
+    fj[0] -= F[0][c]; fj[1] -= F[1][c]; fj[2] -= F[2][c];
+    tj[0] -= rj * F[3][c]; tj[1] -= rj * F[4][c]; tj[2] -= rj * F[5][c];
+  }
+  force[3 * cur] = fx; force[3 * cur + 1] = fy; force[3 * cur + 2] = fz;
+  torque[3 * cur] = tx; torque[3 * cur + 1] = ty; torque[3 * cur + 2] = tz;
+}
+
+// One block: evaluate its pairs chunk by chunk with the branch-free law
+// (vectorised), then add each pair's force, in pair order, to its owner, to
+// its partner if the block owns it, else to the block's halo slot.
 template <bool ShearUpdate>
-void pair_loop(const HookeHistory law, const Box box, std::size_t np, const std::int32_t* owner,
-               const std::int32_t* partner, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
-               const double* meff, double* shear, double* pf, int threads, std::size_t& touching,
-               std::size_t& sliding) {
+void block_forces(const HookeHistory& law, const Box& box, const ContactList& L, const ForceBlock& b,
+                  const Vec3* x, const Vec3* v, const Vec3* w, const double* rad, double* shear,
+                  Vec3* force, Vec3* torque, double* halo, std::size_t& touching, std::size_t& sliding) {
+  const std::size_t np = L.pair_count();
+  const std::int32_t* owner = L.owner_.data();
+  const std::int32_t* partner = L.partner_.data();
+  const double* meff = L.meff_.data();
   double* s1 = shear;
   double* s2 = shear + np;
   double* s3 = shear + 2 * np;
-  std::size_t touch = 0, slide = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : touch, slide) num_threads(threads)
-  for (std::size_t k = 0; k < np; ++k) {
-    const std::int32_t i = owner[k], j = partner[k];
-    const double delx = x[i].x - (x[j].x + box.image_shift(x[i].x, x[j].x));
-    const double dely = x[i].y - (x[j].y + box.image_shift(x[i].y, x[j].y));
-    const double delz = x[i].z - (x[j].z + box.image_shift(x[i].z, x[j].z));
-    const double rsq = delx * delx + dely * dely + delz * delz;
-    const double radsum = rad[i] + rad[j];
-    const bool in_contact = rsq < radsum * radsum;
-    // lanes out of contact are evaluated at a harmless separation, then discarded
-    const double rsq_eval = in_contact ? rsq : radsum * radsum;
-    const PairResult r = law.evaluate<ShearUpdate>(
-        delx, dely, delz, rsq_eval, rad[i], rad[j], v[i].x - v[j].x, v[i].y - v[j].y, v[i].z - v[j].z,
-        w[i].x, w[i].y, w[i].z, w[j].x, w[j].y, w[j].z, meff[k], s1[k], s2[k], s3[k]);
-    s1[k] = in_contact ? r.s1 : 0.0;
-    s2[k] = in_contact ? r.s2 : 0.0;
-    s3[k] = in_contact ? r.s3 : 0.0;
-    pf[k] = in_contact ? r.fx : 0.0;
-    pf[np + k] = in_contact ? r.fy : 0.0;
-    pf[2 * np + k] = in_contact ? r.fz : 0.0;
-    pf[3 * np + k] = in_contact ? r.tx : 0.0;
-    pf[4 * np + k] = in_contact ? r.ty : 0.0;
-    pf[5 * np + k] = in_contact ? r.tz : 0.0;
-    touch += in_contact ? 1 : 0;
-    slide += (in_contact && r.sliding) ? 1 : 0;
+  std::fill(&force[b.first].x, &force[b.last].x, 0.0);
+  std::fill(&torque[b.first].x, &torque[b.last].x, 0.0);
+  std::fill(halo, halo + 6 * std::size_t(b.halo_len), 0.0);
+  alignas(64) double F[6][chunk];
+  const std::size_t k_end = std::size_t(L.offset_[b.last]);
+  for (std::size_t k0 = std::size_t(L.offset_[b.first]); k0 < k_end; k0 += chunk) {
+    const int m = int(std::min<std::size_t>(chunk, k_end - k0));
+    std::size_t slide = 0, touch = 0;
+#pragma omp simd reduction(+ : slide, touch)
+    for (int c = 0; c < m; ++c) {
+      const std::size_t k = k0 + std::size_t(c);
+      const std::int32_t i = owner[k], j = partner[k];
+      const double delx = x[i].x - (x[j].x + box.image_shift(x[i].x, x[j].x));
+      const double dely = x[i].y - (x[j].y + box.image_shift(x[i].y, x[j].y));
+      const double delz = x[i].z - (x[j].z + box.image_shift(x[i].z, x[j].z));
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radsum = rad[i] + rad[j];
+      const bool in_contact = rsq < radsum * radsum;
+      // lanes out of contact are evaluated at a harmless separation, then discarded
+      const double rsq_eval = in_contact ? rsq : radsum * radsum;
+      const PairResult r = law.evaluate<ShearUpdate>(
+          delx, dely, delz, rsq_eval, rad[i], rad[j], v[i].x - v[j].x, v[i].y - v[j].y, v[i].z - v[j].z,
+          w[i].x, w[i].y, w[i].z, w[j].x, w[j].y, w[j].z, meff[k], s1[k], s2[k], s3[k]);
+      s1[k] = in_contact ? r.s1 : 0.0;
+      s2[k] = in_contact ? r.s2 : 0.0;
+      s3[k] = in_contact ? r.s3 : 0.0;
+      // a pair out of contact adds zeros (x + 0 == x, up to the sign of a zero)
+      F[0][c] = in_contact ? r.fx : 0.0; F[1][c] = in_contact ? r.fy : 0.0; F[2][c] = in_contact ? r.fz : 0.0;
+      F[3][c] = in_contact ? r.tx : 0.0; F[4][c] = in_contact ? r.ty : 0.0; F[5][c] = in_contact ? r.tz : 0.0;
+      touch += in_contact ? 1 : 0;
+      slide += (in_contact && r.sliding) ? 1 : 0;
+    }
+    sliding += slide;
+    touching += touch;
+    accumulate(F, m, k0, owner, partner, rad, b, &force->x, &torque->x, halo);
   }
-  touching = touch;
-  sliding = slide;
 }
 
 }  // namespace
 
 void System::compute_forces(bool shear_update) {
-  const std::size_t np = list_.pair_count();
-  auto* loop = shear_update ? &pair_loop<true> : &pair_loop<false>;
-  loop(law_, box_, np, list_.owner_.data(), list_.partner_.data(), p_.position.data(), p_.velocity.data(),
-       p_.omega.data(), p_.radius.data(), list_.meff_.data(), list_.shear_.data(), list_.pair_force_.data(),
-       nthreads(), touching_, sliding_);
+  const ContactList& L = list_;
+  const std::size_t nb = L.blocks_.size();
+  std::size_t touching = 0, sliding = 0;
+  double* shear = list_.shear_.data();
+  double* halo = list_.halo_.data();
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching, sliding) num_threads(nthreads())
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const ForceBlock& b = L.blocks_[bi];
+    auto* fn = shear_update ? &block_forces<true> : &block_forces<false>;
+    fn(law_, box_, L, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
+       p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding);
+  }
+  touching_ = touching;
+  sliding_ = sliding;
 }
 
-void System::gather_and(bool final_kick) {
-  const std::size_t n = p_.size();
-  const std::size_t np = list_.pair_count();
-  const std::int32_t* goff = list_.gather_offset_.data();
-  const std::int32_t* g = list_.gather_.data();
-  const double* pf = list_.pair_force_.data();
+void System::add_halos_and_kick(bool final_kick) {
+  // Add the halo sums of earlier blocks, in block order, then the final half kick.
+  const ContactList& L = list_;
   const NveSphere nve = nve_;
+  const std::size_t nb = L.blocks_.size();
 #pragma omp parallel for schedule(static) num_threads(nthreads())
-  for (std::size_t q = 0; q < n; ++q) {
-    const double rq = p_.radius[q];
-    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
-    for (std::int32_t e = goff[q]; e < goff[q + 1]; ++e) {
-      const std::size_t k = std::size_t(g[e] >> 1);
-      // f += (+-1) F is bit-identical to f +- F, and has no unpredictable branch
-      const double sign = (g[e] & 1) ? -1.0 : 1.0;
-      fx += sign * pf[k]; fy += sign * pf[np + k]; fz += sign * pf[2 * np + k];
-      tx -= rq * pf[3 * np + k]; ty -= rq * pf[4 * np + k]; tz -= rq * pf[5 * np + k];
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const ForceBlock& b = L.blocks_[bi];
+    for (std::int32_t e = L.incoming_offset_[bi]; e < L.incoming_offset_[bi + 1]; ++e) {
+      const ForceBlock& from = L.blocks_[L.incoming_[e]];
+      const std::int32_t lo = std::max(b.first, from.halo_first);
+      const std::int32_t hi = std::min(b.last, from.halo_first + from.halo_len);
+      const double* h = L.halo_.data() + 6 * from.halo_at;
+      for (std::int32_t q = lo; q < hi; ++q) {
+        const double* c = h + 6 * std::size_t(q - from.halo_first);
+        Vec3& f = p_.force[q];
+        Vec3& t = p_.torque[q];
+        f.x += c[0]; f.y += c[1]; f.z += c[2];
+        t.x += c[3]; t.y += c[4]; t.z += c[5];
+      }
     }
-    p_.force[q] = {fx, fy, fz};
-    p_.torque[q] = {tx, ty, tz};
-    if (final_kick) nve.kick(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], p_.mass[q], rq);
+    if (final_kick)
+      for (std::int32_t q = b.first; q < b.last; ++q)
+        nve.kick(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], p_.mass[q], p_.radius[q]);
   }
 }
 
 void System::setup() {
   rebuild(true);
   compute_forces(false);
-  gather_and(false);
+  add_halos_and_kick(false);
 }
 
 void System::restore(std::vector<Vec3> reference, const ContactHistory& history, std::int64_t step) {
@@ -178,7 +247,7 @@ void System::step() {
   }
   if (maxd > trigger) rebuild(true);
   compute_forces(true);
-  gather_and(true);
+  add_halos_and_kick(true);
   ++step_;
 }
 

@@ -60,7 +60,7 @@ class System {
  private:
   void rebuild(bool wrap);
   void compute_forces(bool shear_update);
-  void gather_and(bool final_kick);
+  void add_halos_and_kick(bool final_kick);
   void sort_particles();
   int nthreads() const;
 
