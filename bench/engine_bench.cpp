@@ -40,11 +40,13 @@ int main(int argc, char** argv) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = double(sys.particles().size());
   // Compulsory memory traffic of one step, from the data layout (bytes):
-  // pair loop: ids 8 + meff 8 + history read/write 48 + pair forces written 48;
-  // gather: 2 entries x (index 4 + pair forces read 48); per particle: the two
-  // integrator half steps and the gather (x, v, w, f, T, m, R, reference) ~ 390.
-  const double pairs = double(sys.contacts().pair_count());
-  const double bytes = pairs * (8 + 8 + 48 + 48 + 2 * (4 + 48)) + n * 390.0;
+  // pair loop: owner + partner 8, meff 8, history read + write 48 per pair;
+  // per particle: zeroing F and T 48, the two integrator half steps and the
+  // pair loop's particle reads (x, v, w, f, T, m, R, reference) ~ 390;
+  // halo slots written and read 96. Partner updates hit cache (spatial order).
+  const auto& L = sys.contacts();
+  const double pairs = double(L.pair_count());
+  const double bytes = pairs * (8 + 8 + 48) + n * (48 + 390.0) + double(L.halo_.size()) / 6 * 96;
   std::printf("greenpack threads=%d N=%.0f swollen=%zu steps=%ld seconds=%.3f atom_steps_per_s=%.4g "
               "bytes_per_atom_step=%.0f max_force=%.6e\n",
               threads, n, blob.size(), steps, s, n * double(steps) / s, bytes / n, sys.max_force());

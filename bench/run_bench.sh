@@ -19,16 +19,16 @@ gp() {  # threads -> "rate peak_kb"
   kb=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/gp.time")
   echo "$rate $kb"
 }
-lmp_run() {  # ranks -> "rate peak_kb(sum over ranks)"
-  (cd "$TMP" && $TIME -v mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in "$HERE/lammps/fcc_swollen.in" \
+lmp_run() {  # ranks -> "rate peak_kb"
+  local launch=()
+  [ "$1" -gt 1 ] && launch=(mpirun --allow-run-as-root --oversubscribe -np "$1")
+  (cd "$TMP" && $TIME -v "${launch[@]}" lmp -in "$HERE/lammps/fcc_swollen.in" \
       -var n "$CELLS" -var mu "$MU" -var steps "$STEPS" -log none -screen lmp.screen >/dev/null 2>lmp.time)
   local loop kb
   loop=$(sed -n 's/^Loop time of \([^ ]*\) .*/\1/p' "$TMP/lmp.screen" | tail -1)
+  # 1 rank: the peak RSS of lmp itself; 2 ranks: peak RSS of the largest process x ranks
   kb=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/lmp.time")
-  # mpirun's own RSS is reported; LAMMPS's per-rank memory line is the honest figure
-  local mem
-  mem=$(sed -n 's/^Per MPI rank memory allocation (min\/avg\/max) = .* \([0-9.]*\) Mbytes$/\1/p' "$TMP/lmp.screen" | tail -1)
-  awk -v n="$N" -v s="$STEPS" -v t="$loop" -v m="$mem" -v r="$1" 'BEGIN { printf "%.4g %.0f\n", n*s/t, m*1024*r }'
+  awk -v n="$N" -v s="$STEPS" -v t="$loop" -v k="$kb" -v r="$1" 'BEGIN { printf "%.4g %.0f\n", n*s/t, k*r }'
 }
 
 echo "greenpack vs LAMMPS: FCC n=$CELLS (N=$N), phi=0.742, mu=$MU, centre swollen 2 % within 3 d, $STEPS steps"
@@ -53,7 +53,7 @@ awk -v n="$N" -v g1="$g1" -v g2="$g2" -v l1="$l1" -v l2="$l2" -v g1kb="$g1kb" -v
   printf "%-22s %16.4g %12s %16.0f\n", "LAMMPS 1 rank", l1, "1", l1kb * 1024 / n
   printf "%-22s %16.4g %12s %16.0f\n", "LAMMPS 2 ranks", l2, "1", l2kb * 1024 / n
 }'
-echo "(greenpack memory: peak RSS of the whole process; LAMMPS: its per-rank allocation report x ranks)"
+echo "(memory: peak RSS of the whole process; LAMMPS 2 ranks: largest process x 2)"
 b1=$("$BUILD/bench/stream_triad" 1 | sed -n 's/.*GB_per_s=\([^ ]*\).*/\1/p')
 b2=$("$BUILD/bench/stream_triad" 2 | sed -n 's/.*GB_per_s=\([^ ]*\).*/\1/p')
 bpa=$(sed -n 's/.*bytes_per_atom_step=\([^ ]*\).*/\1/p' "$TMP/gp.out")
