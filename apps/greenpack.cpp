@@ -12,6 +12,7 @@
 
 namespace greenpack {
 int simulate_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out);
+int run_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool overwrite);
 }
 
 int main(int argc, char** argv) {
@@ -31,6 +32,17 @@ int main(int argc, char** argv) {
   sim->add_option("-o,--output", out, "output directory")->capture_default_str();
   sim->footer("Configuration keys (defaults):\n" + greenpack::Config::describe_keys());
 
+  std::string run_config, run_out = "out/run";
+  std::vector<std::string> run_sets;
+  bool overwrite = false;
+  auto* run = app.add_subcommand("run", "one (mu, F_app) point: packing, swelling, relaxation to equilibrium, F_app; writes a run directory");
+  run->add_option("config", run_config, "TOML configuration (default: the built-in demo configuration)")->check(CLI::ExistingFile);
+  run->add_option("--set", run_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  run->add_option("-o,--output", run_out, "run directory")->capture_default_str();
+  run->add_flag("--overwrite", overwrite, "replace a finished run directory");
+  run->footer("Exit status 4: finished but not converged (or F_app not calibrated); recorded in run.json.\n"
+              "Configuration keys (defaults):\n" + greenpack::Config::describe_keys());
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -39,6 +51,7 @@ int main(int argc, char** argv) {
   greenpack::Progress::set_default(quiet ? 0 : (progress ? 1 : -1));
   try {
     if (*sim) return greenpack::simulate_command(config, sets, out);
+    if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite);
   } catch (const greenpack::Error& e) {
     std::fprintf(stderr, "greenpack: error: %s\n", e.what());
     return 2;

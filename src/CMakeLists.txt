@@ -8,11 +8,17 @@ add_library(greenpack
   dem/contact_list.cpp
   dem/system.cpp
   dem/relaxation.cpp
+  dem/contact_forces.cpp
+  dem/fire.cpp
+  perturb/protocol.cpp
+  perturb/apparent_force.cpp
   perturb/swelling.cpp
   io/config.cpp
   io/checkpoint.cpp
   io/lammps.cpp
   io/json_file.cpp
+  io/vtk.cpp
+  io/contacts_file.cpp
 )
 target_include_directories(greenpack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(greenpack PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP)

@@ -8,6 +8,8 @@ add_executable(greenpack_tests
   test_determinism.cpp
   test_config.cpp
   test_lammps.cpp
+  test_protocol.cpp
+  test_run_cli.cpp
   ../apps/setup.cpp
 )
 target_include_directories(greenpack_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)

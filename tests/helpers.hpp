@@ -2,7 +2,9 @@
 // Small builders shared by the tests.
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -42,6 +44,27 @@ inline std::string temp_dir(const std::string& name) {
   std::string d = std::string(::testing::TempDir()) + "greenpack_" + name + "_" + std::to_string(::getpid());
   std::filesystem::create_directories(d);
   return d;
+}
+
+struct Cli {
+  int rc;
+  std::string out;  // stdout and stderr
+};
+
+// Runs the greenpack binary with these arguments.
+inline Cli run_cli(const std::string& args) {
+  const std::string cmd = std::string(GREENPACK_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace greenpack::test

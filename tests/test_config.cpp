@@ -22,21 +22,6 @@ std::string error_of(const std::string& path, std::vector<std::string> sets) {
   return "";
 }
 
-struct Cli {
-  int rc;
-  std::string out;
-};
-
-Cli run_cli(const std::string& args) {
-  const std::string cmd = std::string(GREENPACK_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
-
 }  // namespace
 
 TEST(Config, DefaultsFollowTheDesign) {
@@ -90,16 +75,16 @@ TEST(Config, BadInputNamesTheKeyAndWhatIsAllowed) {
 }
 
 TEST(Cli, ErrorsExitNonZeroAndNameTheKey) {
-  Cli r = run_cli("simulate --set packing.phi=2 -o " + test::temp_dir("cli_bad"));
+  test::Cli r = test::run_cli("simulate --set packing.phi=2 -o " + test::temp_dir("cli_bad"));
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.out.find("packing.phi"), std::string::npos) << r.out;
-  r = run_cli("simulate /nonexistent/config.toml");
+  r = test::run_cli("simulate /nonexistent/config.toml");
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("/nonexistent/config.toml"), std::string::npos) << r.out;
-  r = run_cli("--version");
+  r = test::run_cli("--version");
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("greenpack 0."), std::string::npos);
-  r = run_cli("simulate --help");
+  r = test::run_cli("simulate --help");
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("contact.friction"), std::string::npos);
 }
@@ -107,14 +92,10 @@ TEST(Cli, ErrorsExitNonZeroAndNameTheKey) {
 TEST(Cli, SimulateRestartEqualsUnbrokenRunByteForByte) {
   const std::string d = test::temp_dir("cli_restart");
   const std::string common = " --set packing.cells=4 --set perturbation.swelling=0.02 --set perturbation.cluster_radius=1.2 --quiet";
-  ASSERT_EQ(run_cli("simulate --set simulate.steps=80 -o " + d + "/full" + common).rc, 0);
-  ASSERT_EQ(run_cli("simulate --set simulate.steps=40 -o " + d + "/half" + common).rc, 0);
-  ASSERT_EQ(run_cli("simulate --set simulate.steps=40 --set simulate.restart=" + d + "/half/final.ckpt -o " + d + "/rest" + common).rc, 0);
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  const std::string a = slurp(d + "/full/final.ckpt"), b = slurp(d + "/rest/final.ckpt");
+  ASSERT_EQ(test::run_cli("simulate --set simulate.steps=80 -o " + d + "/full" + common).rc, 0);
+  ASSERT_EQ(test::run_cli("simulate --set simulate.steps=40 -o " + d + "/half" + common).rc, 0);
+  ASSERT_EQ(test::run_cli("simulate --set simulate.steps=40 --set simulate.restart=" + d + "/half/final.ckpt -o " + d + "/rest" + common).rc, 0);
+  const std::string a = test::slurp(d + "/full/final.ckpt"), b = test::slurp(d + "/rest/final.ckpt");
   EXPECT_GT(a.size(), 1000u);
   EXPECT_TRUE(a == b) << "restarted checkpoint differs from the unbroken run's";
 }

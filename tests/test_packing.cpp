@@ -64,7 +64,7 @@ TEST(Packing, CompressionOfADisorderedPacking) {
   CompressionRecord rec;
   CompressionParams cp;
   cp.stages = 2;
-  cp.relax = {1e-9, 20000, 50};
+  cp.relax = {1e-9, false, 20000, 50};
   Packing out = compress(start, 0.71, test::default_engine(0.5), cp, &rec);
   for (const auto& r : rec.relax) std::printf("[ compress ] stage: %lld steps, residual %.3e\n", (long long)r.steps, r.residual);
   // Contact damping alone leaves the first, not yet jammed stage creeping
@@ -73,7 +73,7 @@ TEST(Packing, CompressionOfADisorderedPacking) {
   for (const auto& r : rec.relax) all = all && r.converged;
   EXPECT_EQ(rec.converged, all);
   EXPECT_TRUE(rec.relax.back().converged);
-  EXPECT_LE(rec.relax.back().residual, cp.relax.threshold);
+  EXPECT_LE(rec.relax.back().residual, cp.relax.tolerance);
   EXPECT_NEAR(packing_fraction(out.particles, out.box), 0.71, 1e-12);
   System s(out.particles, out.box, test::default_engine(0.0));
   s.setup();

@@ -12,13 +12,14 @@ RelaxRecord relax(System& s, const RelaxParams& params,
                   const std::function<void(std::int64_t, double)>& on_check) {
   if (params.check_every < 1) throw Error("relaxation.check_every must be >= 1");
   RelaxRecord rec;
-  s.step();  // a fresh system is set up by its first step
-  rec.steps = 1;
+  if (s.needs_setup()) s.setup();
+  rec.initial_residual = residual_force(s);
+  rec.threshold = params.relative ? params.tolerance * rec.initial_residual : params.tolerance;
   for (;;) {
     rec.residual = residual_force(s);
     rec.history.emplace_back(rec.steps, rec.residual);
     if (on_check) on_check(rec.steps, rec.residual);
-    if (rec.residual <= params.threshold) { rec.converged = true; break; }
+    if (rec.residual <= rec.threshold) { rec.converged = true; break; }
     if (rec.steps >= params.max_steps) break;
     const std::int64_t n = std::min<std::int64_t>(params.check_every, params.max_steps - rec.steps);
     s.run(n);

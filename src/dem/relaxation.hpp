@@ -1,10 +1,13 @@
 #pragma once
-// Relaxation to mechanical equilibrium by the damped dynamics of the contact
-// law itself (the paper's protocol): step until the largest unbalanced force
-// and the largest |torque|/R fall to a threshold, checked every few steps,
-// with a step limit that is reported, never hidden.
+// Relaxation to mechanical equilibrium. The paper's protocol is the damped
+// dynamics of the contact law itself: step until the residual -- the largest
+// unbalanced force and the largest |torque|/R -- falls to tolerance x F0 (F0:
+// the residual when relaxation starts, i.e. just after swelling) or to an
+// absolute threshold; checked every few steps, with a step limit that is
+// recorded, never hidden.
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "dem/system.hpp"
@@ -12,7 +15,8 @@
 namespace greenpack {
 
 struct RelaxParams {
-  double threshold = 1e-12;        // absolute, in k d
+  double tolerance = 1e-5;
+  bool relative = true;            // threshold = tolerance * F0, else = tolerance (k d)
   std::int64_t max_steps = 100000;
   int check_every = 100;
 };
@@ -20,12 +24,15 @@ struct RelaxParams {
 struct RelaxRecord {
   bool converged = false;
   std::int64_t steps = 0;
-  double residual = 0;             // max(max|F|, max|T|/R) at the end
+  double initial_residual = 0;     // F0
+  double threshold = 0;
+  double residual = 0;             // at the end
   std::vector<std::pair<std::int64_t, double>> history;  // (step, residual) at each check
 };
 
 double residual_force(const System& s);
 
+// on_check(steps, residual) is called at each check (progress reporting).
 RelaxRecord relax(System& s, const RelaxParams& params,
                   const std::function<void(std::int64_t, double)>& on_check = {});
 

@@ -39,6 +39,13 @@ class System {
   const Box& box() const { return box_; }
   const EngineParams& params() const { return params_; }
   void set_friction(double mu) { law_.p.friction = mu; params_.contact.friction = mu; }
+  // Time step for the next steps (FIRE adapts it); the history increment uses it too.
+  void set_dt(double dt) { law_.p.dt = dt; nve_.dt = dt; params_.contact.dt = dt; }
+  double dt() const { return nve_.dt; }
+  void set_damping(double gamman, double gammat) {
+    law_.p.gamman = params_.contact.gamman = gamman;
+    law_.p.gammat = params_.contact.gammat = gammat;
+  }
   const ContactList& contacts() const { return list_; }
   ContactHistory history() const { ContactHistory h; list_.history(p_, h); return h; }
   std::int64_t step_count() const { return step_; }
@@ -48,6 +55,7 @@ class System {
   std::size_t sliding() const { return sliding_; }
   // Particles have changed size or position by the caller: rebuild before the next step.
   void invalidate() { needs_build_ = true; }
+  bool needs_setup() const { return needs_build_; }
   // Maximum list cutoff: largest contact distance + skin.
   double list_cutoff() const;
 

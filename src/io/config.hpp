@@ -30,7 +30,14 @@ struct Config {
   } integration;
   struct {
     double cluster_fraction = 0.003, cluster_radius = 0, swelling = 0.01;
+    double force = 0, force_tolerance = 0.02;  // target F_app (0: use swelling as given)
   } perturbation;
+  struct {
+    std::string method = "damped";
+    double tolerance = 1e-5;
+    std::int64_t max_steps = 200000, check_every = 100;
+    double fire_dt_max = 4.0;  // FIRE's largest step, in units of integration.dt
+  } relaxation;
   struct {
     std::int64_t steps = 1000, checkpoint_every = 0;
     std::string restart;

@@ -14,7 +14,7 @@ namespace greenpack {
 
 struct CompressionParams {
   int stages = 10;
-  RelaxParams relax{1e-10, 20000, 50};
+  RelaxParams relax{1e-10, false, 20000, 50};  // absolute threshold, k d
 };
 
 struct CompressionRecord {

@@ -1,0 +1,165 @@
+// `greenpack run`: one (mu, F_app) point -- packing, unperturbed state,
+// swelling, relaxation, F_app (calibrated if asked) -- written as a run directory.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "greenpack_version.hpp"
+#include "io/config.hpp"
+#include "io/contacts_file.hpp"
+#include "io/json_file.hpp"
+#include "io/vtk.hpp"
+#include "perturb/protocol.hpp"
+#include "setup.hpp"
+
+namespace greenpack {
+namespace {
+
+nlohmann::json relax_json(const RelaxRecord& r) {
+  nlohmann::json h = nlohmann::json::array();
+  for (auto [step, res] : r.history) h.push_back({step, res});
+  return {{"converged", r.converged}, {"steps", r.steps}, {"initial_residual", r.initial_residual},
+          {"threshold", r.threshold}, {"residual", r.residual}, {"history", h}};
+}
+
+// Particles of one state with the arrays of the paper's Fig. 2 (displacement from the initial state).
+void write_state_vtu(const std::string& path, const StateSnapshot& state, const StateSnapshot& initial, const Box& box) {
+  const Particles& p = state.particles;
+  const std::size_t n = p.size();
+  std::vector<std::size_t> initial_index(n);
+  for (std::size_t i = 0; i < n; ++i) initial_index[initial.particles.id[i]] = i;
+  std::vector<double> count(n, 0.0), fsum(n, 0.0);
+  std::vector<std::size_t> index_of(n);
+  for (std::size_t i = 0; i < n; ++i) index_of[p.id[i]] = i;
+  for (const auto& c : state.contacts) {
+    const double fn = norm(c.normal_force);
+    for (std::int64_t id : {c.id_i, c.id_j}) {
+      count[index_of[id]] += 1;
+      fsum[index_of[id]] += fn;
+    }
+  }
+  VtuArray id{"id", 1, {}}, radius{"radius", 1, {}}, disp{"displacement", 3, {}}, rel{"displacement_relative", 1, {}},
+      contacts{"contacts", 1, count}, force{"force", 3, {}}, normal{"normal_force_sum", 1, fsum};
+  double mean = 0;
+  std::vector<Vec3> u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    u[i] = box.min_image(p.position[i], initial.particles.position[initial_index[p.id[i]]]);
+    mean += norm(u[i]);
+  }
+  mean /= double(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    id.values.push_back(double(p.id[i]));
+    radius.values.push_back(p.radius[i]);
+    for (double c : {u[i].x, u[i].y, u[i].z}) disp.values.push_back(c);
+    rel.values.push_back(mean > 0 ? norm(u[i]) / mean : 0.0);
+    for (double c : {p.force[i].x, p.force[i].y, p.force[i].z}) force.values.push_back(c);
+  }
+  std::vector<Vec3> pts(n);
+  for (std::size_t i = 0; i < n; ++i) pts[i] = {box.wrap(p.position[i].x), box.wrap(p.position[i].y), box.wrap(p.position[i].z)};
+  write_vtu(path, pts, {id, radius, disp, rel, contacts, force, normal});
+}
+
+}  // namespace
+
+int run_command(const std::string& config_path, const std::vector<std::string>& overrides, const std::string& out_dir,
+                bool overwrite) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const Config cfg = Config::load(config_path, overrides);
+  namespace fs = std::filesystem;
+  const fs::path dir(out_dir);
+  if (fs::exists(dir / "run.json") && !overwrite)
+    throw Error("run directory " + out_dir + " already holds a finished run (run.json); pass --overwrite to replace it");
+  fs::create_directories(dir);
+
+  ProtocolParams pp;
+  pp.engine = engine_params(cfg);
+  pp.density = cfg.contact.density;
+  pp.swelling = cfg.perturbation.swelling;
+  pp.force_target = cfg.perturbation.force;
+  pp.force_tolerance = cfg.perturbation.force_tolerance;
+  pp.cluster_fraction = cfg.perturbation.cluster_fraction;
+  pp.cluster_radius = cfg.perturbation.cluster_radius;
+  pp.method = cfg.relaxation.method;
+  pp.relax = {cfg.relaxation.tolerance, true, cfg.relaxation.max_steps, int(cfg.relaxation.check_every)};
+  pp.fire.dt_max_factor = cfg.relaxation.fire_dt_max;
+  if (pp.force_target == 0 && pp.swelling == 0) throw Error("perturbation.swelling = 0 and perturbation.force = 0: nothing perturbs the packing");
+
+  const Packing packing = make_packing(cfg);
+  const auto t_pack = clock::now();
+  Progress* bar = nullptr;
+  std::string stage;
+  ProgressFn progress = [&](const std::string& st, std::int64_t steps, double residual) {
+    if (st != stage) {
+      if (bar) bar->finish();
+      delete bar;
+      stage = st;
+      bar = new Progress(st, pp.relax.max_steps);
+    }
+    char extra[64];
+    std::snprintf(extra, sizeof extra, "residual %.3e", residual);
+    bar->update(steps, extra);
+  };
+  const ProtocolResult r = run_protocol(packing, pp, progress);
+  if (bar) bar->finish();
+  delete bar;
+  const auto t_relax = clock::now();
+
+  write_contacts((dir / "initial.contacts").string(), r.initial.contacts, r.box);
+  write_contacts((dir / "final.contacts").string(), r.final_state.contacts, r.box);
+  write_state_vtu((dir / "initial.vtu").string(), r.initial, r.initial, r.box);
+  write_state_vtu((dir / "final.vtu").string(), r.final_state, r.initial, r.box);
+  const auto t_out = clock::now();
+
+  const bool converged = r.converged();
+  nlohmann::json j;
+  j["version"] = version;
+  j["config"] = cfg.to_json();
+  j["converged"] = converged;
+  j["steps"] = r.relax.steps;
+  j["swelling"] = r.swelling;
+  j["cluster_size"] = r.cluster_ids.size();
+  j["cluster_radius"] = r.cluster_radius;
+  j["centre_id"] = r.c0_id;
+  j["apparent_force"] = r.apparent.apparent_force;
+  j["apparent_force_target"] = pp.force_target > 0 ? nlohmann::json(pp.force_target) : nlohmann::json(nullptr);
+  j["calibrated"] = r.calibrated;
+  j["radial_force_per_contact"] = r.apparent.radial_force_per_contact;
+  j["hemisphere_force"] = {{"radius", r.apparent.radius}, {"force", r.apparent.hemisphere_force}};
+  j["friction"] = cfg.contact.friction;
+  j["background_stress"] = r.background_stress_zz();
+  j["particles"] = r.initial.particles.size();
+  j["box_length"] = r.box.length;
+  j["contacts"] = {{"initial", r.initial.contacts.size()}, {"final", r.final_state.contacts.size()}};
+  // analysis stages fill these (greenpack analyze); null until then
+  j["xi_mu"] = nullptr;
+  j["theta_mu"] = nullptr;
+  j["response"] = nullptr;
+  j["fwhm_ratio"] = nullptr;
+  j["relaxation"] = {{"method", pp.method}, {"initial", relax_json(r.initial_relax)}, {"final", relax_json(r.relax)}};
+  nlohmann::json cal = nlohmann::json::array();
+  for (const auto& c : r.calibration)
+    cal.push_back({{"swelling", c.swelling}, {"apparent_force", c.apparent_force}, {"steps", c.steps}, {"converged", c.converged}});
+  j["calibration"] = cal;
+  j["threads"] = pp.engine.threads > 0 ? pp.engine.threads : omp_get_max_threads();
+  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  j["timings"] = {{"packing_s", secs(t0, t_pack)}, {"protocol_s", secs(t_pack, t_relax)}, {"output_s", secs(t_relax, t_out)},
+                  {"total_s", secs(t0, clock::now())}};
+  j["files"] = {"initial.contacts", "final.contacts", "initial.vtu", "final.vtu"};
+  write_json_file((dir / "run.json").string(), j);  // last: its presence marks a finished run
+
+  std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n  run directory: %s\n",
+              r.initial.particles.size(), cfg.contact.friction, r.swelling, r.apparent.apparent_force,
+              (long long)r.relax.steps, converged ? "converged" : "NOT CONVERGED (step limit reached)",
+              r.calibrated ? "" : ", F_app NOT CALIBRATED to target", fs::absolute(dir).string().c_str());
+  return converged && r.calibrated ? 0 : 4;
+}
+
+}  // namespace greenpack

@@ -1,0 +1,24 @@
+#pragma once
+// The contact network of a state as plain records: what coarse graining and
+// the F_app measurement consume. Each closed contact appears once, with the
+// branch taken across the periodic boundary as the engine took it.
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace greenpack {
+
+class System;
+
+struct ContactRecord {
+  std::int64_t id_i, id_j;
+  Vec3 xi;       // position of i (as stored, may lie slightly outside [0, L))
+  Vec3 xj;       // position of j's image nearest i: xi - xj is the branch vector
+  Vec3 force;    // force on i from j (on j: the opposite)
+  Vec3 normal_force;  // its normal part, along the branch
+};
+
+std::vector<ContactRecord> contact_forces(const System& s);
+
+}  // namespace greenpack

@@ -1,0 +1,66 @@
+#include "dem/fire.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+
+RelaxRecord relax_fire(System& s, const RelaxParams& params, const FireParams& fire,
+                       const std::function<void(std::int64_t, double)>& on_check) {
+  if (params.check_every < 1) throw Error("relaxation.check_every must be >= 1");
+  RelaxRecord rec;
+  if (s.needs_setup()) s.setup();
+  const double dt0 = s.dt(), dt_max = fire.dt_max_factor * dt0;
+  const double gn = s.params().contact.gamman, gt = s.params().contact.gammat;
+  if (fire.undamped) s.set_damping(0.0, 0.0);
+  double dt = dt0, alpha = fire.alpha_start;
+  int positive = 0;
+  rec.initial_residual = residual_force(s);
+  rec.threshold = params.relative ? params.tolerance * rec.initial_residual : params.tolerance;
+  Particles& p = s.particles_mut();
+  const std::size_t n = p.size();
+  for (;;) {
+    if (rec.steps % params.check_every == 0) {
+      rec.residual = residual_force(s);
+      rec.history.emplace_back(rec.steps, rec.residual);
+      if (on_check) on_check(rec.steps, rec.residual);
+      if (rec.residual <= rec.threshold) { rec.converged = true; break; }
+      if (rec.steps >= params.max_steps) break;
+    }
+    s.step();
+    ++rec.steps;
+    // sums in particle order: deterministic for any thread count
+    double power = 0, vv = 0, ff = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = p.radius[i];
+      power += dot(p.force[i], p.velocity[i]) + dot(p.torque[i], p.omega[i]);
+      vv += dot(p.velocity[i], p.velocity[i]) + r * r * dot(p.omega[i], p.omega[i]);
+      ff += dot(p.force[i], p.force[i]) + dot(p.torque[i], p.torque[i]) / (r * r);
+    }
+    if (power > 0) {
+      const double scale = ff > 0 ? alpha * std::sqrt(vv / ff) : 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double r = p.radius[i];
+        p.velocity[i] = p.velocity[i] * (1 - alpha) + p.force[i] * scale;
+        p.omega[i] = p.omega[i] * (1 - alpha) + p.torque[i] * (scale / (r * r));
+      }
+      if (++positive > fire.n_min) {
+        dt = std::min(dt * fire.f_inc, dt_max);
+        alpha *= fire.f_alpha;
+      }
+    } else {
+      for (std::size_t i = 0; i < n; ++i) p.velocity[i] = p.omega[i] = Vec3{};
+      dt *= fire.f_dec;
+      alpha = fire.alpha_start;
+      positive = 0;
+    }
+    s.set_dt(dt);
+  }
+  s.set_dt(dt0);
+  s.set_damping(gn, gt);
+  return rec;
+}
+
+}  // namespace greenpack

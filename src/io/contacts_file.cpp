@@ -1,0 +1,79 @@
+#include "io/contacts_file.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+namespace {
+constexpr char magic[8] = {'G', 'P', 'C', 'O', 'N', 'T', '0', '1'};
+constexpr std::uint32_t version = 1;
+constexpr std::size_t record_bytes = 2 * 8 + 9 * 8;
+}  // namespace
+
+void write_contacts(const std::string& path, const std::vector<ContactRecord>& contacts, const Box& box) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write " + tmp);
+    const std::uint32_t endian = 0x01020304;
+    const std::uint64_t count = contacts.size();
+    out.write(magic, 8);
+    out.write(reinterpret_cast<const char*>(&version), 4);
+    out.write(reinterpret_cast<const char*>(&endian), 4);
+    out.write(reinterpret_cast<const char*>(&box.length), 8);
+    out.write(reinterpret_cast<const char*>(&count), 8);
+    for (const auto& c : contacts) {
+      out.write(reinterpret_cast<const char*>(&c.id_i), 8);
+      out.write(reinterpret_cast<const char*>(&c.id_j), 8);
+      out.write(reinterpret_cast<const char*>(&c.xi), 24);
+      out.write(reinterpret_cast<const char*>(&c.xj), 24);
+      out.write(reinterpret_cast<const char*>(&c.force), 24);
+    }
+    if (!out) throw Error("write failed: " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+}
+
+std::vector<ContactRecord> read_contacts(const std::string& path, Box* box) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("contacts " + path + ": cannot open for reading");
+  char m[8];
+  std::uint32_t v = 0, endian = 0;
+  double L = 0;
+  std::uint64_t count = 0;
+  in.read(m, 8);
+  if (!in || std::memcmp(m, magic, 8) != 0) throw Error("contacts " + path + ": not a greenpack contact list (bad magic)");
+  in.read(reinterpret_cast<char*>(&v), 4);
+  in.read(reinterpret_cast<char*>(&endian), 4);
+  in.read(reinterpret_cast<char*>(&L), 8);
+  in.read(reinterpret_cast<char*>(&count), 8);
+  if (!in || endian != 0x01020304) throw Error("contacts " + path + ": bad header");
+  if (v != version) throw Error("contacts " + path + ": format version " + std::to_string(v) + " is not supported");
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto size = std::uint64_t(in.tellg() - here);
+  if (size != count * record_bytes)
+    throw Error("contacts " + path + ": truncated or corrupt: " + std::to_string(size) + " bytes of records, expected " +
+                std::to_string(count * record_bytes));
+  in.seekg(here);
+  std::vector<ContactRecord> out(count);
+  for (auto& c : out) {
+    in.read(reinterpret_cast<char*>(&c.id_i), 8);
+    in.read(reinterpret_cast<char*>(&c.id_j), 8);
+    in.read(reinterpret_cast<char*>(&c.xi), 24);
+    in.read(reinterpret_cast<char*>(&c.xj), 24);
+    in.read(reinterpret_cast<char*>(&c.force), 24);
+    const Vec3 d = c.xi - c.xj;
+    c.normal_force = d * (dot(c.force, d) / dot(d, d));
+  }
+  if (box) box->length = L;
+  return out;
+}
+
+}  // namespace greenpack

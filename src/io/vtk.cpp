@@ -1,0 +1,62 @@
+#include "io/vtk.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+
+void write_vtu(const std::string& path, const std::vector<Vec3>& points, const std::vector<VtuArray>& arrays) {
+  const std::uint64_t n = points.size();
+  for (const auto& a : arrays)
+    if (a.values.size() != n * std::uint64_t(a.components))
+      throw Error("vtu " + path + ": array " + a.name + " has the wrong length");
+  // layout of the appended block: each array is a UInt64 byte count followed by its bytes
+  std::uint64_t offset = 0;
+  std::string head;
+  head += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  head += "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(n) + "\">\n";
+  auto entry = [&](const std::string& type, const std::string& name, int comps, std::uint64_t bytes) {
+    std::string s = "<DataArray type=\"" + type + "\"" + (name.empty() ? "" : " Name=\"" + name + "\"") +
+                    " NumberOfComponents=\"" + std::to_string(comps) + "\" format=\"appended\" offset=\"" +
+                    std::to_string(offset) + "\"/>\n";
+    offset += 8 + bytes;
+    return s;
+  };
+  head += "<PointData>\n";
+  for (const auto& a : arrays) head += entry("Float64", a.name, a.components, 8 * a.values.size());
+  head += "</PointData>\n<Points>\n" + entry("Float64", "Points", 3, 24 * n) + "</Points>\n<Cells>\n";
+  head += entry("Int64", "connectivity", 1, 8 * n);
+  head += entry("Int64", "offsets", 1, 8 * n);
+  head += entry("UInt8", "types", 1, n);
+  head += "</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_";
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write " + tmp);
+    out << head;
+    auto block = [&](const void* data, std::uint64_t bytes) {
+      out.write(reinterpret_cast<const char*>(&bytes), 8);
+      out.write(static_cast<const char*>(data), std::streamsize(bytes));
+    };
+    for (const auto& a : arrays) block(a.values.data(), 8 * a.values.size());
+    block(points.data(), 24 * n);
+    std::vector<std::int64_t> idx(n);
+    for (std::uint64_t i = 0; i < n; ++i) idx[i] = std::int64_t(i);
+    block(idx.data(), 8 * n);
+    for (std::uint64_t i = 0; i < n; ++i) idx[i] = std::int64_t(i + 1);
+    block(idx.data(), 8 * n);
+    std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
+    block(types.data(), n);
+    out << "\n</AppendedData>\n</VTKFile>\n";
+    if (!out) throw Error("write failed: " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+}
+
+}  // namespace greenpack

@@ -1,0 +1,58 @@
+#include "perturb/apparent_force.hpp"
+
+#include <cmath>
+
+namespace greenpack {
+namespace {
+
+struct Crossing {
+  double hemi_fz = 0;     // sum over lower-half crossings of f_z on the outer particle
+  double radial_sum = 0;  // sum over all crossings of the radial normal force on the outer particle
+  std::size_t count = 0;
+};
+
+Crossing crossing(const std::vector<ContactRecord>& cs, Vec3 c0, const Box& box, double R) {
+  Crossing out;
+  for (const auto& c : cs) {
+    // positions relative to c0; j's image is consistent with i's
+    const Vec3 ri = box.min_image(c.xi, c0);
+    const Vec3 rj = ri - (c.xi - c.xj);
+    const double di = norm(ri), dj = norm(rj);
+    const bool i_in = di < R, j_in = dj < R;
+    if (i_in == j_in) continue;
+    // force on the outer particle: +force if i is outer, -force if j is outer
+    const Vec3 r_out = i_in ? rj : ri;
+    const Vec3 f_out = i_in ? -c.force : c.force;
+    const Vec3 fn_out = i_in ? -c.normal_force : c.normal_force;
+    if (r_out.z > 0) out.hemi_fz += f_out.z;
+    out.radial_sum += dot(fn_out, r_out) / norm(r_out);
+    ++out.count;
+  }
+  return out;
+}
+
+}  // namespace
+
+ApparentForce measure_apparent_force(const std::vector<ContactRecord>& initial,
+                                     const std::vector<ContactRecord>& final_state, Vec3 c0,
+                                     const Box& box, double cluster_radius, const ApparentForceParams& params) {
+  ApparentForce out;
+  const int n = int(std::lround((params.outer - params.inner) / params.step)) + 1;
+  double sum_f = 0, sum_r = 0;
+  for (int k = 0; k < n; ++k) {
+    const double R = cluster_radius + params.inner + k * params.step;
+    const Crossing a = crossing(initial, c0, box, R), b = crossing(final_state, c0, box, R);
+    const double fh = b.hemi_fz - a.hemi_fz;
+    out.radius.push_back(R);
+    out.hemisphere_force.push_back(fh);
+    sum_f += fh;
+    const double ra = a.count ? a.radial_sum / double(a.count) : 0.0;
+    const double rb = b.count ? b.radial_sum / double(b.count) : 0.0;
+    sum_r += rb - ra;
+  }
+  out.apparent_force = sum_f / n;
+  out.radial_force_per_contact = sum_r / n;
+  return out;
+}
+
+}  // namespace greenpack

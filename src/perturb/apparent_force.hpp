@@ -1,0 +1,31 @@
+#pragma once
+// F_app, measured (DESIGN.md section 4): with the contact forces of the final
+// state minus those of the initial state,
+//   F_hemi(R) = sum of f_z over contacts crossing the sphere of radius R about
+//               c0 whose outer particle lies in the lower half (z > z0), force
+//               taken on the outer particle; each state over its own contacts;
+//   F_app     = mean of F_hemi(R) over R in [R_c + 1, R_c + 3] in steps of 0.1.
+// Beside it: the mean change of the radial normal force per crossing contact.
+#include <vector>
+
+#include "core/box.hpp"
+#include "dem/contact_forces.hpp"
+
+namespace greenpack {
+
+struct ApparentForceParams {
+  double inner = 1.0, outer = 3.0, step = 0.1;  // R - R_c range and spacing, in d
+};
+
+struct ApparentForce {
+  double apparent_force = 0;             // F_app
+  double radial_force_per_contact = 0;   // mean over R of the change of <f_n . r_hat> per crossing contact
+  std::vector<double> radius, hemisphere_force;  // F_hemi(R) samples
+};
+
+ApparentForce measure_apparent_force(const std::vector<ContactRecord>& initial,
+                                     const std::vector<ContactRecord>& final_state, Vec3 c0,
+                                     const Box& box, double cluster_radius,
+                                     const ApparentForceParams& params = {});
+
+}  // namespace greenpack

@@ -1,0 +1,97 @@
+#include "perturb/protocol.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "perturb/swelling.hpp"
+
+namespace greenpack {
+
+double virial_zz(const std::vector<ContactRecord>& contacts) {
+  double v = 0;
+  for (const auto& c : contacts) v += c.force.z * (c.xi.z - c.xj.z);
+  return v;
+}
+
+namespace {
+
+StateSnapshot snapshot(const System& s) {
+  StateSnapshot out;
+  out.particles = s.particles();
+  out.contacts = contact_forces(s);
+  out.virial_zz = virial_zz(out.contacts);
+  return out;
+}
+
+RelaxRecord relax_with(System& s, const ProtocolParams& p, const RelaxParams& rp, const std::string& stage,
+                       const ProgressFn& progress) {
+  auto cb = [&](std::int64_t steps, double res) { if (progress) progress(stage, steps, res); };
+  if (p.method == "fire") return relax_fire(s, rp, p.fire, cb);
+  if (p.method == "damped") return relax(s, rp, cb);
+  throw Error("relaxation.method: \"" + p.method + "\" is not allowed; allowed: \"damped\" \"fire\"");
+}
+
+}  // namespace
+
+ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProgressFn& progress) {
+  ProtocolResult out;
+  out.box = packing.box;
+  System base(packing.particles, packing.box, params.engine);
+  // the unperturbed state: relaxed (the lattice already is), at rest
+  ProtocolParams damped = params;
+  damped.method = "damped";
+  out.initial_relax = relax_with(base, damped, params.initial_relax, "initial", progress);
+  for (auto& v : base.particles_mut().velocity) v = {};
+  for (auto& w : base.particles_mut().omega) w = {};
+  out.initial = snapshot(base);
+
+  const Particles& p0 = base.particles();
+  out.c0 = centre_particle(p0, packing.box);
+  out.c0_id = p0.id[out.c0];
+  const auto cluster = params.cluster_radius > 0 ? cluster_within(p0, packing.box, out.c0, params.cluster_radius)
+                                                 : cluster_by_fraction(p0, packing.box, out.c0, params.cluster_fraction);
+  if (cluster.empty()) throw Error("perturbation.cluster_fraction: the cluster is empty (raise it or give perturbation.cluster_radius)");
+  out.cluster_radius = cluster_radius(p0, packing.box, out.c0, cluster);
+  for (std::size_t i : cluster) out.cluster_ids.push_back(p0.id[i]);
+  const Vec3 centre = p0.position[out.c0];
+
+  auto one = [&](double s) {
+    System sys = base;
+    swell(sys.particles_mut(), cluster, s, params.density);
+    sys.invalidate();
+    RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), progress);
+    StateSnapshot fin = snapshot(sys);
+    ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, packing.box,
+                                              out.cluster_radius, params.apparent);
+    return std::make_tuple(std::move(rec), std::move(fin), std::move(af));
+  };
+  auto keep = [&](double s, std::tuple<RelaxRecord, StateSnapshot, ApparentForce>&& r) {
+    out.swelling = s;
+    out.relax = std::move(std::get<0>(r));
+    out.final_state = std::move(std::get<1>(r));
+    out.apparent = std::move(std::get<2>(r));
+    out.calibration.push_back({s, out.apparent.apparent_force, out.relax.steps, out.relax.converged});
+  };
+
+  keep(params.swelling, one(params.swelling));
+  if (params.force_target > 0) {
+    const double T = params.force_target;
+    out.calibrated = false;
+    double s_prev = 0, f_prev = 0;  // F_app(0) = 0: the first secant step is the linear estimate
+    for (int it = 0; it < params.max_calibration; ++it) {
+      const double s = out.swelling, f = out.apparent.apparent_force;
+      if (std::fabs(f - T) <= params.force_tolerance * T) { out.calibrated = true; break; }
+      if (f == f_prev) break;  // no information: stop, recorded as not calibrated
+      double s_next = s - (f - T) * (s - s_prev) / (f - f_prev);
+      if (!(s_next > 0)) s_next = 0.5 * s;
+      s_prev = s;
+      f_prev = f;
+      keep(s_next, one(s_next));
+    }
+    const double f = out.apparent.apparent_force;
+    if (std::fabs(f - T) <= params.force_tolerance * T) out.calibrated = true;
+  }
+  return out;
+}
+
+}  // namespace greenpack

@@ -1,0 +1,71 @@
+#pragma once
+// The Green-function protocol for one (mu, F_app) point (paper section III.B):
+// unperturbed state -> swell the central cluster -> relax to equilibrium ->
+// contact forces of both states -> F_app. With a target F_app the swelling is
+// calibrated by secant iteration on full relaxations.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/contact_forces.hpp"
+#include "dem/fire.hpp"
+#include "dem/relaxation.hpp"
+#include "dem/system.hpp"
+#include "packing/fcc.hpp"
+#include "perturb/apparent_force.hpp"
+
+namespace greenpack {
+
+struct ProtocolParams {
+  EngineParams engine;
+  double density = unit_density;
+  double swelling = 0.01;          // s, or the first guess when calibrating
+  double force_target = 0;         // > 0: calibrate s to this F_app
+  double force_tolerance = 0.02;   // relative
+  int max_calibration = 10;
+  double cluster_fraction = 0.003;
+  double cluster_radius = 0;       // > 0: cluster within this radius instead
+  std::string method = "damped";   // "damped" (the paper's) or "fire"
+  RelaxParams relax;               // relative to F0 by default
+  FireParams fire;
+  RelaxParams initial_relax{1e-10, false, 200000, 100};  // unperturbed packing, absolute
+  ApparentForceParams apparent;
+};
+
+struct CalibrationIterate {
+  double swelling, apparent_force;
+  std::int64_t steps;
+  bool converged;
+};
+
+struct StateSnapshot {
+  Particles particles;
+  std::vector<ContactRecord> contacts;
+  double virial_zz = 0;            // sum over contacts of f_z r_z (k d^2)
+};
+
+struct ProtocolResult {
+  Box box;
+  StateSnapshot initial, final_state;
+  RelaxRecord initial_relax, relax;
+  std::size_t c0 = 0;              // index of the centre particle
+  std::int64_t c0_id = 0;
+  std::vector<std::int64_t> cluster_ids;
+  double cluster_radius = 0;
+  double swelling = 0;
+  ApparentForce apparent;
+  std::vector<CalibrationIterate> calibration;
+  bool calibrated = true;          // target reached within tolerance (true when not calibrating)
+  double background_stress_zz() const { return (final_state.virial_zz - initial.virial_zz) / box.volume(); }
+  bool converged() const { return initial_relax.converged && relax.converged; }
+};
+
+using ProgressFn = std::function<void(const std::string& stage, std::int64_t steps, double residual)>;
+
+ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProgressFn& progress = {});
+
+double virial_zz(const std::vector<ContactRecord>& contacts);
+
+}  // namespace greenpack

@@ -1,0 +1,84 @@
+// `greenpack run` end to end: the run directory, VTK files read back by VTK's
+// own XML reader, no overwriting of finished runs, flagged non-convergence.
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+
+using namespace greenpack;
+
+namespace {
+const std::string small = " --quiet --set packing.cells=6 --set perturbation.cluster_radius=1.2 --set perturbation.swelling=0.01";
+}
+
+TEST(RunCli, WritesACompleteRunDirectory) {
+  const std::string d = test::temp_dir("run_cli") + "/point";
+  const test::Cli r = test::run_cli("run -o " + d + small);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(test::slurp(d + "/run.json"));
+  for (const char* key : {"converged", "steps", "swelling", "cluster_size", "cluster_radius", "apparent_force", "friction",
+                          "background_stress", "xi_mu", "theta_mu", "response", "fwhm_ratio", "timings", "config",
+                          "version", "relaxation", "calibration"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["cluster_size"].get<int>(), 13);
+  EXPECT_GT(j["apparent_force"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["config"]["contact"]["friction"].get<double>(), 0.05);
+  for (const char* f : {"initial.vtu", "final.vtu", "initial.contacts", "final.contacts"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/" + f)) << f;
+
+  // VTK's own reader (Debian python3-vtk9) opens the files with the right arrays and values
+  const std::string script = d + "/check.py";
+  std::ofstream(script) << R"(import sys, vtk
+from vtk.util.numpy_support import vtk_to_numpy as np_
+def load(name):
+    r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1] + '/' + name); r.Update()
+    g = r.GetOutput(); pd = g.GetPointData()
+    return g, {pd.GetArrayName(i): np_(pd.GetArray(i)) for i in range(pd.GetNumberOfArrays())}
+g, a = load('initial.vtu')
+print('points', g.GetNumberOfPoints(), 'cells', g.GetNumberOfCells())
+print('arrays', ' '.join(sorted(a)))
+print('initial_contacts_min', int(a['contacts'].min()), 'max', int(a['contacts'].max()))
+print('initial_disp_max', abs(a['displacement']).max())
+g, b = load('final.vtu')
+big = b['radius'] > 0.5
+print('swollen', int(big.sum()), 'radius', b['radius'].max())
+print('final_disp_max', abs(b['displacement']).max(), 'rel_mean', b['displacement_relative'].mean())
+)";
+  const std::string cmd = "/usr/bin/python3 " + script + " " + d;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  ASSERT_EQ(pclose(p), 0) << "python3-vtk9 could not read the files: " << out;
+  EXPECT_NE(out.find("points 864 cells 864"), std::string::npos) << out;
+  EXPECT_NE(out.find("arrays contacts displacement displacement_relative force id normal_force_sum radius"), std::string::npos) << out;
+  EXPECT_NE(out.find("initial_contacts_min 12 max 12"), std::string::npos) << out;
+  EXPECT_NE(out.find("initial_disp_max 0.0"), std::string::npos) << out;
+  EXPECT_NE(out.find("swollen 13 radius 0.505"), std::string::npos) << out;
+  EXPECT_NE(out.find("rel_mean 1.0"), std::string::npos) << out;  // |u| / <|u|> averages to 1
+}
+
+TEST(RunCli, FinishedRunIsNotOverwritten) {
+  const std::string d = test::temp_dir("run_cli_keep") + "/point";
+  ASSERT_EQ(test::run_cli("run -o " + d + small).rc, 0);
+  const std::string before = test::slurp(d + "/run.json");
+  const test::Cli again = test::run_cli("run -o " + d + small + " --set contact.friction=1");
+  EXPECT_EQ(again.rc, 2);
+  EXPECT_NE(again.out.find("--overwrite"), std::string::npos) << again.out;
+  EXPECT_EQ(test::slurp(d + "/run.json"), before);
+  EXPECT_EQ(test::run_cli("run --overwrite -o " + d + small + " --set contact.friction=1").rc, 0);
+  EXPECT_NE(test::slurp(d + "/run.json"), before);
+}
+
+TEST(RunCli, NonConvergenceIsFlaggedInRunJsonAndExitStatus) {
+  const std::string d = test::temp_dir("run_cli_limit") + "/point";
+  const test::Cli r = test::run_cli("run -o " + d + small + " --set relaxation.max_steps=30");
+  EXPECT_EQ(r.rc, 4);
+  EXPECT_NE(r.out.find("NOT CONVERGED"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(test::slurp(d + "/run.json"));
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_FALSE(j["relaxation"]["final"]["converged"].get<bool>());
+  EXPECT_EQ(j["steps"].get<int>(), 30);
+}
