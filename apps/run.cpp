@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -96,15 +97,27 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   const auto t_pack = clock::now();
   Progress* bar = nullptr;
   std::string stage;
+  double first = 0;  // residual at the stage's start (F0)
+  const auto t_stage = std::make_shared<clock::time_point>();
   ProgressFn progress = [&](const std::string& st, std::int64_t steps, double residual) {
     if (st != stage) {
       if (bar) bar->finish();
       delete bar;
       stage = st;
-      bar = new Progress(st, pp.relax.max_steps);
+      bar = new Progress(st, 0);
+      first = residual;
+      *t_stage = clock::now();
     }
-    char extra[64];
-    std::snprintf(extra, sizeof extra, "residual %.3e", residual);
+    // ETA from the exponential decay of the residual so far
+    const double target = st == "initial" ? 1e-10 : pp.relax.tolerance * first;
+    const double secs = std::chrono::duration<double>(clock::now() - *t_stage).count();
+    char extra[160];
+    if (steps > 0 && residual < first && residual > target && first > 0) {
+      const double eta = secs * std::log(residual / target) / std::log(first / residual);
+      std::snprintf(extra, sizeof extra, "residual %.3e -> %.3e  ETA ~%.0f s", residual, target, eta);
+    } else {
+      std::snprintf(extra, sizeof extra, "residual %.3e -> %.3e", residual, target);
+    }
     bar->update(steps, extra);
   };
   const ProtocolResult r = run_protocol(packing, pp, progress);

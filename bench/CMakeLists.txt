@@ -4,3 +4,6 @@ set_target_properties(engine_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_executable(stream_triad stream_triad.cpp)
 target_link_libraries(stream_triad PRIVATE OpenMP::OpenMP_CXX)
 set_target_properties(stream_triad PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(protocol_bench protocol_bench.cpp)
+target_link_libraries(protocol_bench PRIVATE greenpack)
+set_target_properties(protocol_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

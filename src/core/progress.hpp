@@ -9,6 +9,7 @@ namespace greenpack {
 
 class Progress {
  public:
+  // total <= 0: open-ended (no ETA from the step count).
   // enabled: -1 = auto (terminal only), 0 = never, 1 = always.
   Progress(std::string label, std::int64_t total, int enabled = -1);
   // Report step `done`; extra is appended (e.g. "max|F| = 1e-7").
