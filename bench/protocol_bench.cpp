@@ -11,6 +11,8 @@
 #include "dem/relaxation.hpp"
 #include "io/lammps.hpp"
 #include "packing/fcc.hpp"
+#include "dem/contact_forces.hpp"
+#include "perturb/apparent_force.hpp"
 #include "perturb/swelling.hpp"
 
 using namespace greenpack;
@@ -26,20 +28,30 @@ int main(int argc, char** argv) {
   Packing pk = make_fcc(cells, 0.742);
   const std::size_t c0 = centre_particle(pk.particles, pk.box);
   const auto cluster = cluster_by_fraction(pk.particles, pk.box, c0, 0.003);
-  swell(pk.particles, cluster, s, unit_density);
-  if (argc > 5) write_lammps_data(argv[5], pk.particles, pk.box, unit_density);
   EngineParams e;
   e.contact.friction = mu;
   e.threads = threads;
+  std::vector<ContactRecord> initial;
+  {
+    System unperturbed(pk.particles, pk.box, e);
+    unperturbed.setup();
+    initial = contact_forces(unperturbed);
+  }
+  const double rc = cluster_radius(pk.particles, pk.box, c0, cluster);
+  const Vec3 centre = pk.particles.position[c0];
+  swell(pk.particles, cluster, s, unit_density);
+  if (argc > 5) write_lammps_data(argv[5], pk.particles, pk.box, unit_density);
   const RelaxParams rp{1e-5, true, 400000, 100};
   for (const char* method : {"damped", "fire"}) {
     System sys(pk.particles, pk.box, e);
     const auto t0 = std::chrono::steady_clock::now();
     const RelaxRecord r = std::string(method) == "fire" ? relax_fire(sys, rp) : relax(sys, rp);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("greenpack method=%s N=%zu cluster=%zu mu=%g s=%g threads=%d converged=%d steps=%lld seconds=%.2f F0=%.6e\n",
+    const double fapp = measure_apparent_force(initial, contact_forces(sys), centre, pk.box, rc).apparent_force;
+    std::printf("greenpack method=%s N=%zu cluster=%zu mu=%g s=%g threads=%d converged=%d steps=%lld seconds=%.2f F0=%.6e "
+                "apparent_force=%.6g\n",
                 method, pk.particles.size(), cluster.size(), mu, s, threads, int(r.converged), (long long)r.steps, secs,
-                r.initial_residual);
+                r.initial_residual, fapp);
   }
   return 0;
 }
