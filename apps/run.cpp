@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -95,22 +95,21 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
 
   const Packing packing = make_packing(cfg);
   const auto t_pack = clock::now();
-  Progress* bar = nullptr;
+  std::optional<Progress> bar;
   std::string stage;
   double first = 0;  // residual at the stage's start (F0)
-  const auto t_stage = std::make_shared<clock::time_point>();
+  clock::time_point t_stage;
   ProgressFn progress = [&](const std::string& st, std::int64_t steps, double residual) {
     if (st != stage) {
       if (bar) bar->finish();
-      delete bar;
       stage = st;
-      bar = new Progress(st, 0);
+      bar.emplace(st, 0);
       first = residual;
-      *t_stage = clock::now();
+      t_stage = clock::now();
     }
     // ETA from the exponential decay of the residual so far
     const double target = st == "initial" ? 1e-10 : pp.relax.tolerance * first;
-    const double secs = std::chrono::duration<double>(clock::now() - *t_stage).count();
+    const double secs = std::chrono::duration<double>(clock::now() - t_stage).count();
     char extra[160];
     if (steps > 0 && residual < first && residual > target && first > 0) {
       const double eta = secs * std::log(residual / target) / std::log(first / residual);
@@ -122,7 +121,6 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   };
   const ProtocolResult r = run_protocol(packing, pp, progress);
   if (bar) bar->finish();
-  delete bar;
   const auto t_relax = clock::now();
 
   write_contacts((dir / "initial.contacts").string(), r.initial.contacts, r.box);

@@ -120,7 +120,7 @@ TEST(ContactList, HistoryCarriedExactlyThroughAPermutation) {
   // same state, other memory order (so pairs change orientation and rows), new list
   const Particles q = scrambled(s.particles());
   ContactList list;
-  list.build(q, q.position, s.box(), s.list_cutoff(), before);
+  list.build(q, q.position, s.box(), s.list_cutoff(), before, 2);
   ContactHistory after;
   list.history(q, after);
   EXPECT_EQ(as_map(before), as_map(after));  // every contact's history, bit for bit

@@ -62,14 +62,14 @@ void sort_row(std::int32_t* first, std::int32_t* last, Key key) {
 }  // namespace
 
 void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, const Box& box,
-                        double cutoff, const ContactHistory& history) {
+                        double cutoff, const ContactHistory& history, int threads) {
   const std::size_t n = p.size();
   reference_.assign(reference.begin(), reference.end());
   cells_.build(reference_, box, cutoff);
   const double cut2 = cutoff * cutoff;
 
   count_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t c = 0;
     for_each_candidate(cells_, reference_, box, cut2, i, [&](std::int32_t) { ++c; });
@@ -81,7 +81,7 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
   partner_.resize(np);
   shear_.resize(3 * np);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t k = offset_[i];
     for_each_candidate(cells_, reference_, box, cut2, i, [&](std::int32_t j) { partner_[k++] = j; });

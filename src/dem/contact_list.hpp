@@ -45,7 +45,7 @@ class ContactList {
   // Build from reference positions (the list's "xhold"), carrying history over.
   // cutoff = largest contact distance + skin.
   void build(const Particles& p, const std::vector<Vec3>& reference, const Box& box,
-             double cutoff, const ContactHistory& history);
+             double cutoff, const ContactHistory& history, int threads);
   // The current history keyed by ids (fills out, reusing its capacity).
   void history(const Particles& p, ContactHistory& out) const;
 

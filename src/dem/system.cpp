@@ -64,8 +64,7 @@ void System::rebuild(bool wrap) {
     }
   }
   if (params_.sort_every > 0 && list_.builds_ % params_.sort_every == 0) sort_particles();
-  omp_set_num_threads(nthreads());
-  list_.build(p_, p_.position, box_, list_cutoff(), scratch_history_);
+  list_.build(p_, p_.position, box_, list_cutoff(), scratch_history_, nthreads());
   needs_build_ = false;
 }
 
@@ -222,8 +221,7 @@ void System::setup() {
 
 void System::restore(std::vector<Vec3> reference, const ContactHistory& history, std::int64_t step) {
   if (reference.size() != p_.size()) throw Error("restore: reference positions do not match the particles");
-  omp_set_num_threads(nthreads());
-  list_.build(p_, reference, box_, list_cutoff(), history);
+  list_.build(p_, reference, box_, list_cutoff(), history, nthreads());
   step_ = step;
   needs_build_ = false;
   // forces of the saved state are already in the particles; count contacts for diagnostics
