@@ -12,6 +12,7 @@ add_library(greenpack
   dem/fire.cpp
   perturb/protocol.cpp
   perturb/apparent_force.cpp
+  cg/direct.cpp
   perturb/swelling.cpp
   io/config.cpp
   io/checkpoint.cpp

@@ -10,6 +10,7 @@ add_executable(greenpack_tests
   test_lammps.cpp
   test_protocol.cpp
   test_run_cli.cpp
+  test_cg.cpp
   ../apps/setup.cpp
 )
 target_include_directories(greenpack_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)
