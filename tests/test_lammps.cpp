@@ -61,6 +61,15 @@ Agreement compare_with_lammps(const Packing& start, const EngineParams& e, long 
   return a;
 }
 
+// Positions relative to the box-scale coordinates; the rest relative to their largest value.
+void expect_round_off(const Agreement& a) {
+  EXPECT_LT(a.x, 1e-13);
+  EXPECT_LT(a.v, 1e-10);
+  EXPECT_LT(a.w, 1e-10);
+  EXPECT_LT(a.f, 1e-10);
+  EXPECT_LT(a.t, 1e-10);
+}
+
 }  // namespace
 
 TEST(Lammps, FccSwollenCentre200Steps) {
@@ -70,20 +79,11 @@ TEST(Lammps, FccSwollenCentre200Steps) {
   ASSERT_EQ(cluster.size(), 13u);  // c0 and its 12 neighbours
   swell(pk.particles, cluster, 0.02, unit_density);
   const Agreement a = compare_with_lammps(pk, test::default_engine(0.05), 200, "fcc_swollen");
-  // Positions are compared relative to the box-scale coordinates; the rest relative to their largest value.
-  EXPECT_LT(a.x, 1e-13);
-  EXPECT_LT(a.v, 1e-10);
-  EXPECT_LT(a.w, 1e-10);
-  EXPECT_LT(a.f, 1e-10);
-  EXPECT_LT(a.t, 1e-10);
+  expect_round_off(a);
 }
 
 TEST(Lammps, RandomPolydisperseSliding500Steps) {
   Packing pk = test::random_packing(5, 0.70, 0.08, 0.15, 42, 0.05, 0.2);
   const Agreement a = compare_with_lammps(pk, test::default_engine(0.3), 500, "random_sliding");
-  EXPECT_LT(a.x, 1e-13);
-  EXPECT_LT(a.v, 1e-10);
-  EXPECT_LT(a.w, 1e-10);
-  EXPECT_LT(a.f, 1e-10);
-  EXPECT_LT(a.t, 1e-10);
+  expect_round_off(a);
 }

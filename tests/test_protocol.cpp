@@ -169,12 +169,13 @@ TEST(Protocol, BackgroundStressMatchesLammps) {
   const std::string dir = test::temp_dir("background");
   write_lammps_data(dir + "/s.data", swollen, pk.box, unit_density);
   write_lammps_data(dir + "/u.data", pk.particles, pk.box, unit_density);
-  std::string deck = lammps_input(dir + "/s.data", dir + "/s.dump", p.engine.contact, p.engine.skin, r.relax.steps);
-  deck.replace(deck.find("thermo "), 0, "thermo_style custom step pzz\nthermo_modify format float %.17g\n");
-  std::ofstream(dir + "/in.lmp") << deck;
-  std::string deck0 = lammps_input(dir + "/u.data", dir + "/u.dump", p.engine.contact, p.engine.skin, 0);
-  deck0.replace(deck0.find("thermo "), 0, "thermo_style custom step pzz\nthermo_modify format float %.17g\n");
-  std::ofstream(dir + "/in0.lmp") << deck0;
+  auto deck = [&](const std::string& name, long steps) {  // prints Pzz with full precision
+    std::string d = lammps_input(dir + "/" + name + ".data", dir + "/" + name + ".dump", p.engine.contact, p.engine.skin, steps);
+    d.replace(d.find("thermo "), 0, "thermo_style custom step pzz\nthermo_modify format float %.17g\n");
+    std::ofstream(dir + "/" + name + ".lmp") << d;
+  };
+  deck("s", r.relax.steps);
+  deck("u", 0);
   auto last_pzz = [&](const std::string& in) {
     const std::string cmd = "cd " + dir + " && lmp -in " + in + " -log none -screen out.txt";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -191,7 +192,7 @@ TEST(Protocol, BackgroundStressMatchesLammps) {
     }
     return v;
   };
-  const double lammps = last_pzz("in.lmp") - last_pzz("in0.lmp");
+  const double lammps = last_pzz("s.lmp") - last_pzz("u.lmp");
   std::printf("[ LAMMPS   ] background stress after %lld steps: greenpack %.12e, LAMMPS %.12e\n",
               (long long)r.relax.steps, r.background_stress_zz(), lammps);
   EXPECT_NEAR(r.background_stress_zz(), lammps, 1e-8 * std::fabs(lammps));
