@@ -197,3 +197,35 @@ TEST(Protocol, BackgroundStressMatchesLammps) {
               (long long)r.relax.steps, r.background_stress_zz(), lammps);
   EXPECT_NEAR(r.background_stress_zz(), lammps, 1e-8 * std::fabs(lammps));
 }
+
+// F_app on a synthetic contact set with a known answer: six radial spokes
+// crossing the whole averaging shell, force f outward on each outer particle.
+TEST(Protocol, ApparentForceOnKnownContacts) {
+  const Box box{40.0};
+  const Vec3 c0{20, 20, 20};
+  const double rc = 2.0, f = 0.3;
+  auto spokes = [&](double mag) {
+    std::vector<ContactRecord> out;
+    for (Vec3 u : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}}) {
+      const Vec3 inner = c0 + u * (rc + 0.5), outer = c0 + u * (rc + 3.5);
+      // i = outer particle: force on i from j (the inner one) is outward
+      out.push_back({1, 2, outer, inner, u * mag, u * mag});
+    }
+    return out;
+  };
+  const ApparentForce af = measure_apparent_force(spokes(0.5 * f), spokes(f), c0, box, rc);
+  ASSERT_EQ(af.radius.size(), 21u);
+  EXPECT_DOUBLE_EQ(af.radius.front(), rc + 1.0);
+  EXPECT_NEAR(af.radius.back(), rc + 3.0, 1e-12);
+  // only the +z spoke has its outer particle in the lower half (z > z0)
+  for (double fh : af.hemisphere_force) EXPECT_NEAR(fh, 0.5 * f, 1e-15);
+  EXPECT_NEAR(af.apparent_force, 0.5 * f, 1e-15);
+  EXPECT_NEAR(af.radial_force_per_contact, 0.5 * f, 1e-15);
+  // the same with i and j swapped (force on i is then inward): identical result
+  auto swap = [](std::vector<ContactRecord> v) {
+    for (auto& c : v) { std::swap(c.xi, c.xj); c.force = -c.force; c.normal_force = -c.normal_force; }
+    return v;
+  };
+  const ApparentForce sw = measure_apparent_force(swap(spokes(0.5 * f)), swap(spokes(f)), c0, box, rc);
+  EXPECT_NEAR(sw.apparent_force, af.apparent_force, 1e-15);
+}
