@@ -17,23 +17,14 @@ DirectStress::DirectStress(std::vector<ContactRecord> contacts, const Box& box, 
   double lmax = 0;
   for (const auto& c : contacts_) lmax = std::max(lmax, norm(c.xi - c.xj));
   reach_ = params.cutoff * params.width + 0.5 * lmax;
-  cells_ = std::max(1, int(std::floor(box.length / reach_)));
-  if (cells_ < 3) {  // small box: every contact is a candidate, in every image within reach
-    cells_ = 1;
-    images_ = int(std::ceil(reach_ / box.length));
+  std::vector<Vec3> mid(contacts_.size());
+  for (std::size_t i = 0; i < mid.size(); ++i) {
+    const Vec3 m = (contacts_[i].xi + contacts_[i].xj) * 0.5;
+    mid[i] = {box.wrap(m.x), box.wrap(m.y), box.wrap(m.z)};
   }
-  const int nc = cells_;
-  auto cell_of = [&](const ContactRecord& c) {
-    const Vec3 m = (c.xi + c.xj) * 0.5;
-    auto k = [&](double v) { return std::clamp(int(box_.wrap(v) / box_.length * nc), 0, nc - 1); };
-    return (k(m.z) * nc + k(m.y)) * nc + k(m.x);
-  };
-  cell_start_.assign(std::size_t(nc) * nc * nc + 1, 0);
-  for (const auto& c : contacts_) ++cell_start_[cell_of(c) + 1];
-  for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
-  order_.resize(contacts_.size());
-  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < contacts_.size(); ++i) order_[fill[cell_of(contacts_[i])]++] = int(i);
+  cells_.build(mid, box, reach_);
+  // small box: every contact is a candidate, in every image within reach
+  if (cells_.cells_per_side < 3) images_ = int(std::ceil(reach_ / box.length));
 }
 
 StressTensor DirectStress::at(Vec3 r) const {
@@ -59,19 +50,12 @@ StressTensor DirectStress::at(Vec3 r) const {
       for (int iy = -images_; iy <= images_; ++iy)
         for (int iz = -images_; iz <= images_; ++iz) add_image(c, R + Vec3{ix * L, iy * L, iz * L});
   };
-  const int nc = cells_;
-  if (nc == 1) {
+  if (cells_.cells_per_side < 3) {
     for (const auto& c : contacts_) add(c);
     return s;
   }
-  auto k = [&](double v) { return std::clamp(int(box_.wrap(v) / box_.length * nc), 0, nc - 1); };
-  const int cx = k(r.x), cy = k(r.y), cz = k(r.z);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int cell = (((cz + dz + nc) % nc) * nc + (cy + dy + nc) % nc) * nc + (cx + dx + nc) % nc;
-        for (int m = cell_start_[cell]; m < cell_start_[cell + 1]; ++m) add(contacts_[order_[m]]);
-      }
+  cells_.for_each_near(cells_.cell_of_position({box_.wrap(r.x), box_.wrap(r.y), box_.wrap(r.z)}),
+                       [&](std::int32_t m) { add(contacts_[m]); });
   return s;
 }
 

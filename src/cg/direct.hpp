@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "dem/cell_list.hpp"
 #include "dem/contact_forces.hpp"
 
 namespace greenpack {
@@ -30,9 +31,8 @@ class DirectStress {
   Box box_;
   DirectParams params_;
   double reach_;                           // cutoff distance + half the longest branch
-  int cells_ = 1;
+  CellList cells_;                         // contacts binned by branch midpoint
   int images_ = 0;                         // extra periodic images per side (boxes smaller than the reach)
-  std::vector<int> cell_start_, order_;    // contacts binned by branch midpoint
 };
 
 }  // namespace greenpack

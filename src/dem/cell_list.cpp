@@ -13,10 +13,8 @@ void CellList::build(const std::vector<Vec3>& x, const Box& box, double cutoff) 
   const std::size_t n = x.size();
   cell_of.resize(n);
   start.assign(ncell + 1, 0);
-  const double inv = 1.0 / cell_size;
   for (std::size_t i = 0; i < n; ++i) {
-    auto c = [&](double v) { return std::clamp(int(v * inv), 0, nc - 1); };
-    const int k = cell_index(c(x[i].x), c(x[i].y), c(x[i].z));
+    const int k = cell_of_position(x[i]);
     cell_of[i] = k;
     ++start[k + 1];
   }
@@ -24,6 +22,13 @@ void CellList::build(const std::vector<Vec3>& x, const Box& box, double cutoff) 
   members.resize(n);
   fill_.assign(start.begin(), start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) members[fill_[cell_of[i]]++] = std::int32_t(i);
+}
+
+int CellList::cell_of_position(Vec3 x) const {
+  const double inv = 1.0 / cell_size;
+  const int nc = cells_per_side;
+  auto c = [&](double v) { return std::clamp(int(v * inv), 0, nc - 1); };
+  return cell_index(c(x.x), c(x.y), c(x.z));
 }
 
 }  // namespace greenpack

@@ -37,14 +37,7 @@ void for_each_candidate(const CellList& cells, const std::vector<Vec3>& ref,
     for (std::size_t j = 0; j < ref.size(); ++j) consider(std::int32_t(j));
     return;
   }
-  const int c = cells.cell_of[i];
-  const int cx = c % nc, cy = (c / nc) % nc, cz = c / (nc * nc);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int k = cells.cell_index((cx + dx + nc) % nc, (cy + dy + nc) % nc, (cz + dz + nc) % nc);
-        for (std::int32_t m = cells.start[k]; m < cells.start[k + 1]; ++m) consider(cells.members[m]);
-      }
+  cells.for_each_near(cells.cell_of[i], consider);
 }
 
 // Sorts a short row by key (insertion sort: rows hold ~6-20 entries).

@@ -3,32 +3,21 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.hpp"
 
 namespace greenpack {
 
 RelaxRecord relax_fire(System& s, const RelaxParams& params, const FireParams& fire,
                        const std::function<void(std::int64_t, double)>& on_check) {
-  if (params.check_every < 1) throw Error("relaxation.check_every must be >= 1");
-  RelaxRecord rec;
-  if (s.needs_setup()) s.setup();
+  RelaxRecord rec = begin_relaxation(s, params);
   const double dt0 = s.dt(), dt_max = fire.dt_max_factor * dt0;
   const double gn = s.params().contact.gamman, gt = s.params().contact.gammat;
   if (fire.undamped) s.set_damping(0.0, 0.0);
   double dt = dt0, alpha = fire.alpha_start;
   int positive = 0;
-  rec.initial_residual = residual_force(s);
-  rec.threshold = params.relative ? params.tolerance * rec.initial_residual : params.tolerance;
   Particles& p = s.particles_mut();
   const std::size_t n = p.size();
   for (;;) {
-    if (rec.steps % params.check_every == 0) {
-      rec.residual = residual_force(s);
-      rec.history.emplace_back(rec.steps, rec.residual);
-      if (on_check) on_check(rec.steps, rec.residual);
-      if (rec.residual <= rec.threshold) { rec.converged = true; break; }
-      if (rec.steps >= params.max_steps) break;
-    }
+    if (rec.steps % params.check_every == 0 && check_relaxation(rec, s, params, on_check)) break;
     s.step();
     ++rec.steps;
     // sums in particle order: deterministic for any thread count

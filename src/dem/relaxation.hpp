@@ -32,6 +32,12 @@ struct RelaxRecord {
 
 double residual_force(const System& s);
 
+// The pieces every relaxation method shares: set up the system and its
+// threshold from F0; record a check, returning true when the method should stop.
+RelaxRecord begin_relaxation(System& s, const RelaxParams& params);
+bool check_relaxation(RelaxRecord& rec, const System& s, const RelaxParams& params,
+                      const std::function<void(std::int64_t, double)>& on_check);
+
 // on_check(steps, residual) is called at each check (progress reporting).
 RelaxRecord relax(System& s, const RelaxParams& params,
                   const std::function<void(std::int64_t, double)>& on_check = {});
