@@ -37,13 +37,16 @@ EngineParams sliding_engine(int threads) {
 }  // namespace
 
 TEST(Determinism, BitIdenticalForAnyThreadCount) {
-  Packing pk = test::random_packing(5, 0.70, 0.08, 0.15, 21, 0.05, 0.2);
+  // 13 500 particles: four force blocks, so 2, 3 and 4 threads really split
+  // the work (and 7 is capped at the block count).
+  Packing pk = test::random_packing(15, 0.70, 0.08, 0.15, 21, 0.05, 0.2);
+  ASSERT_GE(pk.particles.size(), 3 * ContactList::block_size(pk.particles.size()));
   System ref(pk.particles, pk.box, sliding_engine(1));
-  ref.run(200);
+  ref.run(150);
   EXPECT_GT(ref.list_builds(), 3);
   for (int t : {2, 3, 4, 7}) {
     System s(pk.particles, pk.box, sliding_engine(t));
-    s.run(200);
+    s.run(150);
     SCOPED_TRACE("threads = " + std::to_string(t));
     expect_identical(ref.particles(), s.particles());
   }

@@ -30,7 +30,15 @@ System::System(Particles particles, Box box, EngineParams params)
                 " (use more cells or a smaller skin)");
 }
 
-int System::nthreads() const { return params_.threads > 0 ? params_.threads : omp_get_max_threads(); }
+// Never more threads than force blocks: a small system gains nothing from a
+// team, and on a loaded machine every barrier of an idle team can cost a
+// scheduler time slice per step. Results do not depend on the count.
+int System::nthreads() const {
+  const int wanted = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+  const std::size_t n = p_.size();
+  const std::size_t blocks = (n + ContactList::block_size(n) - 1) / ContactList::block_size(n);
+  return int(std::clamp<std::size_t>(blocks, 1, std::size_t(wanted)));
+}
 
 double System::list_cutoff() const {
   const double rmax = *std::max_element(p_.radius.begin(), p_.radius.end());
