@@ -13,6 +13,7 @@ add_library(greenpack
   perturb/protocol.cpp
   perturb/apparent_force.cpp
   cg/direct.cpp
+  cg/fft_stress.cpp
   perturb/swelling.cpp
   io/config.cpp
   io/checkpoint.cpp
@@ -22,4 +23,4 @@ add_library(greenpack
   io/contacts_file.cpp
 )
 target_include_directories(greenpack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(greenpack PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
+target_link_libraries(greenpack PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP PkgConfig::FFTW3)

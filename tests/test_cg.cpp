@@ -1,14 +1,19 @@
 // Coarse graining, direct method: the closed-form line kernel against
 // quadrature, a single contact's field and integral, a uniformly compressed
 // lattice, translation and periodic-wrap invariance.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
 #include "cg/direct.hpp"
+#include "cg/fft_stress.hpp"
 #include "cg/kernel.hpp"
 #include "helpers.hpp"
 #include "packing/disorder.hpp"
+#include "perturb/swelling.hpp"
 
 using namespace greenpack;
 
@@ -117,4 +122,194 @@ TEST(CoarseGraining, TranslationAndPeriodicWrapInvariance) {
   }
   EXPECT_GT(scale, 0.0);
   EXPECT_LT(worst, 1e-10 * scale);  // round-off of the shifted position arithmetic
+}
+
+// ---------------------------------------------------------------- FFT method
+
+namespace {
+
+// The response sigma_f - sigma_i of a small swollen packing: the lattice
+// state and the state a few hundred damped steps after swelling the centre.
+struct SmallResponse {
+  Box box;
+  std::vector<ContactRecord> initial, final_;
+};
+
+SmallResponse small_response() {
+  // few contacts keep the direct reference on every grid point cheap
+  Packing pk = make_fcc(2, 0.742);
+  SmallResponse r;
+  r.box = pk.box;
+  EngineParams e = test::default_engine(0.3);
+  {
+    System s(pk.particles, pk.box, e);
+    s.setup();
+    r.initial = contact_forces(s);
+  }
+  Particles p = pk.particles;
+  swell(p, {centre_particle(p, pk.box)}, 0.03, unit_density);
+  System s(p, pk.box, e);
+  s.set_damping(0.05, 0.0);
+  s.run(300);
+  r.final_ = contact_forces(s);
+  return r;
+}
+
+double symmetric(const StressTensor& t, StressComponent c) {
+  switch (c) {
+    case StressComponent::xx: return t[0];
+    case StressComponent::yy: return t[4];
+    case StressComponent::zz: return t[8];
+    case StressComponent::xy: return 0.5 * (t[1] + t[3]);
+    case StressComponent::yz: return 0.5 * (t[5] + t[7]);
+    case StressComponent::xz: return 0.5 * (t[2] + t[6]);
+  }
+  return 0;
+}
+
+std::vector<Vec3> grid_nodes(const CgGrid& g) {
+  std::vector<Vec3> pts(g.points());
+  for (int z = 0; z < g.n; ++z)
+    for (int y = 0; y < g.n; ++y)
+      for (int x = 0; x < g.n; ++x) pts[g.index(x, y, z)] = g.node(x, y, z);
+  return pts;
+}
+
+}  // namespace
+
+TEST(CoarseGraining, FftMatchesDirectOnEveryGridPoint) {
+  const SmallResponse r = small_response();
+  FftParams fp;
+  fp.width = 0.5;  // w / spacing = 5, as at w = d on the 0.2 d grid
+  fp.spacing = 0.1;
+  const StressField f = fft_stress({{&r.final_, +1.0}, {&r.initial, -1.0}}, r.box, all_components(), fp);
+  const auto pts = grid_nodes(f.grid);
+  DirectStress df(r.final_, r.box, {fp.width, 5.0}), di(r.initial, r.box, {fp.width, 5.0});
+  const auto tf = df.at(pts), ti = di.at(pts);
+  for (StressComponent c : all_components()) {
+    double worst = 0, peak = 0;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const double direct = symmetric(tf[k], c) - symmetric(ti[k], c);
+      peak = std::max(peak, std::fabs(direct));
+      worst = std::max(worst, std::fabs(f[c][k] - direct));
+    }
+    SCOPED_TRACE("component " + component_name(c));
+    EXPECT_GT(peak, 1e-4);
+    EXPECT_LT(worst, 1e-6 * peak) << "worst " << worst << " peak " << peak;
+    std::printf("  %s: max |fft - direct| / max |direct| = %.2e (n = %d)\n", component_name(c).c_str(),
+                worst / peak, f.grid.n);
+  }
+}
+
+TEST(CoarseGraining, FftBoxIntegralIsTheVirialSum) {
+  const SmallResponse r = small_response();
+  const StressField f = fft_stress({{&r.final_, +1.0}, {&r.initial, -1.0}}, r.box, all_components());
+  const double cell = std::pow(f.grid.spacing(), 3);
+  for (std::size_t k = 0; k < f.components.size(); ++k) {
+    double virial = 0, integral = 0, scale = 0;
+    for (const auto& c : r.final_) virial += contact_moment(c.force, c.xi - c.xj, f.components[k]);
+    for (const auto& c : r.initial) virial -= contact_moment(c.force, c.xi - c.xj, f.components[k]);
+    for (const auto& c : r.final_) scale = std::max(scale, std::fabs(contact_moment(c.force, c.xi - c.xj, f.components[k])));
+    for (double v : f.data[k]) integral += v * cell;
+    EXPECT_NEAR(integral, virial, 1e-12 * scale * r.final_.size()) << component_name(f.components[k]);
+  }
+}
+
+TEST(CoarseGraining, FftUniformLatticeIsTheVirialStressEverywhere) {
+  Packing pk = make_fcc(4, 0.742);
+  System sys(pk.particles, pk.box, test::default_engine(0.5));
+  sys.setup();
+  const auto contacts = contact_forces(sys);
+  const StressField f = fft_stress({{&contacts, 1.0}}, pk.box, {StressComponent::zz, StressComponent::xy});
+  double virial = 0;
+  for (const auto& c : contacts) virial += contact_moment(c.force, c.xi - c.xj, StressComponent::zz);
+  virial /= pk.box.volume();
+  // uniform up to the lattice's own ripple, exp(-|G|^2 w^2 / 4) ~ 3e-6 at the
+  // shortest reciprocal vector, which the direct method shows as well
+  const auto [lo, hi] = std::minmax_element(f[StressComponent::zz].begin(), f[StressComponent::zz].end());
+  EXPECT_NEAR(*lo, virial, 5e-6 * virial);
+  EXPECT_NEAR(*hi, virial, 5e-6 * virial);
+  for (double v : f[StressComponent::xy]) ASSERT_LT(std::fabs(v), 5e-6 * virial);
+  const DirectStress d(contacts, pk.box);
+  for (int k = 0; k < 50; ++k) {
+    const int x = (7 * k) % f.grid.n, y = (11 * k + 3) % f.grid.n, z = (5 * k + 1) % f.grid.n;
+    EXPECT_NEAR(f[StressComponent::zz][f.grid.index(x, y, z)], d.at(f.grid.node(x, y, z))[8], 1e-7 * virial);
+  }
+}
+
+TEST(CoarseGraining, FftSingleContactMatchesTheClosedForm) {
+  // two particles in contact in a box large enough that images do not reach
+  const ContactRecord c{0, 1, {6.13, 5.92, 6.41}, {5.71, 6.3, 5.83}, {0.021, -0.017, 0.034}, {}};
+  const Box box{12.0};
+  const std::vector<ContactRecord> one{c};
+  const StressField f = fft_stress({{&one, 1.0}}, box, all_components());
+  const Vec3 b = c.xi - c.xj;
+  double worst = 0, peak = 0;
+  for (int z = 0; z < f.grid.n; ++z)
+    for (int y = 0; y < f.grid.n; ++y)
+      for (int x = 0; x < f.grid.n; ++x) {
+        const double k = line_kernel(box.min_image(f.grid.node(x, y, z), c.xi), b, 1.0);
+        for (std::size_t m = 0; m < 6; ++m) {
+          const double exact = contact_moment(c.force, b, f.components[m]) * k;
+          peak = std::max(peak, std::fabs(exact));
+          worst = std::max(worst, std::fabs(f.data[m][f.grid.index(x, y, z)] - exact));
+        }
+      }
+  EXPECT_LT(worst, 1e-6 * peak) << worst / peak;
+}
+
+TEST(CoarseGraining, FftLongBranchAcrossTheBoundaryMatchesDirect) {
+  // a branch of 6.6 d (split into pieces for deposition) and one crossing x = L
+  const std::vector<ContactRecord> two{{0, 1, {9.5, 6.0, 6.0}, {3.0, 7.0, 5.5}, {0.02, 0.01, -0.03}, {}},
+                                       {2, 3, {11.8, 2.1, 0.3}, {12.6, 1.5, -0.4}, {-0.01, 0.02, 0.015}, {}}};
+  const Box box{12.0};
+  const StressField f = fft_stress({{&two, 1.0}}, box, {StressComponent::zz, StressComponent::xy});
+  const DirectStress d(two, box, {1.0, 6.0});
+  double worst = 0, peak = 0;
+  for (int z = 0; z < f.grid.n; z += 3)
+    for (int y = 0; y < f.grid.n; y += 2)
+      for (int x = 0; x < f.grid.n; ++x) {
+        const StressTensor t = d.at(f.grid.node(x, y, z));
+        const std::size_t k = f.grid.index(x, y, z);
+        peak = std::max({peak, std::fabs(t[8]), std::fabs(symmetric(t, StressComponent::xy))});
+        worst = std::max({worst, std::fabs(f.data[0][k] - t[8]),
+                          std::fabs(f.data[1][k] - symmetric(t, StressComponent::xy))});
+      }
+  EXPECT_LT(worst, 1e-6 * peak) << worst / peak;
+}
+
+TEST(CoarseGraining, FftBitIdenticalForAnyThreadCount) {
+  // box 8.5 d on a 0.1 d grid: 90 planes, z slabs of 18, so four slabs are
+  // deposited by different threads
+  Packing pk = test::random_packing(6, 0.70, 0.08, 0.15, 31, 0.05, 0.2);
+  System sys(pk.particles, pk.box, test::default_engine(0.3));
+  sys.run(20);
+  const auto contacts = contact_forces(sys);
+  FftParams fp;
+  fp.spacing = 0.1;
+  fp.threads = 1;
+  const StressField a = fft_stress({{&contacts, 1.0}}, pk.box, {StressComponent::zz, StressComponent::xy}, fp);
+  for (int t : {2, 3, 4}) {
+    fp.threads = t;
+    const StressField b = fft_stress({{&contacts, 1.0}}, pk.box, {StressComponent::zz, StressComponent::xy}, fp);
+    for (int c = 0; c < 2; ++c)
+      EXPECT_EQ(0, std::memcmp(a.data[c].data(), b.data[c].data(), a.data[c].size() * sizeof(double))) << t;
+  }
+}
+
+TEST(CoarseGraining, FftBadParametersNameTheKey) {
+  const std::vector<ContactRecord> none;
+  const Box box{5.0};
+  FftParams fp;
+  fp.spline_order = 5;
+  EXPECT_THROW(
+      try { fft_stress({{&none, 1.0}}, box, {StressComponent::zz}, fp); } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("cg.spline_order"), std::string::npos);
+        throw;
+      },
+      Error);
+  fp = {};
+  fp.spacing = -1;
+  EXPECT_THROW(fft_stress({{&none, 1.0}}, box, {StressComponent::zz}, fp), Error);
+  EXPECT_THROW(parse_component("zx"), Error);
 }

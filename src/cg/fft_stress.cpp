@@ -1,0 +1,318 @@
+#include "cg/fft_stress.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include <fftw3.h>
+#include <omp.h>
+
+#include "cg/bspline.hpp"
+#include "cg/quadrature.hpp"
+
+namespace greenpack {
+
+namespace {
+
+// In-place r2c storage of one component: rows padded to 2 (n/2 + 1) reals,
+// planes padded to a multiple of 8 reals so every plane keeps the 64-byte
+// alignment of the first (FFTW's new-array execute needs equal alignment).
+struct PaddedLayout {
+  std::size_t row, plane, total;
+  explicit PaddedLayout(int n)
+      : row(std::size_t(n) + 2), plane((std::size_t(n) * row + 7) / 8 * 8), total(plane * std::size_t(n)) {}
+};
+
+int wrap_index(long j, int n) {
+  j %= n;
+  return int(j < 0 ? j + n : j);
+}
+
+// The deposition of one branch's Gauss-Legendre points, all chosen
+// components. Each point's weight is a tensor product wx (x) wy (x) wz, so a
+// branch is gathered first into rows of a small local box,
+//   row(y, z)[x] = sum_q wq wz_q(z) wy_q(y) wx_q(x),
+// and each grid row is then updated once per component: no overlapping
+// read-modify-writes from neighbouring points, contiguous x rows that
+// vectorise. The spline order is a template parameter so all loops unroll.
+template <int P>
+struct Depositor {
+  static constexpr int max_box = 32;  // local box side, in nodes
+  static constexpr int max_q = 32;
+  int n;
+  double inv_h;
+  PaddedLayout lay;
+  const QuadratureRule& rule;
+  const std::vector<StressComponent>& comps;
+  std::vector<AlignedVector<double>>& grids;
+
+  void deposit(const ContactRecord& c, double sign) const {
+    const Vec3 b = c.xi - c.xj;  // the branch runs from xi to xj = xi - b
+    double moment[6];
+    for (std::size_t k = 0; k < comps.size(); ++k) moment[k] = sign * contact_moment(c.force, b, comps[k]);
+    segment(c.xi, b, 0.0, 1.0, moment);
+  }
+
+  // the part s in [s0, s0 + ds] of the branch xi - s b
+  void segment(Vec3 xi, Vec3 b, double s0, double ds, const double* moment) const {
+    const int nq = int(rule.s.size());
+    long first[3][max_q];
+    double w[3][max_q][P];
+    long lo[3], hi[3];
+    for (int q = 0; q < nq; ++q) {
+      const Vec3 x = xi - b * (s0 + ds * rule.s[q]);
+      const double u[3] = {x.x * inv_h, x.y * inv_h, x.z * inv_h};
+      for (int d = 0; d < 3; ++d) {
+        const double fl = std::floor(u[d]);
+        bspline_weights(u[d] - fl, P, w[d][q]);
+        first[d][q] = long(fl) - P / 2 + 1;
+        lo[d] = q ? std::min(lo[d], first[d][q]) : first[d][q];
+        hi[d] = q ? std::max(hi[d], first[d][q]) : first[d][q];
+      }
+    }
+    int side[3];
+    for (int d = 0; d < 3; ++d) side[d] = int(hi[d] - lo[d]) + P;
+    if (side[0] > max_box || side[1] > max_box || side[2] > max_box) {  // a long branch: halve it
+      segment(xi, b, s0, 0.5 * ds, moment);
+      segment(xi, b, s0 + 0.5 * ds, 0.5 * ds, moment);
+      return;
+    }
+    // x weights of each point spread over the local box's x range; rows of
+    // up to `narrow` nodes that do not wrap are updated at that fixed width
+    // (the extra nodes get + 0 within the same padded row, which no other
+    // thread touches) so the loops have no scalar tails
+    constexpr int narrow = 16;
+    const int x0 = wrap_index(lo[0], n);
+    const bool fixed = side[0] <= narrow && x0 + narrow <= int(lay.row);
+    const int width = fixed ? narrow : side[0];
+    alignas(64) double wx[max_q][max_box];
+    for (int q = 0; q < nq; ++q) {
+      for (int a = 0; a < max_box; ++a) wx[q][a] = 0.0;
+      for (int a = 0; a < P; ++a) wx[q][first[0][q] - lo[0] + a] = w[0][q][a];
+    }
+    const int split = std::min(side[0], n - x0);  // nodes before the row wraps
+    alignas(64) double row[max_box];
+    for (int cz = 0; cz < side[2]; ++cz) {
+      const int z = wrap_index(lo[2] + cz, n);
+      for (int cy = 0; cy < side[1]; ++cy) {
+        bool any = false;
+        for (int a = 0; a < max_box; ++a) row[a] = 0.0;
+        for (int q = 0; q < nq; ++q) {
+          const long az = lo[2] + cz - first[2][q], ay = lo[1] + cy - first[1][q];
+          if (az < 0 || az >= P || ay < 0 || ay >= P) continue;
+          const double cq = ds * rule.weight[q] * w[2][q][az] * w[1][q][ay];
+          any = true;
+          if (fixed) {
+#pragma omp simd
+            for (int a = 0; a < narrow; ++a) row[a] += cq * wx[q][a];
+          } else {
+            for (int a = 0; a < width; ++a) row[a] += cq * wx[q][a];
+          }
+        }
+        if (!any) continue;
+        const int y = wrap_index(lo[1] + cy, n);
+        const std::size_t off = std::size_t(z) * lay.plane + std::size_t(y) * lay.row;
+        for (std::size_t k = 0; k < comps.size(); ++k) {
+          double* g = grids[k].data() + off;
+          const double m = moment[k];
+          if (fixed) {
+            double* gx = g + x0;
+#pragma omp simd
+            for (int a = 0; a < narrow; ++a) gx[a] += m * row[a];
+          } else {
+            for (int a = 0; a < split; ++a) g[x0 + a] += m * row[a];
+            for (int a = split; a < side[0]; ++a) g[a - split] += m * row[a];
+          }
+        }
+      }
+    }
+  }
+};
+
+template <int P>
+void deposit_all(int n, double h, const PaddedLayout& lay, const QuadratureRule& rule,
+                 const std::vector<StressComponent>& comps, std::vector<AlignedVector<double>>& grids,
+                 const std::vector<std::pair<const ContactRecord*, double>>& lines, const std::vector<std::size_t>& start,
+                 const std::vector<std::size_t>& order, int slabs, int nt) {
+  const Depositor<P> dep{n, 1.0 / h, lay, rule, comps, grids};
+  for (int phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (int s = phase; s < slabs; s += 2)
+      for (std::size_t m = start[s]; m < start[s + 1]; ++m) dep.deposit(*lines[order[m]].first, lines[order[m]].second);
+    if (slabs == 1) break;
+  }
+}
+
+std::mutex& planner_mutex() {
+  static std::mutex m;  // the FFTW planner is not thread-safe
+  return m;
+}
+
+}  // namespace
+
+int auto_line_points(double longest_branch, double width) {
+  return std::clamp(int(std::ceil(3.5 + 1.5 * longest_branch / width)), 1, 32);
+}
+
+StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
+                       const std::vector<StressComponent>& components, const FftParams& params,
+                       FftTimings* timings) {
+  const double t_start = omp_get_wtime();
+  if (!(params.width > 0)) throw Error("cg.width must be > 0 (got " + std::to_string(params.width) + ")");
+  if (params.spline_order < 2 || params.spline_order > max_spline_order || params.spline_order % 2)
+    throw Error("cg.spline_order must be even, 2.." + std::to_string(max_spline_order) + " (got " +
+                std::to_string(params.spline_order) + ")");
+  if (components.empty() || components.size() > 6) throw Error("cg.components must name 1 to 6 components");
+  double longest = 0;
+  for (const auto& st : states)
+    for (const auto& c : *st.contacts) longest = std::max(longest, norm(c.xi - c.xj));
+  const QuadratureRule rule = gauss_legendre(params.line_points > 0 ? params.line_points
+                                                                    : auto_line_points(longest, params.width));
+  const CgGrid grid = make_grid(box, params.spacing);
+  const int n = grid.n, p = params.spline_order;
+  if (n < p) throw Error("cg grid of " + std::to_string(n) + " points per side is smaller than cg.spline_order");
+  const double h = grid.spacing();
+  const int nt = params.threads > 0 ? params.threads : omp_get_max_threads();
+  const PaddedLayout lay(n);
+
+  // every branch of every state, in order, with its sign
+  std::vector<std::pair<const ContactRecord*, double>> lines;
+  for (const auto& st : states)
+    for (const auto& c : *st.contacts) lines.push_back({&c, st.sign});
+
+  // z slabs: a branch is dealt to the slab of its lowest node plane and
+  // touches at most `extent` planes, so slabs of thickness > extent only
+  // reach into the next one; even slabs are then independent, and so are odd.
+  std::vector<int> lowest(lines.size());
+  int extent = 0;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const ContactRecord& c = *lines[k].first;
+    const double z0 = std::floor(std::min(c.xi.z, c.xj.z) / h), z1 = std::floor(std::max(c.xi.z, c.xj.z) / h);
+    lowest[k] = wrap_index(long(z0) - p / 2 + 1, n);
+    extent = std::max(extent, int(z1 - z0) + p);
+  }
+  const int thick = extent + 1;
+  int slabs = n / thick;
+  if (slabs % 2) --slabs;
+  if (slabs < 2) slabs = 1;
+  std::vector<std::size_t> start(slabs + 1, 0), order(lines.size());
+  auto slab_of = [&](std::size_t k) { return slabs == 1 ? 0 : std::min(lowest[k] / thick, slabs - 1); };
+  for (std::size_t k = 0; k < lines.size(); ++k) ++start[slab_of(k) + 1];
+  for (int s = 0; s < slabs; ++s) start[s + 1] += start[s];
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < lines.size(); ++k) order[fill[slab_of(k)]++] = k;
+  }
+  // within a slab, branches in Morton order of their midpoint's 1 d tile, the
+  // states interleaved: neighbouring branches reuse the grid rows in cache
+  {
+    std::vector<std::uint64_t> key(lines.size());
+    auto spread = [](std::uint64_t v) {  // 21 bits to every third bit
+      v &= 0x1fffff;
+      v = (v | v << 32) & 0x1f00000000ffffULL;
+      v = (v | v << 16) & 0x1f0000ff0000ffULL;
+      v = (v | v << 8) & 0x100f00f00f00f00fULL;
+      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+      v = (v | v << 2) & 0x1249249249249249ULL;
+      return v;
+    };
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const ContactRecord& c = *lines[k].first;
+      const Vec3 m = (c.xi + c.xj) * 0.5;
+      const auto t = [&](double x) { return std::uint64_t(wrap_index(long(std::floor(x)), 1 << 20)); };
+      key[k] = spread(t(m.x)) | spread(t(m.y)) << 1 | spread(t(m.z)) << 2;
+    }
+    for (int s = 0; s < slabs; ++s)
+      std::stable_sort(order.begin() + std::ptrdiff_t(start[s]), order.begin() + std::ptrdiff_t(start[s + 1]),
+                       [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  }
+
+  std::vector<AlignedVector<double>> grids(components.size());
+  for (auto& g : grids) g.assign(lay.total, 0.0);
+  switch (p) {
+    case 2: deposit_all<2>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    case 4: deposit_all<4>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    case 6: deposit_all<6>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    case 8: deposit_all<8>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    default: deposit_all<10>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+  }
+  const double t_deposited = omp_get_wtime();
+  // phi^(k) / window(k) per axis; the 3D factor is the product over V
+  constexpr double pi = 3.14159265358979323846;
+  std::vector<double> g1(n);
+  for (int m = 0; m < n; ++m) {
+    const int ms = m <= n / 2 ? m : m - n;
+    const double k = 2 * pi * ms / box.length;
+    g1[m] = std::exp(-k * k * params.width * params.width / 4) / bspline_window(ms, n, p);
+  }
+  const double inv_volume = 1.0 / box.volume();
+
+  fftw_plan plane_fwd, plane_bwd, col_fwd, col_bwd;
+  {
+    std::lock_guard<std::mutex> lock(planner_mutex());
+    double* a = grids[0].data();
+    auto* ac = reinterpret_cast<fftw_complex*>(a);
+    const int dims[2] = {n, n}, rembed[2] = {n, int(lay.row)}, cembed[2] = {n, int(lay.row / 2)};
+    plane_fwd = fftw_plan_many_dft_r2c(2, dims, 1, a, rembed, 1, int(lay.plane), ac, cembed, 1, int(lay.plane / 2),
+                                       FFTW_ESTIMATE);
+    plane_bwd = fftw_plan_many_dft_c2r(2, dims, 1, ac, cembed, 1, int(lay.plane / 2), a, rembed, 1, int(lay.plane),
+                                       FFTW_ESTIMATE);
+    const int len[1] = {n}, embed[1] = {n};
+    const int cols = int(lay.row / 2);
+    col_fwd = fftw_plan_many_dft(1, len, cols, ac, embed, int(lay.plane / 2), 1, ac, embed, int(lay.plane / 2), 1,
+                                 FFTW_FORWARD, FFTW_ESTIMATE | FFTW_UNALIGNED);
+    col_bwd = fftw_plan_many_dft(1, len, cols, ac, embed, int(lay.plane / 2), 1, ac, embed, int(lay.plane / 2), 1,
+                                 FFTW_BACKWARD, FFTW_ESTIMATE | FFTW_UNALIGNED);
+    if (!plane_fwd || !plane_bwd || !col_fwd || !col_bwd) throw Error("FFTW could not plan the coarse-graining transforms");
+  }
+
+  for (auto& grid_c : grids) {
+    double* a = grid_c.data();
+    auto* ac = reinterpret_cast<fftw_complex*>(a);
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (int z = 0; z < n; ++z) {
+      double* plane = a + std::size_t(z) * lay.plane;
+      fftw_execute_dft_r2c(plane_fwd, plane, reinterpret_cast<fftw_complex*>(plane));
+    }
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (int ky = 0; ky < n; ++ky) {
+      fftw_complex* col = ac + std::size_t(ky) * (lay.row / 2);
+      fftw_execute_dft(col_fwd, col, col);
+      for (int kz = 0; kz < n; ++kz) {
+        fftw_complex* v = col + std::size_t(kz) * (lay.plane / 2);
+        const double gyz = g1[ky] * g1[kz];
+        for (int kx = 0; kx <= n / 2; ++kx) {
+          const double f = g1[kx] * gyz * inv_volume;
+          v[kx][0] *= f;
+          v[kx][1] *= f;
+        }
+      }
+      fftw_execute_dft(col_bwd, col, col);
+    }
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (int z = 0; z < n; ++z) {
+      double* plane = a + std::size_t(z) * lay.plane;
+      fftw_execute_dft_c2r(plane_bwd, reinterpret_cast<fftw_complex*>(plane), plane);
+    }
+    // drop the padding: rows move down in order, never over unread data
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        std::memmove(a + (std::size_t(z) * n + y) * n, a + std::size_t(z) * lay.plane + std::size_t(y) * lay.row,
+                     sizeof(double) * std::size_t(n));
+    grid_c.resize(grid.points());
+  }
+  {
+    std::lock_guard<std::mutex> lock(planner_mutex());
+    for (fftw_plan pl : {plane_fwd, plane_bwd, col_fwd, col_bwd}) fftw_destroy_plan(pl);
+  }
+  if (timings) *timings = {t_deposited - t_start, omp_get_wtime() - t_deposited, int(rule.s.size()), slabs};
+  StressField field;
+  field.grid = grid;
+  field.width = params.width;
+  field.components = components;
+  field.data = std::move(grids);
+  return field;
+}
+
+}  // namespace greenpack

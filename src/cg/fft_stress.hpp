@@ -1,0 +1,51 @@
+#pragma once
+// The FFT method (DESIGN.md section 5). The field is the Gaussian phi
+// convolved with line sources of density F (x) r_ij along every branch, so:
+//  1. sample each branch at Gauss-Legendre points (cg.line_points) and deposit
+//     those point sources on the grid with a centred B-spline of order p
+//     (cg.spline_order);
+//  2. transform (FFTW), multiply by phi^(k) = exp(-k^2 w^2 / 4) and divide by
+//     the window's transform sinc^p per axis, transform back.
+// Several states can be deposited at once with signs: the response
+// sigma_f - sigma_i is one pass with signs +1 and -1.
+//
+// Bit-identical for any thread count: contacts are dealt into z slabs that
+// are deposited in a fixed order (even slabs, then odd), and the 3D transform
+// is done as independent 2D plane and 1D column transforms whose arithmetic
+// does not depend on which thread runs them (FFTW_ESTIMATE plans, no
+// timing-dependent planning).
+#include <vector>
+
+#include "cg/field.hpp"
+#include "dem/contact_forces.hpp"
+
+namespace greenpack {
+
+struct FftParams {
+  double width = 1.0;     // w, in d
+  double spacing = 0.2;   // largest grid spacing, in d
+  int spline_order = 6;   // even, 2 .. 10
+  int line_points = 0;    // Gauss-Legendre points per branch; 0: ceil(3.5 + 1.5 L_max / w)
+  int threads = 0;        // 0: OpenMP default
+};
+
+struct SignedContacts {
+  const std::vector<ContactRecord>* contacts;
+  double sign;  // +1 or -1
+};
+
+// The automatic line_points: 5 for branches of about w, 7 for 2 w (measured
+// error against the direct method: 1.4e-7 and 2.4e-7 of the field's maximum).
+int auto_line_points(double longest_branch, double width);
+
+// Wall time of the stages, for the benchmark.
+struct FftTimings {
+  double deposit = 0, transform = 0;
+  int line_points = 0, slabs = 0;
+};
+
+StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
+                       const std::vector<StressComponent>& components, const FftParams& params = {},
+                       FftTimings* timings = nullptr);
+
+}  // namespace greenpack
