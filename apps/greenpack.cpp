@@ -13,6 +13,9 @@
 namespace greenpack {
 int simulate_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out);
 int run_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool overwrite);
+int cg_command(const std::string& run_dir, const std::vector<std::string>& lammps,
+               const std::vector<std::string>& lammps_initial, const std::string& state, const std::string& config,
+               const std::vector<std::string>& overrides, std::string out_dir);
 }
 
 int main(int argc, char** argv) {
@@ -43,6 +46,17 @@ int main(int argc, char** argv) {
   run->footer("Exit status 4: finished but not converged (or F_app not calibrated); recorded in run.json.\n"
               "Configuration keys (defaults):\n" + greenpack::Config::describe_keys());
 
+  std::string cg_run, cg_state = "response", cg_config, cg_out;
+  std::vector<std::string> cg_sets, cg_lammps, cg_lammps_initial;
+  auto* cg = app.add_subcommand("cg", "coarse-grain contact lists into a stress field (.vti for ParaView, .npy for numpy)");
+  cg->add_option("run_dir", cg_run, "a finished run directory (its initial.contacts and final.contacts)")->check(CLI::ExistingDirectory);
+  cg->add_option("--lammps", cg_lammps, "a LAMMPS state instead: ATOMS_DUMP CONTACTS_DUMP (see docs/user-guide.md)")->expected(2);
+  cg->add_option("--lammps-initial", cg_lammps_initial, "the unperturbed LAMMPS state: the field is then the response")->expected(2);
+  cg->add_option("--state", cg_state, "for a run directory: response (sigma_f - sigma_i), final or initial")->capture_default_str();
+  cg->add_option("--config", cg_config, "TOML file with cg.* keys")->check(CLI::ExistingFile);
+  cg->add_option("--set", cg_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  cg->add_option("-o,--output", cg_out, "output directory (default: the run directory; out/cg for LAMMPS input)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,6 +66,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return greenpack::simulate_command(config, sets, out);
     if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite);
+    if (*cg) return greenpack::cg_command(cg_run, cg_lammps, cg_lammps_initial, cg_state, cg_config, cg_sets, cg_out);
   } catch (const greenpack::Error& e) {
     std::fprintf(stderr, "greenpack: error: %s\n", e.what());
     return 2;

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cg_step.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "greenpack_version.hpp"
@@ -92,6 +93,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   pp.relax = {cfg.relaxation.tolerance, true, cfg.relaxation.max_steps, int(cfg.relaxation.check_every)};
   pp.fire.dt_max_factor = cfg.relaxation.fire_dt_max;
   if (pp.force_target == 0 && pp.swelling == 0) throw Error("perturbation.swelling = 0 and perturbation.force = 0: nothing perturbs the packing");
+  const CgSettings cg = cg_settings(cfg);  // checked now, used after the relaxation
 
   const Packing packing = make_packing(cfg);
   const auto t_pack = clock::now();
@@ -128,6 +130,10 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   write_state_vtu((dir / "initial.vtu").string(), r.initial, r.initial, r.box);
   write_state_vtu((dir / "final.vtu").string(), r.final_state, r.initial, r.box);
   const auto t_out = clock::now();
+  // the response field sigma_f - sigma_i: both states in one pass, opposite signs
+  const nlohmann::json cg_record = coarse_grain_step({{&r.final_state.contacts, +1.0}, {&r.initial.contacts, -1.0}},
+                                                     r.box, cg, dir.string(), "response");
+  const auto t_cg = clock::now();
 
   const bool converged = r.converged();
   nlohmann::json j;
@@ -161,9 +167,12 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   j["calibration"] = cal;
   j["threads"] = pp.engine.threads > 0 ? pp.engine.threads : omp_get_max_threads();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  j["cg"] = cg_record;
   j["timings"] = {{"packing_s", secs(t0, t_pack)}, {"protocol_s", secs(t_pack, t_relax)}, {"output_s", secs(t_relax, t_out)},
-                  {"total_s", secs(t0, clock::now())}};
+                  {"cg_s", secs(t_out, t_cg)}, {"total_s", secs(t0, clock::now())}};
   j["files"] = {"initial.contacts", "final.contacts", "initial.vtu", "final.vtu"};
+  if (!cg_record.is_null())
+    for (const auto& f : cg_record["files"]) j["files"].push_back(f);
   write_json_file((dir / "run.json").string(), j);  // last: its presence marks a finished run
 
   std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n  run directory: %s\n",

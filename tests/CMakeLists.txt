@@ -12,6 +12,7 @@ add_executable(greenpack_tests
   test_run_cli.cpp
   test_cg.cpp
   ../apps/setup.cpp
+  ../apps/cg_step.cpp
 )
 target_include_directories(greenpack_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 target_link_libraries(greenpack_tests PRIVATE greenpack GTest::gtest_main)

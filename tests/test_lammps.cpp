@@ -3,9 +3,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 
+#include "cg/fft_stress.hpp"
 #include "helpers.hpp"
 #include "io/lammps.hpp"
 #include "perturb/swelling.hpp"
@@ -86,4 +88,58 @@ TEST(Lammps, RandomPolydisperseSliding500Steps) {
   Packing pk = test::random_packing(5, 0.70, 0.08, 0.15, 42, 0.05, 0.2);
   const Agreement a = compare_with_lammps(pk, test::default_engine(0.3), 500, "random_sliding");
   expect_round_off(a);
+}
+
+TEST(Lammps, ContactDumpImportGivesTheNativeField) {
+  // a sliding packing, its history built over 100 steps, then brought to rest
+  // and dumped by `run 0`: LAMMPS evaluates the dumped pair forces with the
+  // velocities of the moment, but those of periodic ghosts date from the
+  // last communication (half a step earlier), so a moving state would not be
+  // reproduced exactly by any consistent evaluation; a state at rest (the
+  // equilibria greenpack coarse-grains) is
+  Packing pk = test::random_packing(4, 0.70, 0.08, 0.15, 41, 0.05, 0.2);
+  const EngineParams e = test::default_engine(0.3);
+  const long steps = 100;
+  const std::string dir = test::temp_dir("lammps_cg");
+  write_lammps_data(dir + "/state.data", pk.particles, pk.box, unit_density);
+  std::string deck = lammps_input(dir + "/state.data", dir + "/final.dump", e.contact, e.skin, steps);
+  deck += "velocity all set 0 0 0\nset group all omega 0 0 0\n" +
+          lammps_contact_dumps(dir + "/atoms.dump", dir + "/contacts.dump", 1) + "run 0\n";
+  std::ofstream(dir + "/in.lmp") << deck;
+  ASSERT_EQ(std::system(("cd " + dir + " && lmp -in in.lmp -log log.lammps -screen none").c_str()), 0);
+
+  Box box;
+  const auto theirs = read_lammps_contacts(dir + "/atoms.dump", dir + "/contacts.dump", &box);
+  System sys(pk.particles, pk.box, e);
+  sys.run(steps);
+  for (std::size_t i = 0; i < sys.particles().size(); ++i) sys.particles_mut().velocity[i] = sys.particles_mut().omega[i] = {};
+  const auto mine = contact_forces(sys);
+  EXPECT_NEAR(box.length, pk.box.length, 1e-15 * pk.box.length);
+  ASSERT_EQ(theirs.size(), mine.size());
+  ASSERT_GT(mine.size(), 500u);
+
+  // the same contacts with the same forces (up to the pair's orientation)
+  std::map<std::pair<std::int64_t, std::int64_t>, Vec3> force_on_lower;
+  for (const auto& c : mine) force_on_lower[{std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)}] = c.id_i < c.id_j ? c.force : -c.force;
+  double worst = 0, scale = 0;
+  for (const auto& c : theirs) {
+    const auto it = force_on_lower.find({std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)});
+    ASSERT_NE(it, force_on_lower.end()) << c.id_i << "-" << c.id_j;
+    const Vec3 d = (c.id_i < c.id_j ? c.force : -c.force) - it->second;
+    worst = std::max({worst, std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+    scale = std::max(scale, norm(c.force));
+  }
+  EXPECT_LT(worst, 1e-9 * scale);
+
+  const StressField a = fft_stress({{&mine, 1.0}}, pk.box, all_components());
+  const StressField b = fft_stress({{&theirs, 1.0}}, box, all_components());
+  double fworst = 0, fpeak = 0;
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t i = 0; i < a.data[k].size(); ++i) {
+      fworst = std::max(fworst, std::fabs(a.data[k][i] - b.data[k][i]));
+      fpeak = std::max(fpeak, std::fabs(a.data[k][i]));
+    }
+  std::printf("[ LAMMPS   ] contact dump import: %zu contacts, forces agree to %.1e, field to %.1e of its maximum\n",
+              mine.size(), worst / scale, fworst / fpeak);
+  EXPECT_LT(fworst, 1e-9 * fpeak);
 }

@@ -67,4 +67,27 @@ std::vector<StressTensor> DirectStress::at(const std::vector<Vec3>& points, int 
   return out;
 }
 
+StressField direct_field(const std::vector<std::pair<const std::vector<ContactRecord>*, double>>& states,
+                         const Box& box, const std::vector<StressComponent>& components, const DirectParams& params,
+                         double spacing, int threads) {
+  StressField f;
+  f.grid = make_grid(box, spacing);
+  f.width = params.width;
+  f.components = components;
+  f.data.assign(components.size(), AlignedVector<double>(f.grid.points(), 0.0));
+  std::vector<Vec3> nodes(f.grid.points());
+  for (int z = 0; z < f.grid.n; ++z)
+    for (int y = 0; y < f.grid.n; ++y)
+      for (int x = 0; x < f.grid.n; ++x) nodes[f.grid.index(x, y, z)] = f.grid.node(x, y, z);
+  for (const auto& [contacts, sign] : states) {
+    const std::vector<StressTensor> t = DirectStress(*contacts, box, params).at(nodes, threads);
+    for (std::size_t k = 0; k < components.size(); ++k) {
+      const int a[6] = {0, 4, 8, 1, 5, 2}, b[6] = {0, 4, 8, 3, 7, 6};  // xx yy zz xy yz xz and their transposes
+      const int c = int(components[k]);
+      for (std::size_t i = 0; i < nodes.size(); ++i) f.data[k][i] += sign * 0.5 * (t[i][a[c]] + t[i][b[c]]);
+    }
+  }
+  return f;
+}
+
 }  // namespace greenpack

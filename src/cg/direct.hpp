@@ -9,6 +9,7 @@
 
 #include "core/box.hpp"
 #include "dem/cell_list.hpp"
+#include "cg/field.hpp"
 #include "dem/contact_forces.hpp"
 
 namespace greenpack {
@@ -34,5 +35,12 @@ class DirectStress {
   CellList cells_;                         // contacts binned by branch midpoint
   int images_ = 0;                         // extra periodic images per side (boxes smaller than the reach)
 };
+
+// The direct method on every node of the grid of at most `spacing`, for
+// signed states like fft_stress (the reference; cost grows as the grid times
+// the contacts within the cutoff).
+StressField direct_field(const std::vector<std::pair<const std::vector<ContactRecord>*, double>>& states,
+                         const Box& box, const std::vector<StressComponent>& components, const DirectParams& params,
+                         double spacing, int threads = 0);
 
 }  // namespace greenpack

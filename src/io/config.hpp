@@ -39,6 +39,14 @@ struct Config {
     double fire_dt_max = 4.0;  // FIRE's largest step, in units of integration.dt
   } relaxation;
   struct {
+    std::string method = "fft";  // "fft", "direct" (reference; slow on large grids) or "none"
+    double width = 1.0, spacing = 0.2, cutoff = 5.0;
+    std::int64_t spline_order = 6, line_points = 0;
+    std::string components = "all";     // "all" or names from xx yy zz xy yz xz
+    std::string save_field = "vti npy";  // any of vti, npy; or "none"
+    std::string precision = "float32";
+  } cg;
+  struct {
     std::int64_t steps = 1000, checkpoint_every = 0;
     std::string restart;
   } simulate;

@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/error.hpp"
 
@@ -67,6 +69,111 @@ Particles read_lammps_dump(const std::string& path) {
   }
   if (last.size() == 0) throw Error("LAMMPS dump " + path + " holds no snapshot");
   return last;
+}
+
+std::string lammps_contact_dumps(const std::string& atoms_dump, const std::string& contacts_dump, long every) {
+  const std::string n = std::to_string(every);
+  return "compute gp_force all pair/local fx fy fz p1 p2 p3 cutoff radius\n"
+         "compute gp_ids all property/local patom1 patom2 cutoff radius\n"
+         "dump gp_atoms all custom " + n + " " + atoms_dump + " id x y z radius\n"
+         "dump gp_contacts all local " + n + " " + contacts_dump +
+         " c_gp_ids[1] c_gp_ids[2] c_gp_force[1] c_gp_force[2] c_gp_force[3] c_gp_force[4] c_gp_force[5] c_gp_force[6]\n"
+         "dump_modify gp_atoms format float %.17g\n"
+         "dump_modify gp_contacts format float %.17g\n";
+}
+
+namespace {
+
+// The last snapshot of a LAMMPS text dump: timestep, box bounds (atoms
+// dumps), column names and rows.
+struct DumpSnapshot {
+  long long timestep = -1;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+DumpSnapshot read_last_snapshot(const std::string& path, const std::string& count_item, const std::string& rows_item) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read LAMMPS dump " + path);
+  DumpSnapshot last, cur;
+  std::string line;
+  bool any = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+      std::getline(in, line);
+      cur = DumpSnapshot();
+      cur.timestep = std::stoll(line);
+    } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+      for (int d = 0; d < 3; ++d) {
+        std::getline(in, line);
+        std::istringstream b(line);
+        b >> cur.lo[d] >> cur.hi[d];
+      }
+    } else if (line.rfind("ITEM: " + count_item, 0) == 0) {
+      std::getline(in, line);
+      cur.rows.resize(std::stoull(line));
+    } else if (line.rfind("ITEM: " + rows_item, 0) == 0) {
+      std::istringstream h(line.substr(6 + rows_item.size()));
+      for (std::string c; h >> c;) cur.columns.push_back(c);
+      for (auto& r : cur.rows) {
+        if (!std::getline(in, line)) throw Error("LAMMPS dump " + path + " is truncated");
+        std::istringstream v(line);
+        r.resize(cur.columns.size());
+        for (double& x : r) v >> x;
+        if (!v) throw Error("LAMMPS dump " + path + ": expected " + std::to_string(cur.columns.size()) +
+                            " numbers in the line: " + line);
+      }
+      last = cur;
+      any = true;
+    }
+  }
+  if (!any) throw Error("LAMMPS dump " + path + " holds no 'ITEM: " + rows_item + "' snapshot");
+  return last;
+}
+
+}  // namespace
+
+std::vector<ContactRecord> read_lammps_contacts(const std::string& atoms_dump, const std::string& contacts_dump, Box* box_out) {
+  const DumpSnapshot atoms = read_last_snapshot(atoms_dump, "NUMBER OF ATOMS", "ATOMS");
+  const DumpSnapshot local = read_last_snapshot(contacts_dump, "NUMBER OF ENTRIES", "ENTRIES");
+  if (atoms.timestep != local.timestep)
+    throw Error("LAMMPS dumps of different timesteps: " + atoms_dump + " ends at step " + std::to_string(atoms.timestep) +
+                ", " + contacts_dump + " at step " + std::to_string(local.timestep));
+  const double L = atoms.hi[0] - atoms.lo[0];
+  for (int d = 1; d < 3; ++d)
+    if (std::fabs(atoms.hi[d] - atoms.lo[d] - L) > 1e-12 * L)
+      throw Error("LAMMPS dump " + atoms_dump + ": the box is not cubic; greenpack coarse-grains cubic periodic boxes");
+  const Box box{L};
+  auto column = [&](const char* name) {
+    for (std::size_t k = 0; k < atoms.columns.size(); ++k)
+      if (atoms.columns[k] == name) return k;
+    throw Error("LAMMPS dump " + atoms_dump + " has no column '" + name + "' (needed: id x y z)");
+  };
+  const std::size_t cid = column("id"), cx = column("x"), cy = column("y"), cz = column("z");
+  std::unordered_map<long long, Vec3> pos;
+  for (const auto& r : atoms.rows) pos[(long long)r[cid]] = {r[cx] - atoms.lo[0], r[cy] - atoms.lo[1], r[cz] - atoms.lo[2]};
+  const std::size_t nc = local.columns.size();
+  if (nc != 5 && nc != 8)
+    throw Error("LAMMPS dump " + contacts_dump + " has " + std::to_string(nc) +
+                " columns; expected 5 (id_i id_j fx fy fz) or 8 (id_i id_j fx fy fz ftx fty ftz)");
+  std::vector<ContactRecord> out;
+  for (const auto& r : local.rows) {
+    Vec3 f{r[2], r[3], r[4]};
+    const Vec3 ft = nc == 8 ? Vec3{r[5], r[6], r[7]} : Vec3{};
+    if (f == Vec3{} && ft == Vec3{}) continue;
+    const auto i = pos.find((long long)r[0]), j = pos.find((long long)r[1]);
+    if (i == pos.end() || j == pos.end())
+      throw Error("LAMMPS dump " + contacts_dump + ": atom id " + std::to_string((long long)(i == pos.end() ? r[0] : r[1])) +
+                  " is not in " + atoms_dump);
+    const Vec3 xi = i->second, xj = xi - box.min_image(xi, j->second);
+    const Vec3 b = xi - xj;
+    const Vec3 total = f + ft;
+    const Vec3 fn = b * (dot(total, b) / dot(b, b));
+    out.push_back({(long long)r[0] - 1, (long long)r[1] - 1, xi, xj, total, fn});
+  }
+  if (box_out) *box_out = box;
+  return out;
 }
 
 }  // namespace greenpack

@@ -1,0 +1,82 @@
+// `greenpack cg`: coarse-grain the contact lists of a run directory, or of a
+// LAMMPS simulation, into a stress field (.vti / .npy) with a JSON record.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "cg_step.hpp"
+#include "core/error.hpp"
+#include "greenpack_version.hpp"
+#include "io/contacts_file.hpp"
+#include "io/json_file.hpp"
+#include "io/lammps.hpp"
+
+namespace greenpack {
+
+int cg_command(const std::string& run_dir, const std::vector<std::string>& lammps,
+               const std::vector<std::string>& lammps_initial, const std::string& state, const std::string& config,
+               const std::vector<std::string>& overrides, std::string out_dir) {
+  namespace fs = std::filesystem;
+  const Config cfg = Config::load(config, overrides);
+  CgSettings s = cg_settings(cfg);
+  if (s.method == "none") throw Error("cg.method = none: nothing to do");
+  if (run_dir.empty() == lammps.empty())
+    throw Error("give either a run directory or --lammps ATOMS_DUMP CONTACTS_DUMP");
+  if (!lammps_initial.empty() && lammps.empty()) throw Error("--lammps-initial needs --lammps for the final state");
+
+  std::vector<ContactRecord> initial, final_;
+  Box box, box_initial;
+  nlohmann::json inputs;
+  std::string stem;
+  if (!run_dir.empty()) {
+    const fs::path d(run_dir);
+    for (const char* f : {"initial.contacts", "final.contacts"})
+      if (!fs::exists(d / f)) throw Error("run directory " + run_dir + " has no " + f + " (is it a finished greenpack run?)");
+    if (state != "response" && state != "final" && state != "initial")
+      throw Error("--state: '" + state + "' is not one of response, final, initial");
+    if (state != "final") initial = read_contacts((d / "initial.contacts").string(), &box_initial);
+    if (state != "initial") final_ = read_contacts((d / "final.contacts").string(), &box);
+    if (state == "initial") box = box_initial;
+    if (state == "response" && box.length != box_initial.length)
+      throw Error("run directory " + run_dir + ": initial and final contacts disagree on the box length");
+    stem = state == "response" ? "response" : "stress_" + state;
+    inputs = {{"run_directory", fs::absolute(d).string()}, {"state", state}};
+    if (out_dir.empty()) out_dir = run_dir;
+  } else {
+    final_ = read_lammps_contacts(lammps[0], lammps[1], &box);
+    inputs = {{"lammps", {{"atoms", lammps[0]}, {"contacts", lammps[1]}}}};
+    stem = "stress";
+    if (!lammps_initial.empty()) {
+      initial = read_lammps_contacts(lammps_initial[0], lammps_initial[1], &box_initial);
+      if (std::fabs(box.length - box_initial.length) > 1e-12 * box.length)
+        throw Error("--lammps-initial: its box differs from that of --lammps");
+      inputs["lammps_initial"] = {{"atoms", lammps_initial[0]}, {"contacts", lammps_initial[1]}};
+      stem = "response";
+    }
+    if (out_dir.empty()) out_dir = "out/cg";
+  }
+  fs::create_directories(out_dir);
+  std::vector<SignedContacts> states;
+  if (state == "initial" && !run_dir.empty()) {
+    states = {{&initial, +1.0}};
+  } else {
+    states = {{&final_, +1.0}};
+    if (stem == "response") states.push_back({&initial, -1.0});
+  }
+  nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem);
+  j["version"] = version;
+  j["inputs"] = inputs;
+  j["field"] = stem == "response" ? "sigma_f - sigma_i" : "sigma";
+  j["contacts"] = {{"final", final_.size()}, {"initial", initial.size()}};
+  j["config"] = cfg.to_json()["cg"];
+  write_json_file((fs::path(out_dir) / (stem + ".json")).string(), j);
+  std::printf("greenpack cg: %s on a %d^3 grid (spacing %.4g, w = %g), %zu components, %.2f s\n  record: %s\n",
+              j["field"].get<std::string>().c_str(), j["grid"]["points_per_side"].get<int>(),
+              j["grid"]["spacing"].get<double>(), s.fft.width, s.components.size(),
+              j["timings"]["field_s"].get<double>(), fs::absolute(fs::path(out_dir) / (stem + ".json")).string().c_str());
+  return 0;
+}
+
+}  // namespace greenpack

@@ -1,0 +1,116 @@
+#include "cg_step.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+
+namespace {
+
+std::vector<std::string> words(const std::string& s) {
+  std::string t = s;
+  std::replace(t.begin(), t.end(), ',', ' ');
+  std::istringstream in(t);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
+}  // namespace
+
+CgSettings cg_settings(const Config& cfg) {
+  CgSettings s;
+  s.method = cfg.cg.method;
+  s.fft.width = cfg.cg.width;
+  s.fft.spacing = cfg.cg.spacing;
+  s.fft.spline_order = int(cfg.cg.spline_order);
+  s.fft.line_points = int(cfg.cg.line_points);
+  s.fft.threads = int(cfg.integration.threads);
+  if (s.fft.spline_order % 2) throw Error("cg.spline_order must be even (got " + std::to_string(s.fft.spline_order) + ")");
+  s.direct = {cfg.cg.width, cfg.cg.cutoff};
+  const auto names = words(cfg.cg.components);
+  if (names.empty()) throw Error("cg.components is empty (allowed: all, or some of xx yy zz xy yz xz)");
+  if (names.size() == 1 && names[0] == "all") {
+    s.components = all_components();
+  } else {
+    for (const auto& n : names) {
+      const StressComponent c = parse_component(n, "cg.components");
+      if (std::find(s.components.begin(), s.components.end(), c) != s.components.end())
+        throw Error("cg.components names " + n + " twice");
+      s.components.push_back(c);
+    }
+  }
+  for (const auto& w : words(cfg.cg.save_field)) {
+    if (w == "vti") s.vti = true;
+    else if (w == "npy") s.npy = true;
+    else if (w != "none") throw Error("cg.save_field: unknown format '" + w + "' (allowed: vti, npy, none)");
+  }
+  s.precision = parse_precision(cfg.cg.precision);
+  return s;
+}
+
+nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s,
+                                 const std::string& dir, const std::string& stem, StressField* out) {
+  if (s.method == "none") return nullptr;
+  const double t0 = omp_get_wtime();
+  StressField f;
+  FftTimings tm;
+  if (s.method == "fft") {
+    f = fft_stress(states, box, s.components, s.fft, &tm);
+  } else {
+    std::vector<std::pair<const std::vector<ContactRecord>*, double>> st;
+    for (const auto& x : states) st.push_back({x.contacts, x.sign});
+    f = direct_field(st, box, s.components, s.direct, s.fft.spacing, s.fft.threads);
+  }
+  const double t1 = omp_get_wtime();
+  nlohmann::json files = nlohmann::json::array();
+  namespace fs = std::filesystem;
+  if (s.vti) {
+    write_field_vti((fs::path(dir) / (stem + ".vti")).string(), f, s.precision);
+    files.push_back(stem + ".vti");
+  }
+  if (s.npy) {
+    write_field_npy((fs::path(dir) / (stem + ".npy")).string(), f, s.precision);
+    files.push_back(stem + ".npy");
+  }
+  nlohmann::json comps = nlohmann::json::array(), stats = nlohmann::json::object();
+  for (std::size_t k = 0; k < f.components.size(); ++k) {
+    const auto& v = f.data[k];
+    double lo = v[0], hi = v[0], sum = 0;
+    for (double x : v) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+      sum += x;
+    }
+    const std::string name = component_name(f.components[k]);
+    comps.push_back(name);
+    stats[name] = {{"min", lo}, {"max", hi}, {"mean", sum / double(v.size())}};
+  }
+  nlohmann::json j = {{"method", s.method},
+                      {"width", f.width},
+                      {"grid", {{"points_per_side", f.grid.n}, {"spacing", f.grid.spacing()}, {"origin", {0, 0, 0}},
+                                {"box_length", f.grid.length}}},
+                      {"components", comps},
+                      {"layout", "numpy shape (n, n, n, components), Fortran order: a[ix, iy, iz, c] at (ix, iy, iz) * spacing"},
+                      {"precision", s.precision == FieldPrecision::float32 ? "float32" : "float64"},
+                      {"files", files},
+                      {"stats", stats},
+                      {"timings", {{"field_s", t1 - t0}, {"write_s", omp_get_wtime() - t1}}}};
+  if (s.method == "fft") {
+    j["spline_order"] = s.fft.spline_order;
+    j["line_points"] = tm.line_points;
+    j["timings"]["deposit_s"] = tm.deposit;
+    j["timings"]["transform_s"] = tm.transform;
+  } else {
+    j["cutoff"] = s.direct.cutoff;
+  }
+  if (out) *out = std::move(f);
+  return j;
+}
+
+}  // namespace greenpack

@@ -1,0 +1,35 @@
+#pragma once
+// The coarse-graining step shared by `greenpack run` and `greenpack cg`: the
+// cg.* settings, checked before any work starts, and one field computed and
+// written as the chosen files with a JSON record of what was done.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cg/direct.hpp"
+#include "cg/fft_stress.hpp"
+#include "io/config.hpp"
+#include "io/field_file.hpp"
+
+namespace greenpack {
+
+struct CgSettings {
+  std::string method;  // fft, direct, none
+  FftParams fft;
+  DirectParams direct;
+  std::vector<StressComponent> components;
+  bool vti = false, npy = false;
+  FieldPrecision precision = FieldPrecision::float32;
+};
+
+// Errors name the cg.* key at fault.
+CgSettings cg_settings(const Config& cfg);
+
+// Computes the field of the signed states and writes DIR/STEM.vti, .npy (as
+// chosen); returns the record for run.json / STEM.json. `field` receives the
+// field if not null.
+nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s,
+                                 const std::string& dir, const std::string& stem, StressField* field = nullptr);
+
+}  // namespace greenpack
