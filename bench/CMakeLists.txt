@@ -7,3 +7,6 @@ set_target_properties(stream_triad PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_executable(protocol_bench protocol_bench.cpp)
 target_link_libraries(protocol_bench PRIVATE greenpack)
 set_target_properties(protocol_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(cg_bench cg_bench.cpp)
+target_link_libraries(cg_bench PRIVATE greenpack)
+set_target_properties(cg_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

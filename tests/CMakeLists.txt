@@ -11,6 +11,7 @@ add_executable(greenpack_tests
   test_protocol.cpp
   test_run_cli.cpp
   test_cg.cpp
+  test_cg_files.cpp
   ../apps/setup.cpp
   ../apps/cg_step.cpp
 )

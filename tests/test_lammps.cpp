@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 
@@ -9,6 +10,7 @@
 
 #include "cg/fft_stress.hpp"
 #include "helpers.hpp"
+#include "io/field_file.hpp"
 #include "io/lammps.hpp"
 #include "perturb/swelling.hpp"
 
@@ -142,4 +144,13 @@ TEST(Lammps, ContactDumpImportGivesTheNativeField) {
   std::printf("[ LAMMPS   ] contact dump import: %zu contacts, forces agree to %.1e, field to %.1e of its maximum\n",
               mine.size(), worst / scale, fworst / fpeak);
   EXPECT_LT(fworst, 1e-9 * fpeak);
+
+  // the same through the command line
+  const test::Cli r = test::run_cli("cg --quiet --lammps " + dir + "/atoms.dump " + dir + "/contacts.dump -o " + dir +
+                                    "/cg --set cg.precision=float64 --set cg.save_field=npy");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::vector<double> v = read_field_npy(dir + "/cg/stress.npy");
+  ASSERT_EQ(v.size(), 6 * b.grid.points());
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_EQ(0, std::memcmp(v.data() + k * b.grid.points(), b.data[k].data(), b.grid.points() * sizeof(double))) << k;
 }

@@ -229,7 +229,12 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
   }
 
   std::vector<AlignedVector<double>> grids(components.size());
-  for (auto& g : grids) g.assign(lay.total, 0.0);
+  for (auto& g : grids) {
+    g.resize(lay.total);  // uninitialised: zeroed below by all threads (first touch of ~1 GB)
+    double* a = g.data();
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (int z = 0; z < n; ++z) std::memset(a + std::size_t(z) * lay.plane, 0, lay.plane * sizeof(double));
+  }
   switch (p) {
     case 2: deposit_all<2>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
     case 4: deposit_all<4>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;

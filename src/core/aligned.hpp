@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace greenpack {
@@ -28,6 +29,12 @@ struct AlignedAllocator {
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) { ::operator delete(p, std::align_val_t(alignment(n * sizeof(T)))); }
+  // resize() leaves new elements default-initialised (for doubles: not
+  // zeroed), so a large grid can be first touched in parallel by its users
+  template <class U>
+  void construct(U* p) noexcept { ::new (static_cast<void*>(p)) U; }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) { ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...); }
   bool operator==(const AlignedAllocator&) const { return true; }
 };
 

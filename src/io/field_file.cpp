@@ -46,7 +46,7 @@ FieldPrecision parse_precision(const std::string& s, const std::string& key) {
 void write_field_vti(const std::string& path, const StressField& f, FieldPrecision precision) {
   const int n = f.grid.n;
   const std::uint64_t bytes = f.grid.points() * value_size(precision);
-  char spacing[64];
+  char spacing[96];
   std::snprintf(spacing, sizeof spacing, "%.17g %.17g %.17g", f.grid.spacing(), f.grid.spacing(), f.grid.spacing());
   const std::string extent = "0 " + std::to_string(n - 1) + " 0 " + std::to_string(n - 1) + " 0 " + std::to_string(n - 1);
   std::string head = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";

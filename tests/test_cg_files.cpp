@@ -1,0 +1,149 @@
+// Coarse-grained fields on disk and `greenpack cg`: the .vti read back by
+// VTK's own reader and the .npy by numpy with identical values; the command
+// on a run directory reproduces the run's response field; bad input is a
+// clear error.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "cg/fft_stress.hpp"
+#include "helpers.hpp"
+#include "io/contacts_file.hpp"
+#include "io/field_file.hpp"
+
+using namespace greenpack;
+
+namespace {
+
+std::string run_python(const std::string& script, const std::string& args) {
+  FILE* p = popen(("/usr/bin/python3 " + script + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  EXPECT_EQ(pclose(p), 0) << out;
+  return out;
+}
+
+StressField small_field() {
+  Packing pk = test::random_packing(4, 0.70, 0.08, 0.15, 17, 0.05, 0.2);
+  System sys(pk.particles, pk.box, test::default_engine(0.3));
+  sys.run(30);
+  static std::vector<ContactRecord> contacts;
+  contacts = contact_forces(sys);
+  return fft_stress({{&contacts, 1.0}}, pk.box, {StressComponent::zz, StressComponent::xy, StressComponent::xx});
+}
+
+}  // namespace
+
+TEST(FieldFiles, VtiAndNpyAreReadBackWithIdenticalValues) {
+  const StressField f = small_field();
+  const std::string d = test::temp_dir("field_files");
+  write_field_vti(d + "/f64.vti", f, FieldPrecision::float64);
+  write_field_npy(d + "/f64.npy", f, FieldPrecision::float64);
+  write_field_vti(d + "/f32.vti", f, FieldPrecision::float32);
+  write_field_npy(d + "/f32.npy", f, FieldPrecision::float32);
+  const std::string script = d + "/check.py";
+  // numpy and VTK read the files; the VTK arrays, reshaped to the numpy
+  // layout, must equal the .npy exactly; the float64 values go back to C++
+  std::ofstream(script) << R"(import sys, numpy as np, vtk
+from vtk.util.numpy_support import vtk_to_numpy
+d = sys.argv[1]
+for prec in ('f64', 'f32'):
+    a = np.load(d + '/' + prec + '.npy')
+    r = vtk.vtkXMLImageDataReader(); r.SetFileName(d + '/' + prec + '.vti'); r.Update()
+    img = r.GetOutput(); pd = img.GetPointData()
+    n = a.shape[0]
+    names = [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]
+    same = all(np.array_equal(vtk_to_numpy(pd.GetArray(k)).reshape((n, n, n), order='F'), a[..., k])
+               for k in range(a.shape[3]))
+    print(prec, 'shape', a.shape, 'dtype', a.dtype, 'dims', img.GetDimensions(), 'spacing %.12f' % img.GetSpacing()[0],
+          'arrays', ' '.join(names), 'vti_equals_npy', same)
+a = np.load(d + '/f64.npy')
+a.ravel(order='F').tofile(d + '/f64.raw')
+)";
+  const std::string out = run_python(script, d);
+  const std::string n = std::to_string(f.grid.n);
+  EXPECT_NE(out.find("f64 shape (" + n + ", " + n + ", " + n + ", 3) dtype float64 dims (" + n + ", " + n + ", " + n + ")"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("f32 shape (" + n + ", " + n + ", " + n + ", 3) dtype float32"), std::string::npos) << out;
+  EXPECT_NE(out.find("arrays sigma_zz sigma_xy sigma_xx vti_equals_npy True"), std::string::npos) << out;
+  char spacing[32];
+  std::snprintf(spacing, sizeof spacing, "spacing %.12f", f.grid.spacing());
+  EXPECT_NE(out.find(spacing), std::string::npos) << out;
+  EXPECT_EQ(out.find("False"), std::string::npos) << out;
+  // what numpy read is, bit for bit, the field in memory
+  std::ifstream raw(d + "/f64.raw", std::ios::binary);
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::vector<double> v(f.grid.points());
+    raw.read(reinterpret_cast<char*>(v.data()), std::streamsize(v.size() * 8));
+    ASSERT_TRUE(raw);
+    EXPECT_EQ(0, std::memcmp(v.data(), f.data[c].data(), v.size() * 8)) << c;
+  }
+  // and the float32 file holds the rounded values
+  std::vector<std::size_t> shape;
+  const std::vector<double> v32 = read_field_npy(d + "/f32.npy", &shape);
+  ASSERT_EQ(shape.size(), 4u);
+  for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < f.grid.points(); i += 97) ASSERT_EQ(v32[c * f.grid.points() + i], double(float(f.data[c][i])));
+}
+
+TEST(CgCli, RunDirectoryFieldIsReproducedByGreenpackCg) {
+  const std::string d = test::temp_dir("cg_cli") + "/point";
+  const std::string small = " --quiet --set packing.cells=6 --set perturbation.cluster_radius=1.2 --set perturbation.swelling=0.01";
+  const test::Cli r = test::run_cli("run -o " + d + small + " --set cg.precision=float64 --set cg.components=zz,xz");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(test::slurp(d + "/run.json"));
+  ASSERT_TRUE(j.contains("cg"));
+  EXPECT_EQ(j["cg"]["components"], nlohmann::json({"zz", "xz"}));
+  EXPECT_EQ(j["cg"]["grid"]["points_per_side"].get<int>(), 48);  // 8.48 d / 0.2 -> 43 -> 48
+  for (const char* f : {"response.vti", "response.npy"}) EXPECT_TRUE(std::filesystem::exists(d + "/" + f)) << f;
+
+  // the response field's mean is the change of the virial over the volume
+  Box box;
+  const auto fin = read_contacts(d + "/final.contacts", &box), ini = read_contacts(d + "/initial.contacts");
+  double dvirial = 0;
+  for (const auto& c : fin) dvirial += contact_moment(c.force, c.xi - c.xj, StressComponent::zz);
+  for (const auto& c : ini) dvirial -= contact_moment(c.force, c.xi - c.xj, StressComponent::zz);
+  EXPECT_NEAR(j["cg"]["stats"]["zz"]["mean"].get<double>(), dvirial / box.volume(), 1e-12 * std::fabs(j["cg"]["stats"]["zz"]["max"].get<double>()));
+  EXPECT_GT(j["cg"]["stats"]["zz"]["max"].get<double>(), 0.0);
+
+  // greenpack cg recomputes the same field from the contact lists
+  const std::string o = test::temp_dir("cg_cli") + "/again";
+  const test::Cli c = test::run_cli("cg " + d + " -o " + o + " --set cg.precision=float64 --set cg.components=zz,xz");
+  ASSERT_EQ(c.rc, 0) << c.out;
+  EXPECT_EQ(test::slurp(d + "/response.npy"), test::slurp(o + "/response.npy"));
+  const auto k = nlohmann::json::parse(test::slurp(o + "/response.json"));
+  EXPECT_EQ(k["field"], "sigma_f - sigma_i");
+
+  // one state's own stress: its mean is that state's virial over the volume
+  const test::Cli s = test::run_cli("cg " + d + " -o " + o + " --state initial --set cg.components=zz --set cg.save_field=npy");
+  ASSERT_EQ(s.rc, 0) << s.out;
+  double virial = 0;
+  for (const auto& c2 : ini) virial += contact_moment(c2.force, c2.xi - c2.xj, StressComponent::zz);
+  const auto st = nlohmann::json::parse(test::slurp(o + "/stress_initial.json"));
+  EXPECT_NEAR(st["stats"]["zz"]["mean"].get<double>(), virial / box.volume(), 1e-12 * virial / box.volume());
+  EXPECT_FALSE(std::filesystem::exists(o + "/stress_initial.vti"));
+}
+
+TEST(CgCli, BadInputIsAClearError) {
+  const std::string d = test::temp_dir("cg_bad");
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& k : {Case{"cg " + d, "has no initial.contacts"},
+                        Case{"cg " + d + " --set cg.components=zx", "cg.components"},
+                        Case{"cg " + d + " --set cg.save_field=png", "cg.save_field"},
+                        Case{"cg " + d + " --set cg.precision=half", "cg.precision"},
+                        Case{"cg " + d + " --set cg.spline_order=5", "cg.spline_order"},
+                        Case{"cg", "give either a run directory or --lammps"},
+                        Case{"cg --lammps " + d + "/a.dump " + d + "/c.dump", "cannot read LAMMPS dump"}}) {
+    const test::Cli r = test::run_cli(k.args);
+    EXPECT_NE(r.rc, 0) << k.args;
+    EXPECT_NE(r.out.find(k.expect), std::string::npos) << k.args << "\n" << r.out;
+  }
+}
