@@ -152,7 +152,7 @@ std::mutex& planner_mutex() {
 }  // namespace
 
 int auto_line_points(double longest_branch, double width) {
-  return std::clamp(int(std::ceil(3.5 + 1.5 * longest_branch / width)), 1, 32);
+  return std::clamp(std::max(5, int(std::ceil(3.0 + 1.5 * longest_branch / width))), 1, 32);
 }
 
 StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,

@@ -25,7 +25,7 @@ struct FftParams {
   double width = 1.0;     // w, in d
   double spacing = 0.2;   // largest grid spacing, in d
   int spline_order = 6;   // even, 2 .. 10
-  int line_points = 0;    // Gauss-Legendre points per branch; 0: ceil(3.5 + 1.5 L_max / w)
+  int line_points = 0;    // Gauss-Legendre points per branch; 0: max(5, ceil(3 + 1.5 L_max / w))
   int threads = 0;        // 0: OpenMP default
 };
 
@@ -34,8 +34,9 @@ struct SignedContacts {
   double sign;  // +1 or -1
 };
 
-// The automatic line_points: 5 for branches of about w, 7 for 2 w (measured
-// error against the direct method: 1.4e-7 and 2.4e-7 of the field's maximum).
+// The automatic line_points: 5 for branches up to 1.33 w, 6 for 2 w
+// (measured error against the direct method: 1.4e-7 and 2.4e-7 of the
+// field's maximum).
 int auto_line_points(double longest_branch, double width);
 
 // Wall time of the stages, for the benchmark.
