@@ -16,6 +16,7 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
 int cg_command(const std::string& run_dir, const std::vector<std::string>& lammps,
                const std::vector<std::string>& lammps_initial, const std::string& state, const std::string& config,
                const std::vector<std::string>& overrides, std::string out_dir);
+int analyze_command(const std::string& run_dir, const std::string& config, const std::vector<std::string>& overrides);
 }
 
 int main(int argc, char** argv) {
@@ -57,6 +58,13 @@ int main(int argc, char** argv) {
   cg->add_option("--set", cg_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
   cg->add_option("-o,--output", cg_out, "output directory (default: the run directory; out/cg for LAMMPS input)");
 
+  std::string an_run, an_config;
+  std::vector<std::string> an_sets;
+  auto* an = app.add_subcommand("analyze", "analyse a run directory's response field: profiles, maps, angular scan, theta_mu, xi_mu, Boussinesq");
+  an->add_option("run_dir", an_run, "a finished run directory with response.npy")->required()->check(CLI::ExistingDirectory);
+  an->add_option("--config", an_config, "TOML file with analysis.* keys")->check(CLI::ExistingFile);
+  an->add_option("--set", an_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +74,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return greenpack::simulate_command(config, sets, out);
     if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite);
+    if (*an) return greenpack::analyze_command(an_run, an_config, an_sets);
     if (*cg) return greenpack::cg_command(cg_run, cg_lammps, cg_lammps_initial, cg_state, cg_config, cg_sets, cg_out);
   } catch (const greenpack::Error& e) {
     std::fprintf(stderr, "greenpack: error: %s\n", e.what());

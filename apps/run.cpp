@@ -2,6 +2,7 @@
 // swelling, relaxation, F_app (calibrated if asked) -- written as a run directory.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis_step.hpp"
 #include "cg_step.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -68,6 +70,14 @@ void write_state_vtu(const std::string& path, const StateSnapshot& state, const 
   write_vtu(path, pts, {id, radius, disp, rel, contacts, force, normal});
 }
 
+// c0's position in the final state, wrapped into the box: the analysis origin.
+Vec3 centre_position(const ProtocolResult& r) {
+  const Particles& p = r.final_state.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] == r.c0_id) return {r.box.wrap(p.position[i].x), r.box.wrap(p.position[i].y), r.box.wrap(p.position[i].z)};
+  throw Error("the centre particle is missing from the final state");
+}
+
 }  // namespace
 
 int run_command(const std::string& config_path, const std::vector<std::string>& overrides, const std::string& out_dir,
@@ -94,6 +104,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   pp.fire.dt_max_factor = cfg.relaxation.fire_dt_max;
   if (pp.force_target == 0 && pp.swelling == 0) throw Error("perturbation.swelling = 0 and perturbation.force = 0: nothing perturbs the packing");
   const CgSettings cg = cg_settings(cfg);  // checked now, used after the relaxation
+  const AnalysisParams ap = analysis_settings(cfg);
 
   const Packing packing = make_packing(cfg);
   const auto t_pack = clock::now();
@@ -131,9 +142,18 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   write_state_vtu((dir / "final.vtu").string(), r.final_state, r.initial, r.box);
   const auto t_out = clock::now();
   // the response field sigma_f - sigma_i: both states in one pass, opposite signs
+  StressField field;
   const nlohmann::json cg_record = coarse_grain_step({{&r.final_state.contacts, +1.0}, {&r.initial.contacts, -1.0}},
-                                                     r.box, cg, dir.string(), "response");
+                                                     r.box, cg, dir.string(), "response", &field);
   const auto t_cg = clock::now();
+  const Vec3 c0 = centre_position(r);
+  nlohmann::json analysis = nullptr;
+  const bool has_zz = std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end();
+  if (has_zz)
+    analysis = analysis_step({field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force},
+                             ap, dir.string());
+  field = StressField();
+  const auto t_an = clock::now();
 
   const bool converged = r.converged();
   nlohmann::json j;
@@ -155,11 +175,14 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   j["particles"] = r.initial.particles.size();
   j["box_length"] = r.box.length;
   j["contacts"] = {{"initial", r.initial.contacts.size()}, {"final", r.final_state.contacts.size()}};
-  // analysis stages fill these (greenpack analyze); null until then
+  j["centre_position"] = {c0.x, c0.y, c0.z};
+  // the analysis fills these; null when the field has no sigma_zz (or cg.method = none)
   j["xi_mu"] = nullptr;
   j["theta_mu"] = nullptr;
   j["response"] = nullptr;
   j["fwhm_ratio"] = nullptr;
+  j["analysis"] = nullptr;
+  if (!analysis.is_null()) merge_analysis(j, analysis);
   j["relaxation"] = {{"method", pp.method}, {"initial", relax_json(r.initial_relax)}, {"final", relax_json(r.relax)}};
   nlohmann::json cal = nlohmann::json::array();
   for (const auto& c : r.calibration)
@@ -169,16 +192,24 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   j["cg"] = cg_record;
   j["timings"] = {{"packing_s", secs(t0, t_pack)}, {"protocol_s", secs(t_pack, t_relax)}, {"output_s", secs(t_relax, t_out)},
-                  {"cg_s", secs(t_out, t_cg)}, {"total_s", secs(t0, clock::now())}};
+                  {"cg_s", secs(t_out, t_cg)}, {"analysis_s", secs(t_cg, t_an)}, {"total_s", secs(t0, clock::now())}};
   j["files"] = {"initial.contacts", "final.contacts", "initial.vtu", "final.vtu"};
   if (!cg_record.is_null())
     for (const auto& f : cg_record["files"]) j["files"].push_back(f);
+  if (!analysis.is_null())
+    for (const auto& f : analysis["files"]) j["files"].push_back(f);
   write_json_file((dir / "run.json").string(), j);  // last: its presence marks a finished run
 
-  std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n  run directory: %s\n",
+  std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n",
               r.initial.particles.size(), cfg.contact.friction, r.swelling, r.apparent.apparent_force,
               (long long)r.relax.steps, converged ? "converged" : "NOT CONVERGED (step limit reached)",
-              r.calibrated ? "" : ", F_app NOT CALIBRATED to target", fs::absolute(dir).string().c_str());
+              r.calibrated ? "" : ", F_app NOT CALIBRATED to target");
+  if (!analysis.is_null())
+    std::printf("  response: %s, theta_mu = %.1f deg, xi_mu = %.2f d%s, Delta/Delta_B = %s\n",
+                analysis["response"].get<std::string>().c_str(), analysis["theta_mu"].get<double>(),
+                analysis["xi_mu"].get<double>(), analysis["spans_domain"].get<bool>() ? " (spans the domain)" : "",
+                analysis["fwhm_ratio"].is_null() ? "n/a (twin peak)" : std::to_string(analysis["fwhm_ratio"].get<double>()).c_str());
+  std::printf("  run directory: %s\n", fs::absolute(dir).string().c_str());
   return converged && r.calibrated ? 0 : 4;
 }
 

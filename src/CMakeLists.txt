@@ -14,6 +14,7 @@ add_library(greenpack
   perturb/apparent_force.cpp
   cg/direct.cpp
   cg/fft_stress.cpp
+  analysis/response.cpp
   perturb/swelling.cpp
   io/config.cpp
   io/checkpoint.cpp
@@ -22,6 +23,7 @@ add_library(greenpack
   io/vtk.cpp
   io/contacts_file.cpp
   io/field_file.cpp
+  io/csv.cpp
 )
 target_include_directories(greenpack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(greenpack PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP PkgConfig::FFTW3)

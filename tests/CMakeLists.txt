@@ -12,8 +12,10 @@ add_executable(greenpack_tests
   test_run_cli.cpp
   test_cg.cpp
   test_cg_files.cpp
+  test_analysis.cpp
   ../apps/setup.cpp
   ../apps/cg_step.cpp
+  ../apps/analysis_step.cpp
 )
 target_include_directories(greenpack_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 target_link_libraries(greenpack_tests PRIVATE greenpack GTest::gtest_main)

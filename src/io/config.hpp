@@ -47,6 +47,14 @@ struct Config {
     std::string precision = "float32";
   } cg;
   struct {
+    std::string layers = "0.2 0.5 0.85";             // plane depths, fractions of L/2
+    std::string layer_names = "top middle bottom";
+    std::string halves = "fold";                     // fold, upper, lower
+    std::string background = "subtract";             // subtract or keep <sigma>
+    double profile_bin = 0, angle_bin = 4, shell_width = 0.5, r_min_offset = 2, scan_limit = 0;
+    double tolerance_errors = 2, tolerance_fraction = 0.05;
+  } analysis;
+  struct {
     std::int64_t steps = 1000, checkpoint_every = 0;
     std::string restart;
   } simulate;

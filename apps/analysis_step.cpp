@@ -1,0 +1,155 @@
+#include "analysis_step.hpp"
+
+#include <omp.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/csv.hpp"
+
+namespace greenpack {
+
+namespace {
+
+std::vector<std::string> words(const std::string& s) {  // separated by spaces or commas
+  std::string t = s;
+  for (char& c : t)
+    if (c == ',') c = ' ';
+  std::istringstream in(t);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+AnalysisParams analysis_settings(const Config& cfg) {
+  AnalysisParams p;
+  p.layer_depths.clear();
+  for (const auto& w : words(cfg.analysis.layers)) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(w, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != w.size() || used == 0)
+      throw Error("analysis.layers: '" + w + "' is not a number (give fractions of L/2, e.g. \"0.2 0.5 0.85\")");
+    p.layer_depths.push_back(v);
+  }
+  p.layer_names = words(cfg.analysis.layer_names);
+  if (p.layer_names.size() != p.layer_depths.size())
+    throw Error("analysis.layer_names: " + std::to_string(p.layer_names.size()) + " names for " +
+                std::to_string(p.layer_depths.size()) + " analysis.layers");
+  p.halves = cfg.analysis.halves;
+  p.subtract_background = cfg.analysis.background == "subtract";
+  p.profile_bin = cfg.analysis.profile_bin;
+  p.angle_bin = cfg.analysis.angle_bin;
+  p.shell_width = cfg.analysis.shell_width;
+  p.r_min_offset = cfg.analysis.r_min_offset;
+  p.scan_limit = cfg.analysis.scan_limit;
+  p.tolerance_errors = cfg.analysis.tolerance_errors;
+  p.tolerance_fraction = cfg.analysis.tolerance_fraction;
+  p.threads = int(cfg.integration.threads);
+  validate(p);  // before any work
+  return p;
+}
+
+nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir) {
+  const double t0 = omp_get_wtime();
+  const AnalysisResult r = analyze_response(in, p);
+  const double t1 = omp_get_wtime();
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(run_dir) / "analysis";
+  fs::create_directories(dir);
+  const std::string units = "lengths in d, stress sigma_zz in k/d, angles in degrees";
+  const std::string bg = p.subtract_background ? " (background <sigma_zz> subtracted)" : " (background kept)";
+  nlohmann::json files = nlohmann::json::array();
+  auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) {
+    write_csv((dir / name).string(), what + bg + "; " + units, cols);
+    files.push_back("analysis/" + name);
+  };
+  nlohmann::json layers = nlohmann::json::array();
+  for (const auto& l : r.layers) {
+    csv("layer_" + l.name + "_map.csv", "xy map of sigma_zz at depth " + std::to_string(l.depth) + " d below/above c0 (" + p.halves + ")",
+        {{"x", &l.map_x}, {"y", &l.map_y}, {"sigma_zz", &l.map}, {"sigma_zz_upper", &l.map_upper}, {"sigma_zz_lower", &l.map_lower}});
+    std::vector<double> bous;
+    for (double rho : l.profile.x) bous.push_back(boussinesq_zz(in.apparent_force, rho, l.depth));
+    csv("layer_" + l.name + "_profile.csv", "circular average sigma(rho) at depth " + std::to_string(l.depth) + " d, Boussinesq with F = F_app",
+        {{"rho", &l.profile.x}, {"sigma_zz", &l.profile.mean}, {"stderr", &l.profile.stderr_}, {"count", &l.profile.count},
+         {"boussinesq", &bous}});
+    layers.push_back({{"name", l.name}, {"depth", l.depth}, {"profile", l.twin_peak ? "twin-peak" : "single-peak"},
+                      {"peak_rho", l.peak_rho}, {"peak_value", l.peak_value}, {"axis_value", l.axis_value},
+                      {"fwhm", l.twin_peak ? nlohmann::json(nullptr) : nlohmann::json(l.fwhm)},
+                      {"fwhm_ratio", l.twin_peak ? nlohmann::json(nullptr) : nlohmann::json(l.fwhm_ratio)},
+                      {"asymmetry", l.asymmetry}});
+  }
+  const LayerResult& bottom = *std::max_element(r.layers.begin(), r.layers.end(),
+                                                [](const LayerResult& a, const LayerResult& b) { return a.depth < b.depth; });
+  {
+    std::vector<double> fit(bottom.profile.x.size());
+    for (std::size_t i = 0; i < fit.size(); ++i) fit[i] = boussinesq_zz(r.boussinesq.fitted, bottom.profile.x[i], bottom.depth);
+    csv("bottom_references.csv", "bottom-layer profile against Boussinesq (F = F_app and fitted) and the fitted centre of dilatation",
+        {{"rho", &bottom.profile.x}, {"sigma_zz", &bottom.profile.mean}, {"boussinesq", &r.boussinesq.values},
+         {"boussinesq_fit", &fit}, {"dilatation_fit", &r.dilatation.values}});
+  }
+  csv("rho_z_map.csv", "azimuthal average sigma(rho, z) about the z axis through c0",
+      {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}});
+  {
+    std::vector<double> sr, st;
+    for (double rr : r.shell_r)
+      for (double t : r.angle_centres) sr.push_back(rr), st.push_back(t);
+    csv("angular_scan.csv", "sigma(r, theta): radial layers x polar-angle bins, theta signed by x",
+        {{"r", &sr}, {"theta", &st}, {"sigma_zz", &r.scan_mean}, {"stderr", &r.scan_stderr}, {"count", &r.scan_count}});
+    std::vector<double> c[9];
+    for (const auto& s : r.shells) {
+      if (!s.valid) continue;
+      const double v[9] = {s.r, s.theta_left, s.theta_right, s.theta_max, s.sigma_peak, s.sigma_axis, s.difference, s.tolerance,
+                           s.anisotropic ? 1.0 : 0.0};
+      for (int k = 0; k < 9; ++k) c[k].push_back(v[k]);
+    }
+    csv("shells.csv", "per radial layer from r_min: peak angles, D(r) = sigma(r, theta_max) - sigma(r, 0) and its tolerance",
+        {{"r", &c[0]}, {"theta_left", &c[1]}, {"theta_right", &c[2]}, {"theta_max", &c[3]}, {"sigma_peak", &c[4]},
+         {"sigma_axis", &c[5]}, {"D", &c[6]}, {"tolerance", &c[7]}, {"anisotropic", &c[8]}});
+    csv("angular_profile_mean.csv", "angular profile averaged over the anisotropic layers [r_min, xi_mu] (zeros if isotropic)",
+        {{"theta", &r.angle_centres}, {"sigma_zz", &r.mean_angular_profile}});
+  }
+  const double L = in.grid.length;
+  return {{"background", r.background},
+          {"asymmetry", r.asymmetry},
+          {"response", r.response},
+          {"xi_mu", r.xi_mu},
+          {"xi_mu_over_L", r.xi_mu / L},
+          {"isotropic", r.isotropic},
+          {"spans_domain", r.spans_domain},
+          {"theta_mu", r.theta_mu},
+          {"theta_mu_left", r.theta_mu_left},
+          {"theta_mu_right", r.theta_mu_right},
+          {"ell_mu", r.xi_mu / L * std::sin(r.theta_mu * 3.14159265358979323846 / 180)},
+          {"r_min", r.r_min},
+          {"scan_limit", r.scan_limit},
+          {"fwhm_ratio", bottom.twin_peak ? nlohmann::json(nullptr) : nlohmann::json(bottom.fwhm_ratio)},
+          {"delta_b_over_z", r.delta_b_over_z},
+          {"delta_b_note", "Delta_B = 2 z sqrt(2^(2/5) - 1) = 1.1305 z; the paper writes 1.113 z"},
+          {"layers", layers},
+          {"boussinesq", {{"force", in.apparent_force}, {"amplitude_ratio", number_or_null(r.boussinesq.amplitude_ratio)},
+                          {"l2_error", r.boussinesq.l2_error}, {"force_fit", r.boussinesq.fitted},
+                          {"fit_l2_error", r.boussinesq.fitted_l2_error}}},
+          {"dilatation", {{"amplitude_fit", r.dilatation.fitted}, {"fit_l2_error", r.dilatation.fitted_l2_error},
+                          {"fwhm_over_z", dilatation_fwhm_over_z()}}},
+          {"better_reference", r.better_reference},
+          {"source_radius", in.source_radius},
+          {"origin", {in.origin.x, in.origin.y, in.origin.z}},
+          {"files", files},
+          {"timings", {{"analysis_s", t1 - t0}, {"write_s", omp_get_wtime() - t1}}}};
+}
+
+void merge_analysis(nlohmann::json& run, const nlohmann::json& a) {
+  run["analysis"] = a;
+  for (const char* k : {"xi_mu", "theta_mu", "response", "fwhm_ratio"}) run[k] = a[k];
+}
+
+}  // namespace greenpack

@@ -1,0 +1,22 @@
+#pragma once
+// The analysis step shared by `greenpack run` and `greenpack analyze`: the
+// analysis.* settings (checked before any work), and one response field
+// analysed, its CSV tables written to DIR/analysis/ and its results returned
+// as JSON for run.json.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/response.hpp"
+#include "io/config.hpp"
+
+namespace greenpack {
+
+AnalysisParams analysis_settings(const Config& cfg);
+
+nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir);
+
+// Puts the scalars the sweep needs at the top level of run.json.
+void merge_analysis(nlohmann::json& run, const nlohmann::json& analysis);
+
+}  // namespace greenpack

@@ -1,0 +1,110 @@
+#pragma once
+// Analysis of one response field (DESIGN.md section 6): pure functions from
+// the sigma_zz field on the periodic grid, the source centre c0, the source
+// radius R_c and F_app to profiles, maps, the angular scan and the scalars
+// theta_mu, xi_mu, Delta / Delta_B and the Boussinesq and
+// centre-of-dilatation comparisons.
+//
+// Geometry: d = minimum image of (node - c0); the depth is |d_z| when the
+// +z and -z halves are folded (the default; "upper" / "lower" use one half);
+// rho = |(d_x, d_y)|, r = |d|, theta = the polar angle from the z axis,
+// signed by d_x (the 2D projection with a left and a right peak).
+// Units: lengths in d, stresses in k/d, forces in k d, angles in degrees.
+#include <string>
+#include <vector>
+
+#include "cg/grid.hpp"
+#include "core/vec3.hpp"
+
+namespace greenpack {
+
+struct AnalysisParams {
+  std::vector<double> layer_depths{0.2, 0.5, 0.85};  // fractions of L/2: top, middle, bottom
+  std::vector<std::string> layer_names{"top", "middle", "bottom"};
+  std::string halves = "fold";        // fold, upper (+z), lower (-z)
+  bool subtract_background = true;    // profiles, fits and classification use sigma - <sigma>
+  double profile_bin = 0;             // circular-profile and (rho, z) bin width, d (0: grid spacing)
+  double angle_bin = 4;               // degrees
+  double shell_width = 0.5;           // radial layers of the angular scan, d
+  double r_min_offset = 2;            // the scan starts at R_c + this, d
+  double scan_limit = 0;              // the scan ends here, d (0: L/2)
+  double tolerance_errors = 2;        // indistinguishable within this many combined standard errors
+  double tolerance_fraction = 0.05;   // ... or this fraction of sigma(r, theta_max)
+  int threads = 0;
+};
+
+struct AnalysisInput {
+  CgGrid grid;
+  const double* sigma_zz = nullptr;   // grid.points() values, x fastest
+  Vec3 origin;                        // c0
+  double source_radius = 0;           // R_c
+  double apparent_force = 0;          // F_app
+};
+
+struct Profile {                      // a binned 1D profile
+  std::vector<double> x, mean, stderr_, count;
+};
+
+struct LayerResult {
+  std::string name;
+  double depth = 0;                   // z of the plane below (and above) c0
+  std::vector<double> map_x, map_y, map, map_upper, map_lower;  // the xy map, one value per grid column
+  Profile profile;                    // circular average sigma(rho)
+  bool twin_peak = false;
+  double peak_rho = 0, peak_value = 0, axis_value = 0;
+  double fwhm = 0;                    // Delta (single-peak profiles; 0 otherwise)
+  double fwhm_ratio = 0;              // Delta / Delta_B
+  double asymmetry = 0;               // rms(upper - lower) / rms of the folded map
+};
+
+struct ReferenceFit {                 // a reference profile against the measured one
+  double amplitude_ratio = 0;         // measured / reference at the axis (reference with F = F_app)
+  double l2_error = 0;                // relative L2 error with F = F_app (Boussinesq only)
+  double fitted = 0;                  // least-squares amplitude (F_fit for Boussinesq)
+  double fitted_l2_error = 0;         // relative L2 error of the fitted reference
+  std::vector<double> values;         // the reference on the profile's bins (F = F_app, or fitted amplitude)
+};
+
+struct ShellResult {                  // one radial layer of the angular scan
+  double r = 0;
+  double theta_left = 0, theta_right = 0, theta_max = 0;
+  double sigma_peak = 0, sigma_axis = 0, difference = 0, tolerance = 0;
+  bool anisotropic = false, valid = false;
+};
+
+struct AnalysisResult {
+  double background = 0;              // <sigma_zz> over the box
+  double asymmetry = 0;               // rms(upper - lower) / rms(folded) over the (rho, z) map within the scan limit
+  std::vector<LayerResult> layers;
+  // (rho, z) map (folded or the chosen half), bins of profile_bin
+  std::vector<double> rz_rho, rz_z, rz_mean, rz_count;
+  int rz_nrho = 0, rz_nz = 0;
+  // angular scan: shells x angle bins
+  std::vector<double> shell_r, angle_centres;
+  std::vector<double> scan_mean, scan_stderr, scan_count;  // [shell * angles + bin]
+  std::vector<ShellResult> shells;
+  double r_min = 0, scan_limit = 0;
+  double xi_mu = 0;
+  bool isotropic = false, spans_domain = false;
+  double theta_mu = 0, theta_mu_left = 0, theta_mu_right = 0;
+  std::vector<double> mean_angular_profile;  // averaged over [r_min, xi_mu]
+  std::string response;               // "twin-peak" or "single-peak" (bottom layer)
+  ReferenceFit boussinesq, dilatation;
+  std::string better_reference;       // "boussinesq" or "dilatation"
+  double delta_b_over_z = 0;          // 2 sqrt(2^{2/5} - 1) = 1.1305
+};
+
+AnalysisResult analyze_response(const AnalysisInput& in, const AnalysisParams& params);
+
+// The checks analyze_response makes first; errors name the analysis.* key.
+void validate(const AnalysisParams& params);
+
+// The reference fields: Boussinesq sigma_zz = 3 F z^3 / (2 pi r^5), and the
+// centre of dilatation sigma_zz = A (3 cos^2 theta - 1) / r^3 = A (2 z^2 - rho^2) / r^5.
+double boussinesq_zz(double force, double rho, double z);
+double dilatation_zz(double amplitude, double rho, double z);
+// Their full widths at half height in units of the depth z.
+double boussinesq_fwhm_over_z();
+double dilatation_fwhm_over_z();
+
+}  // namespace greenpack

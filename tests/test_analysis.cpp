@@ -1,0 +1,243 @@
+// Response analysis on synthetic fields sampled on the grid: the Boussinesq
+// field, the centre of dilatation, a cone that fades into an isotropic
+// response at a known radius, the same with noise, an asymmetric field;
+// thread-count independence.
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "analysis/response.hpp"
+#include "helpers.hpp"
+#include "packing/disorder.hpp"
+
+using namespace greenpack;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+struct Synthetic {
+  CgGrid grid{144, 28.26};
+  Vec3 origin{14.13, 14.13, 14.13};  // the node (72, 72, 72)
+  std::vector<double> v;
+  // f(rho, depth, dx, dz)
+  explicit Synthetic(const std::function<double(double, double, double, double)>& f) {
+    v.resize(grid.points());
+    const double h = grid.spacing(), L = grid.length;
+    auto wrap = [&](double d) { return d - L * std::round(d / L); };
+    for (int z = 0; z < grid.n; ++z)
+      for (int y = 0; y < grid.n; ++y)
+        for (int x = 0; x < grid.n; ++x) {
+          const double dx = wrap(x * h - origin.x), dy = wrap(y * h - origin.y), dz = wrap(z * h - origin.z);
+          v[grid.index(x, y, z)] = f(std::hypot(dx, dy), std::fabs(dz), dx, dz);
+        }
+  }
+  AnalysisResult analyze(AnalysisParams p = {}, double force = 0.25) const {
+    p.subtract_background = false;  // the synthetic fields have no uniform part to remove
+    AnalysisInput in{grid, v.data(), origin, 2.0, force};
+    return analyze_response(in, p);
+  }
+};
+
+double boussinesq(double rho, double z) {
+  const double r = std::hypot(rho, z);
+  return r < 1 ? boussinesq_zz(0.25, 0, 1) : boussinesq_zz(0.25, rho, z);
+}
+
+// 1/r^2 times a cone at theta_c (width 6 degrees) inside r_fade, the
+// isotropic cos^3(theta) outside
+double cone(double rho, double z, double theta_c, double r_fade) {
+  const double r = std::max(std::hypot(rho, z), 1.0);
+  const double theta = std::atan2(rho, z) * 180 / pi;
+  if (r < r_fade) return std::exp(-0.5 * std::pow((theta - theta_c) / 6.0, 2)) / (r * r);
+  const double c = z / r;
+  return c * c * c / (r * r);
+}
+
+}  // namespace
+
+TEST(Analysis, ReferenceWidths) {
+  EXPECT_NEAR(boussinesq_fwhm_over_z(), 1.1305, 5e-5);
+  EXPECT_NEAR(dilatation_fwhm_over_z(), 1.0014, 5e-4);
+  // the Boussinesq field integrates to F over a plane
+  double s = 0;
+  for (double rho = 0.0005; rho < 2000; rho += 0.001) s += boussinesq_zz(0.25, rho, 1.0) * 2 * pi * rho * 0.001;
+  EXPECT_NEAR(s, 0.25, 1e-4);
+}
+
+TEST(Analysis, BoussinesqFieldIsSinglePeakAndIsotropic) {
+  const AnalysisResult r = Synthetic([](double rho, double z, double, double) { return boussinesq(rho, z); }).analyze();
+  for (const auto& l : r.layers) EXPECT_FALSE(l.twin_peak) << l.name;
+  EXPECT_EQ(r.response, "single-peak");
+  EXPECT_TRUE(r.isotropic);
+  EXPECT_EQ(r.xi_mu, 0.0);
+  EXPECT_EQ(r.theta_mu, 0.0);
+  const LayerResult& bottom = r.layers.back();
+  EXPECT_NEAR(bottom.fwhm_ratio, 1.0, 0.01);
+  EXPECT_NEAR(r.boussinesq.fitted, 0.25, 0.0025);
+  EXPECT_NEAR(r.boussinesq.amplitude_ratio, 1.0, 0.01);
+  EXPECT_LT(r.boussinesq.l2_error, 0.01);
+  EXPECT_EQ(r.better_reference, "boussinesq");
+  EXPECT_LT(r.asymmetry, 1e-12);
+}
+
+TEST(Analysis, CentreOfDilatationIsRecognised) {
+  const AnalysisResult r = Synthetic([](double rho, double z, double, double) {
+                             const double rr = std::max(std::hypot(rho, z), 1.0);
+                             return 0.05 * (2 * z * z - rho * rho) / std::pow(rr, 5);
+                           }).analyze();
+  EXPECT_EQ(r.better_reference, "dilatation");
+  EXPECT_NEAR(r.dilatation.fitted, 0.05, 0.0005);
+  EXPECT_LT(r.dilatation.fitted_l2_error, 0.01);
+  EXPECT_GT(r.boussinesq.fitted_l2_error, 0.05);
+  EXPECT_NEAR(r.layers.back().fwhm_ratio * boussinesq_fwhm_over_z(), dilatation_fwhm_over_z(), 0.01);
+}
+
+TEST(Analysis, ConeFadingIntoIsotropyGivesThetaAndXi) {
+  const AnalysisResult r =
+      Synthetic([](double rho, double z, double, double) { return cone(rho, z, 30.0, 9.0); }).analyze();
+  EXPECT_FALSE(r.isotropic);
+  EXPECT_FALSE(r.spans_domain);
+  EXPECT_NEAR(r.theta_mu, 30.0, 4.0);
+  EXPECT_NEAR(r.theta_mu_left, -30.0, 4.0);
+  EXPECT_NEAR(r.theta_mu_right, 30.0, 4.0);
+  EXPECT_NEAR(r.xi_mu, 9.0, 0.5);
+  EXPECT_EQ(r.layers.front().twin_peak, true);  // the top layer (z = 2.8 d) cuts the cone
+  std::printf("  cone: theta_mu %.2f (left %.2f right %.2f), xi_mu %.2f\n", r.theta_mu, r.theta_mu_left, r.theta_mu_right, r.xi_mu);
+
+  // a cone that never fades spans the domain
+  const AnalysisResult s =
+      Synthetic([](double rho, double z, double, double) { return cone(rho, z, 30.0, 1e9); }).analyze();
+  EXPECT_TRUE(s.spans_domain);
+  EXPECT_EQ(s.xi_mu, s.scan_limit);
+  EXPECT_EQ(s.response, "twin-peak");
+}
+
+TEST(Analysis, NoiseLeavesTheResultsWithinBounds) {
+  Rng rng(7);
+  std::vector<double> noise(CgGrid{144, 28.26}.points());
+  for (double& x : noise) x = rng.uniform(-1, 1);
+  std::size_t k = 0;
+  // 10 % multiplicative noise node by node
+  const AnalysisResult c = Synthetic([&](double rho, double z, double, double) {
+                             return cone(rho, z, 30.0, 9.0) * (1 + 0.1 * noise[k++]);
+                           }).analyze();
+  EXPECT_NEAR(c.theta_mu, 30.0, 4.0);
+  EXPECT_NEAR(c.xi_mu, 9.0, 0.5);
+  k = 0;
+  const AnalysisResult b = Synthetic([&](double rho, double z, double, double) {
+                             return boussinesq(rho, z) * (1 + 0.1 * noise[k++]);
+                           }).analyze();
+  EXPECT_TRUE(b.isotropic);
+  EXPECT_EQ(b.response, "single-peak");
+  EXPECT_NEAR(b.boussinesq.fitted, 0.25, 0.0025);
+  EXPECT_NEAR(b.layers.back().fwhm_ratio, 1.0, 0.02);
+}
+
+TEST(Analysis, AsymmetryIsReported) {
+  const AnalysisResult r = Synthetic([](double rho, double z, double, double dz) {
+                             return cone(rho, z, 30.0, 9.0) * (dz > 0 ? 1.3 : 1.0);
+                           }).analyze();
+  EXPECT_NEAR(r.asymmetry, 0.3 / 1.15, 0.01);  // (1.3 - 1) / mean(1.3, 1)
+  EXPECT_GT(r.layers.back().asymmetry, 0.2);
+  AnalysisParams upper;
+  upper.halves = "upper";
+  const AnalysisResult u = Synthetic([](double rho, double z, double, double dz) {
+                             return cone(rho, z, 30.0, 9.0) * (dz > 0 ? 1.3 : 1.0);
+                           }).analyze(upper);
+  EXPECT_NEAR(u.layers.back().map[0] / r.layers.back().map[0], 1.3 / 1.15, 1e-9);
+}
+
+TEST(Analysis, IndependentOfThreadCount) {
+  const Synthetic f([](double rho, double z, double, double) { return cone(rho, z, 24.0, 7.0); });
+  AnalysisParams p1, p2;
+  p1.threads = 1;
+  p2.threads = 2;
+  const AnalysisResult a = f.analyze(p1), b = f.analyze(p2);
+  EXPECT_EQ(0, std::memcmp(&a.background, &b.background, sizeof(double)));
+  EXPECT_EQ(a.xi_mu, b.xi_mu);
+  EXPECT_EQ(a.theta_mu, b.theta_mu);
+  EXPECT_EQ(0, std::memcmp(a.scan_mean.data(), b.scan_mean.data(), 8 * a.scan_mean.size()));
+}
+
+TEST(Analysis, BadParametersNameTheKey) {
+  const Synthetic f([](double, double, double, double) { return 1.0; });
+  AnalysisParams p;
+  p.angle_bin = 50;
+  EXPECT_THROW(f.analyze(p), Error);
+  p = {};
+  p.halves = "both";
+  try {
+    f.analyze(p);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("analysis.halves"), std::string::npos);
+  }
+}
+
+// ------------------------------------------------------------ real small runs
+
+namespace {
+
+nlohmann::json run_point(const std::string& name, double mu, double force) {
+  const std::string d = test::temp_dir("analysis_run") + "/" + name;
+  const test::Cli r = test::run_cli("run --quiet -o " + d + " --overwrite --set packing.cells=12 --set contact.friction=" +
+                                    std::to_string(mu) + " --set perturbation.force=" + std::to_string(force));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  auto j = nlohmann::json::parse(test::slurp(d + "/run.json"));
+  j["dir"] = d;
+  return j;
+}
+
+}  // namespace
+
+TEST(AnalysisRuns, FrictionlessIsTwinPeakAndHighFrictionSmallForceSinglePeak) {
+  // N = 4 * 12^3 = 6912, the 13-particle cluster
+  const auto a = run_point("mu0", 0.0, 0.25);
+  EXPECT_EQ(a["response"], "twin-peak");
+  EXPECT_GT(a["theta_mu"].get<double>(), 20.0);
+  EXPECT_TRUE(a["analysis"]["spans_domain"].get<bool>());
+  EXPECT_TRUE(a["fwhm_ratio"].is_null());
+  const auto b = run_point("mu10", 10.0, 0.005);
+  EXPECT_EQ(b["response"], "single-peak");
+  EXPECT_EQ(b["theta_mu"].get<double>(), 0.0);
+  EXPECT_EQ(b["xi_mu"].get<double>(), 0.0);
+  EXPECT_GT(b["fwhm_ratio"].get<double>(), 0.5);
+  for (const char* f : {"layer_bottom_map.csv", "layer_bottom_profile.csv", "rho_z_map.csv", "angular_scan.csv", "shells.csv",
+                        "angular_profile_mean.csv", "bottom_references.csv"})
+    EXPECT_TRUE(std::filesystem::exists(a["dir"].get<std::string>() + "/analysis/" + f)) << f;
+  // the tables open in numpy with the header's columns
+  const std::string out = [&] {
+    FILE* p = popen(("/usr/bin/python3 -c \"import numpy as np; t = np.genfromtxt('" + a["dir"].get<std::string>() +
+                     "/analysis/shells.csv', delimiter=',', names=True, skip_header=1); print(t.dtype.names[:4], len(t))\" 2>&1")
+                        .c_str(),
+                    "r");
+    std::string s;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) s += buf;
+    pclose(p);
+    return s;
+  }();
+  EXPECT_NE(out.find("('r', 'theta_left', 'theta_right', 'theta_max')"), std::string::npos) << out;
+
+  // re-analysis with other settings needs no re-simulation
+  const std::string d = a["dir"].get<std::string>();
+  const test::Cli r = test::run_cli("analyze " + d + " --set analysis.layers=0.3,0.9x --set analysis.layer_names=near,far");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.out.find("analysis.layers: '0.9x' is not a number"), std::string::npos) << r.out;
+  const test::Cli q = test::run_cli("analyze " + d + " --set analysis.angle_bin=6 --set analysis.layers=0.3,0.9 "
+                                    "--set analysis.layer_names=near,far");
+  ASSERT_EQ(q.rc, 0) << q.out;
+  const auto k = nlohmann::json::parse(test::slurp(d + "/run.json"));
+  EXPECT_EQ(k["analysis_config"]["angle_bin"].get<double>(), 6.0);
+  EXPECT_EQ(k["analysis"]["layers"].size(), 2u);
+  EXPECT_EQ(k["analysis"]["layers"][1]["name"], "far");
+  EXPECT_TRUE(std::filesystem::exists(d + "/analysis/layer_far_map.csv"));
+  EXPECT_EQ(k["response"], "twin-peak");
+}
