@@ -21,6 +21,7 @@ test: build
 
 bench: build
 	@./bench/run_bench.sh $(BUILD)
+	@./bench/run_cg_bench.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

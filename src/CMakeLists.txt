@@ -15,6 +15,7 @@ add_library(greenpack
   cg/direct.cpp
   cg/fft_stress.cpp
   analysis/response.cpp
+  sweep/power_law.cpp
   perturb/swelling.cpp
   io/config.cpp
   io/checkpoint.cpp
