@@ -17,6 +17,7 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
                const std::vector<std::string>& lammps_initial, const std::string& state, const std::string& config,
                const std::vector<std::string>& overrides, std::string out_dir);
 int analyze_command(const std::string& run_dir, const std::string& config, const std::vector<std::string>& overrides);
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs);
 }
 
 int main(int argc, char** argv) {
@@ -65,6 +66,16 @@ int main(int argc, char** argv) {
   an->add_option("--config", an_config, "TOML file with analysis.* keys")->check(CLI::ExistingFile);
   an->add_option("--set", an_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
 
+  std::string sw_config, sw_out = "out/sweep";
+  std::vector<std::string> sw_sets;
+  int sw_jobs = 1;
+  auto* sw = app.add_subcommand("sweep", "run the mu x F_app grid (sweep.friction, sweep.force): one run directory per point, resumable, then the summary and power laws");
+  sw->add_option("config", sw_config, "TOML configuration (default: built-in)")->check(CLI::ExistingFile);
+  sw->add_option("--set", sw_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  sw->add_option("-o,--output", sw_out, "sweep directory")->capture_default_str();
+  sw->add_option("--jobs", sw_jobs, "points run side by side (the cores are shared out)")->capture_default_str();
+  sw->footer("Exit status 5: some points failed (rerun the same command to retry only those).");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -74,6 +85,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return greenpack::simulate_command(config, sets, out);
     if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite);
+    if (*sw) return greenpack::sweep_command(sw_config, sw_sets, sw_out, sw_jobs);
     if (*an) return greenpack::analyze_command(an_run, an_config, an_sets);
     if (*cg) return greenpack::cg_command(cg_run, cg_lammps, cg_lammps_initial, cg_state, cg_config, cg_sets, cg_out);
   } catch (const greenpack::Error& e) {

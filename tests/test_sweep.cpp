@@ -1,9 +1,18 @@
-// Sweep analysis: power-law fits on synthetic data recover the exponents and
-// their standard errors.
+// Sweep: power-law fits on synthetic data recover the exponents and their
+// standard errors; a sweep killed with kill -9 resumes with identical results
+// and without redoing finished points.
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "helpers.hpp"
 #include "packing/disorder.hpp"
 #include "sweep/power_law.hpp"
 
@@ -74,4 +83,88 @@ TEST(PowerLaw, JointFitRecoversBothExponents) {
 TEST(PowerLaw, TooFewPointsIsNotAFit) {
   EXPECT_FALSE(fit_power_law({0.1, 1.0}, {1.0, 2.0}).valid);
   EXPECT_FALSE(fit_joint_power_law({0.1, 1.0, 2.0}, {1, 1, 2}, {1.0, 2.0, 3.0}).valid);
+}
+
+// ------------------------------------------------------------ the sweep runner
+
+namespace {
+
+const std::string tiny_sweep =
+    " --quiet --set packing.cells=8 --set perturbation.cluster_radius=1.2 --set sweep.friction=0,0.1,1"
+    " --set sweep.force=0.01,0.05";
+
+std::vector<std::string> point_dirs(const std::string& root) {
+  std::vector<std::string> v;
+  for (const auto& e : std::filesystem::directory_iterator(root + "/points")) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// summary.csv without its wall-time column
+std::string summary_without_times(const std::string& root) {
+  std::istringstream in(test::slurp(root + "/summary.csv"));
+  std::string out, line;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST(Sweep, KilledSweepResumesWithIdenticalResultsAndNoRepeatedWork) {
+  const std::string base = test::temp_dir("sweep");
+  const std::string a = base + "/whole", b = base + "/killed";
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+  const test::Cli whole = test::run_cli("sweep -o " + a + tiny_sweep);
+  ASSERT_EQ(whole.rc, 0) << whole.out;
+  ASSERT_EQ(point_dirs(a).size(), 6u);
+
+  // start the same sweep, kill -9 it once some but not all points are finished
+  const std::string cmd = std::string(GREENPACK_CLI) + " sweep -o " + b + tiny_sweep + " > " + base + "/killed.log 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  long pid = 0;
+  ASSERT_EQ(std::fscanf(p, "%ld", &pid), 1);
+  pclose(p);
+  auto finished = [&] {
+    std::vector<std::string> f;
+    if (std::filesystem::exists(b + "/points"))
+      for (const auto& d : point_dirs(b))
+        if (std::filesystem::exists(b + "/points/" + d + "/run.json")) f.push_back(d);
+    return f;
+  };
+  for (int k = 0; k < 6000 && finished().size() < 2; ++k) usleep(10000);
+  ASSERT_EQ(kill(pid_t(pid), SIGKILL), 0);
+  usleep(300000);  // the running point dies with the sweep (PR_SET_PDEATHSIG)
+  const auto before = finished();
+  ASSERT_GE(before.size(), 2u);
+  ASSERT_LT(before.size(), 6u) << "the sweep finished before it could be killed";
+  std::map<std::string, std::string> kept;
+  for (const auto& d : before) kept[d] = test::slurp(b + "/points/" + d + "/run.json");
+  usleep(500000);
+  EXPECT_EQ(finished().size(), before.size()) << "a point went on running after its sweep was killed";
+
+  const test::Cli resumed = test::run_cli("sweep -o " + b + tiny_sweep);
+  ASSERT_EQ(resumed.rc, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find(std::to_string(before.size()) + " finished, " + std::to_string(6 - before.size()) + " to run"),
+            std::string::npos) << resumed.out;
+  for (const auto& [d, json] : kept) EXPECT_EQ(json, test::slurp(b + "/points/" + d + "/run.json")) << d << " was redone";
+  // every point, resumed or not, equals the uninterrupted sweep's
+  EXPECT_EQ(point_dirs(a), point_dirs(b));
+  for (const auto& d : point_dirs(a))
+    EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
+  EXPECT_EQ(summary_without_times(a), summary_without_times(b));
+  // a finished sweep has nothing left to do
+  const test::Cli again = test::run_cli("sweep -o " + b + tiny_sweep);
+  EXPECT_NE(again.out.find("6 finished, 0 to run"), std::string::npos) << again.out;
+}
+
+TEST(Sweep, BadListsAreClearErrors) {
+  const std::string d = test::temp_dir("sweep_bad");
+  const test::Cli r = test::run_cli("sweep -o " + d + " --set sweep.friction=0,x");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("sweep.friction: 'x' is not a non-negative number"), std::string::npos) << r.out;
+  const test::Cli f = test::run_cli("sweep -o " + d + " --set sweep.force=0");
+  EXPECT_NE(f.out.find("sweep.force: '0' is not a positive number"), std::string::npos) << f.out;
+  const test::Cli j = test::run_cli("sweep -o " + d + " --jobs 0");
+  EXPECT_NE(j.out.find("--jobs must be >= 1"), std::string::npos) << j.out;
 }

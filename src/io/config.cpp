@@ -70,6 +70,8 @@ std::vector<Key> schema(Config& c) {
       {"analysis.scan_limit", &c.analysis.scan_limit, 0, 1e6, false, false, {}, "the scan ends here, d (0: L/2)"},
       {"analysis.tolerance_errors", &c.analysis.tolerance_errors, 0, 100, false, false, {}, "indistinguishable within this many combined standard errors"},
       {"analysis.tolerance_fraction", &c.analysis.tolerance_fraction, 0, 1, false, false, {}, "... or within this fraction of sigma(r, theta_max)"},
+      {"sweep.friction", &c.sweep.friction, 0, 0, false, false, {}, "greenpack sweep: the friction values (spaces or commas)"},
+      {"sweep.force", &c.sweep.force, 0, 0, false, false, {}, "greenpack sweep: the target F_app values"},
       {"relaxation.method", &c.relaxation.method, 0, 0, false, false, {"damped", "fire"}, "damped dynamics (the paper's protocol) or FIRE"},
       {"relaxation.tolerance", &c.relaxation.tolerance, 0, 1, true, true, {}, "converged when max|F| and max|T|/R <= tolerance x F0"},
       {"relaxation.max_steps", &c.relaxation.max_steps, 1, 1e12, false, false, {}, "step limit of one relaxation (hitting it is recorded as not converged)"},
@@ -185,6 +187,11 @@ void Config::set(const std::string& kv) {
   } catch (const toml::parse_error&) {
     t = toml::table{{"v", value}};  // a bare word is a string
   }
+  // a string key given a bare number (--set sweep.force=0.25) takes the text
+  bool string_key = false;
+  for (const auto& k : schema(*this))
+    if (k.name == key) string_key = std::holds_alternative<std::string*>(k.target);
+  if (string_key && !t.get("v")->is_string()) t = toml::table{{"v", value}};
   apply(*this, key, *t.get("v"), "--set ");
 }
 

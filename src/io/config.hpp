@@ -55,6 +55,10 @@ struct Config {
     double tolerance_errors = 2, tolerance_fraction = 0.05;
   } analysis;
   struct {
+    std::string friction = "0 0.05 10";  // mu values of the grid
+    std::string force = "0.25";          // target F_app values of the grid
+  } sweep;
+  struct {
     std::int64_t steps = 1000, checkpoint_every = 0;
     std::string restart;
   } simulate;
