@@ -18,6 +18,7 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
                const std::vector<std::string>& overrides, std::string out_dir);
 int analyze_command(const std::string& run_dir, const std::string& config, const std::vector<std::string>& overrides);
 int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs);
+int report_command(const std::string& sweep_dir);
 }
 
 int main(int argc, char** argv) {
@@ -76,6 +77,10 @@ int main(int argc, char** argv) {
   sw->add_option("--jobs", sw_jobs, "points run side by side (the cores are shared out)")->capture_default_str();
   sw->footer("Exit status 5: some points failed (rerun the same command to retry only those).");
 
+  std::string rp_dir;
+  auto* rp = app.add_subcommand("report", "write SWEEP_DIR/report/index.html: every figure of the paper from a sweep (gnuplot PNG + SVG)");
+  rp->add_option("sweep_dir", rp_dir, "a sweep directory (greenpack sweep)")->required()->check(CLI::ExistingDirectory);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -85,6 +90,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return greenpack::simulate_command(config, sets, out);
     if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite);
+    if (*rp) return greenpack::report_command(rp_dir);
     if (*sw) return greenpack::sweep_command(sw_config, sw_sets, sw_out, sw_jobs);
     if (*an) return greenpack::analyze_command(an_run, an_config, an_sets);
     if (*cg) return greenpack::cg_command(cg_run, cg_lammps, cg_lammps_initial, cg_state, cg_config, cg_sets, cg_out);

@@ -26,6 +26,7 @@
 #include "core/progress.hpp"
 #include "io/csv.hpp"
 #include "io/json_file.hpp"
+#include "report/report.hpp"
 #include "sweep/power_law.hpp"
 
 namespace greenpack {
@@ -243,7 +244,16 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
   const nlohmann::json s = summarize_sweep(out_dir);
   std::printf("greenpack sweep: %zu of %zu points finished%s\n  summary: %s\n", s["points"].size(), all.size(),
               failed ? " (some failed: rerun to retry them)" : "", fs::absolute(root / "summary.csv").string().c_str());
+  const ReportResult r = write_report(out_dir);
+  std::printf("  report: %s (%d figures, %d not drawn for want of points)\n", r.index.c_str(), r.figures, r.missing);
   return failed ? 5 : 0;
+}
+
+int report_command(const std::string& sweep_dir) {
+  summarize_sweep(sweep_dir);  // the summary of whatever is finished now
+  const ReportResult r = write_report(sweep_dir);
+  std::printf("greenpack report: %d figures, %d not drawn for want of points\n  report: %s\n", r.figures, r.missing, r.index.c_str());
+  return 0;
 }
 
 }  // namespace greenpack

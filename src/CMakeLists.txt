@@ -16,6 +16,7 @@ add_library(greenpack
   cg/fft_stress.cpp
   analysis/response.cpp
   sweep/power_law.cpp
+  report/report.cpp
   perturb/swelling.cpp
   io/config.cpp
   io/checkpoint.cpp

@@ -14,6 +14,7 @@ add_executable(greenpack_tests
   test_cg_files.cpp
   test_analysis.cpp
   test_sweep.cpp
+  test_report.cpp
   ../apps/setup.cpp
   ../apps/cg_step.cpp
   ../apps/analysis_step.cpp

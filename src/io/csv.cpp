@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
 
@@ -31,6 +33,39 @@ void write_csv(const std::string& path, const std::string& comment, const std::v
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw Error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+}
+
+const std::vector<double>& CsvTable::operator[](const std::string& name) const {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return columns[k];
+  throw Error("csv table has no column '" + name + "'");
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read " + path);
+  CsvTable t;
+  std::string line;
+  while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+  }
+  {
+    std::istringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) t.names.push_back(c);
+  }
+  t.columns.resize(t.names.size());
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::size_t k = 0, pos = 0;
+    while (k < t.names.size()) {
+      const std::size_t end = line.find(',', pos);
+      const std::string cell = line.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+      t.columns[k++].push_back(cell == "nan" ? std::nan("") : std::strtod(cell.c_str(), nullptr));
+      if (end == std::string::npos) break;
+      pos = end + 1;
+    }
+    if (k != t.names.size()) throw Error(path + ": a row has " + std::to_string(k) + " of " + std::to_string(t.names.size()) + " columns");
+  }
+  return t;
 }
 
 }  // namespace greenpack

@@ -1,0 +1,588 @@
+#include "report/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/box.hpp"
+#include "core/error.hpp"
+#include "io/contacts_file.hpp"
+#include "io/csv.hpp"
+
+namespace greenpack {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Point {
+  double mu = 0, force = 0;
+  fs::path dir;
+  json row;    // the summary row
+  json run;    // run.json
+};
+
+struct Figure {
+  int number;
+  std::string name, title, caption, missing;
+};
+
+std::string fmt(double v, int digits = 3) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? std::string("&lt;") : c == '>' ? std::string("&gt;") : c == '&' ? std::string("&amp;") : std::string(1, c);
+  return o;
+}
+
+class Report {
+ public:
+  explicit Report(const fs::path& root) : root_(root), out_(root / "report") {
+    std::ifstream in(root / "summary.json");
+    if (!in) throw Error("sweep directory " + root.string() + " has no summary.json (run greenpack sweep on it first)");
+    in >> summary_;
+    for (const auto& r : summary_["points"]) {
+      Point p;
+      p.mu = r["friction"];
+      p.force = r["force_target"];
+      p.dir = root / "points" / r["dir"].get<std::string>();
+      p.row = r;
+      std::ifstream rj(p.dir / "run.json");
+      if (rj) rj >> p.run;
+      if (p.run.contains("analysis") && p.run["analysis"].is_object()) points_.push_back(std::move(p));
+    }
+    fs::create_directories(out_);
+    for (const auto& p : points_) forces_.push_back(p.force);
+    std::sort(forces_.begin(), forces_.end());
+    forces_.erase(std::unique(forces_.begin(), forces_.end()), forces_.end());
+  }
+
+  ReportResult build();
+
+ private:
+  // points at force f, by friction
+  std::vector<const Point*> at_force(double f) const {
+    std::vector<const Point*> v;
+    for (const auto& p : points_)
+      if (p.force == f) v.push_back(&p);
+    std::sort(v.begin(), v.end(), [](auto a, auto b) { return a->mu < b->mu; });
+    return v;
+  }
+  std::vector<const Point*> at_friction(double mu) const {
+    std::vector<const Point*> v;
+    for (const auto& p : points_)
+      if (p.mu == mu) v.push_back(&p);
+    std::sort(v.begin(), v.end(), [](auto a, auto b) { return a->force < b->force; });
+    return v;
+  }
+  // the friction of the sweep nearest `mu` (log distance; 0 only matches 0)
+  double nearest_mu(double mu) const {
+    double best = -1, dist = 1e300;
+    for (const auto& p : points_) {
+      const double d = (mu == 0 || p.mu == 0) ? (mu == p.mu ? 0 : 1e200) : std::fabs(std::log(p.mu / mu));
+      if (d < dist) dist = d, best = p.mu;
+    }
+    return best;
+  }
+  const Point* find(double mu, double f) const {
+    for (const auto& p : points_)
+      if (p.mu == mu && p.force == f) return &p;
+    return nullptr;
+  }
+  double fmax() const { return forces_.empty() ? 0 : forces_.back(); }
+  std::string label(const Point& p) const { return "{/Symbol m} = " + fmt(p.mu) + ", F_{app} = " + fmt(p.force); }
+
+  std::string dat(const std::string& name, const std::string& header, const std::function<void(std::ostream&)>& body) {
+    const fs::path path = out_ / name;
+    std::ofstream o(path);
+    o << "# " << header << "\n";
+    o.precision(9);
+    body(o);
+    return name;
+  }
+
+  // writes NAME.gp (png and svg from the same commands) and runs gnuplot
+  void render(Figure& f, int width, int height, const std::string& body) {
+    const std::string gp = f.name + ".gp";
+    std::ofstream o(out_ / gp);
+    o << "# greenpack report, Figure " << f.number << ": " << f.title << "\n"
+      << "# Made from the .dat files beside this script; edit and run `gnuplot " << gp << "` to restyle.\n"
+      << "do for [fmt in \"png svg\"] {\n"
+      << "  if (fmt eq \"png\") { set terminal pngcairo size " << width << "," << height << " enhanced font \"Sans,10\" } "
+      << "else { set terminal svg size " << width << "," << height << " enhanced font \"Sans,10\" background rgb \"white\" }\n"
+      << "  set output sprintf(\"" << f.name << ".%s\", fmt)\n"
+      << "  reset\n" << body << "\n  unset multiplot\n  unset output\n}\n";
+    o.close();
+    const std::string cmd = "cd '" + out_.string() + "' && gnuplot '" + gp + "' > '" + f.name + ".log' 2>&1";
+    if (std::system(cmd.c_str()) != 0) {
+      std::ifstream log(out_ / (f.name + ".log"));
+      std::stringstream s;
+      s << log.rdbuf();
+      throw Error("gnuplot failed on " + (out_ / gp).string() + " (is Debian gnuplot-nox installed?): " + s.str());
+    }
+    fs::remove(out_ / (f.name + ".log"));
+  }
+
+  fs::path root_, out_;
+  json summary_;
+  std::vector<Point> points_;
+  std::vector<double> forces_;
+  std::vector<Figure> figures_;
+  std::map<std::string, std::vector<std::string>> data_;  // figure name -> data files
+};
+
+// particle positions by id from a contact list (every particle of a dense packing has contacts)
+std::map<std::int64_t, Vec3> positions(const std::string& path, Box* box) {
+  std::map<std::int64_t, Vec3> m;
+  for (const auto& c : read_contacts(path, box)) {
+    m.emplace(c.id_i, c.xi);
+    m.emplace(c.id_j, c.xj);
+  }
+  return m;
+}
+
+}  // namespace
+
+ReportResult Report::build() {
+  const double F = fmax();
+  auto missing = [&](Figure f, const std::string& why) {
+    f.missing = why;
+    figures_.push_back(f);
+  };
+  auto use = [&](Figure f, const std::vector<std::string>& files) {
+    data_[f.name] = files;
+    figures_.push_back(f);
+  };
+  const auto series = at_force(F);
+
+  {  // Fig. 2: snapshots shaded by displacement
+    Figure f{2, "fig02_snapshots", "particles shaded by their displacement relative to the mean", "", ""};
+    std::vector<const Point*> pick;
+    if (!series.empty()) pick.push_back(series.front());
+    if (series.size() > 1) pick.push_back(series.back());
+    if (pick.empty()) {
+      missing(f, "no point in the sweep");
+    } else {
+      std::vector<std::string> files;
+      std::string body = "set multiplot layout 1," + std::to_string(pick.size()) +
+                         "\nset size ratio -1\nset xlabel 'x (d)'\nset ylabel 'z (d)'\nset cblabel '|u| / <|u|>'\nset palette rgb 33,13,10\n";
+      for (std::size_t k = 0; k < pick.size(); ++k) {
+        Box box;
+        const auto a = positions((pick[k]->dir / "initial.contacts").string(), &box);
+        const auto b = positions((pick[k]->dir / "final.contacts").string(), nullptr);
+        const auto c0v = pick[k]->run["centre_position"];
+        const Vec3 c0{c0v[0], c0v[1], c0v[2]};
+        double mean = 0;
+        std::vector<std::pair<Vec3, double>> slab;
+        for (const auto& [id, x] : b) {
+          const auto it = a.find(id);
+          if (it == a.end()) continue;
+          const double u = norm(box.min_image(x, it->second));
+          mean += u / double(b.size());
+          const Vec3 d = box.min_image(x, c0);
+          if (std::fabs(d.y) < 0.5 && std::fabs(d.x) < 12 && std::fabs(d.z) < 12) slab.push_back({d, u});
+        }
+        const std::string name = f.name + "_" + std::to_string(k) + ".dat";
+        dat(name, "x z |u|/<|u|> of the particles within 0.5 d of the xz plane through c0; " + label(*pick[k]), [&](std::ostream& o) {
+          for (const auto& [d, u] : slab) o << d.x << " " << d.z << " " << u / mean << "\n";
+        });
+        files.push_back(name);
+        body += "set title '" + label(*pick[k]) + " (" + pick[k]->run["analysis"]["response"].get<std::string>() + ")'\n"
+                "plot '" + name + "' u 1:2:3 with points pt 7 ps 0.9 lc palette notitle\n";
+      }
+      f.caption = "Particles within 0.5 d of the xz plane through the source, shaded by |u|/<|u|> (the displacement from the "
+                  "unperturbed state over its mean); F_app = " + fmt(F) + ", lowest and highest friction of the sweep.";
+      render(f, 560 * int(pick.size()), 520, body);
+      use(f, files);
+    }
+  }
+
+  {  // Fig. 3: xy maps, rows = friction, columns = layers
+    Figure f{3, "fig03_xy_maps", "stress response in planes normal to the force", "", ""};
+    std::vector<const Point*> rows;
+    for (double m : {0.0, 0.05, 10.0}) {
+      const Point* p = find(nearest_mu(m), F);
+      if (p && std::find(rows.begin(), rows.end(), p) == rows.end()) rows.push_back(p);
+    }
+    if (rows.empty()) {
+      missing(f, "no point at the largest F_app");
+    } else {
+      std::vector<std::string> files;
+      const auto layers = rows[0]->run["analysis"]["layers"];
+      std::string body = "set multiplot layout " + std::to_string(rows.size()) + "," + std::to_string(layers.size()) +
+                         "\nset size ratio -1\nset palette rgb 33,13,10\nunset key\nset tics font ',8'\n";
+      for (std::size_t r = 0; r < rows.size(); ++r)
+        for (const auto& l : layers) {
+          const std::string lname = l["name"];
+          const CsvTable t = read_csv((rows[r]->dir / "analysis" / ("layer_" + lname + "_map.csv")).string());
+          // regular grid ordered y-major, x ascending, every other node at most 150 per side
+          const auto& X = t["x"];
+          const auto& Y = t["y"];
+          const auto& S = t["sigma_zz"];
+          const std::size_t n = std::size_t(std::llround(std::sqrt(double(t.rows()))));
+          const std::size_t step = std::max<std::size_t>(1, n / 150);
+          std::vector<std::size_t> order(n);
+          for (std::size_t i = 0; i < n; ++i) order[i] = i;
+          std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return X[a] < X[b]; });
+          const std::string name = f.name + "_" + std::to_string(r) + "_" + lname + ".dat";
+          dat(name, "x y sigma_zz at the " + lname + " layer (depth " + fmt(l["depth"].get<double>()) + " d); " + label(*rows[r]),
+              [&](std::ostream& o) {
+                std::vector<std::size_t> yorder(n);
+                for (std::size_t i = 0; i < n; ++i) yorder[i] = i * n;
+                std::sort(yorder.begin(), yorder.end(), [&](std::size_t a, std::size_t b) { return Y[a] < Y[b]; });
+                for (std::size_t yi = 0; yi < n; yi += step) {
+                  for (std::size_t xi = 0; xi < n; xi += step) {
+                    const std::size_t k = yorder[yi] + order[xi];
+                    o << X[k] << " " << Y[k] << " " << S[k] << "\n";
+                  }
+                  o << "\n";
+                }
+              });
+          files.push_back(name);
+          body += "set title \"" + label(*rows[r]) + ", " + lname + "\" font ',9'\nplot '" + name + "' u 1:2:3 with image\n";
+        }
+      f.caption = "sigma_zz - <sigma_zz> in the top, middle and bottom planes (depths 0.2, 0.5, 0.85 of L/2 from the source, "
+                  "the +z and -z halves folded); rows: friction of the sweep nearest 0, 0.05 and 10 at F_app = " + fmt(F) +
+                  "; each panel has its own colour scale.";
+      render(f, 330 * int(layers.size()), 300 * int(rows.size()), body);
+      use(f, files);
+    }
+  }
+
+  // profiles of the bottom layer for a list of points
+  auto profiles = [&](Figure f, const std::vector<const Point*>& pts, const std::string& key_of, bool with_boussinesq,
+                      const std::string& caption) {
+    if (pts.size() < 2) return missing(f, "needs at least two points (" + key_of + ")");
+    std::vector<std::string> files;
+    std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)'\nset key top right\nplot ";
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
+      const std::string name = f.name + "_" + std::to_string(k) + ".dat";
+      dat(name, "rho sigma_zz boussinesq(F_app) at the bottom layer; " + label(*pts[k]), [&](std::ostream& o) {
+        for (std::size_t i = 0; i < t.rows(); ++i) o << t["rho"][i] << " " << t["sigma_zz"][i] << " " << t["boussinesq"][i] << "\n";
+      });
+      files.push_back(name);
+      const std::string title = key_of == "mu" ? "{/Symbol m} = " + fmt(pts[k]->mu) : "F_{app} = " + fmt(pts[k]->force);
+      body += std::string(k ? ", \\\n     " : "") + "'" + name + "' u 1:2 w l lw 2 lc " + std::to_string(k + 1) + " t '" + title + "'";
+      if (with_boussinesq) body += ", '" + name + "' u 1:3 w l dt 2 lc " + std::to_string(k + 1) + " notitle";
+    }
+    f.caption = caption;
+    render(f, 760, 520, body);
+    use(f, files);
+  };
+  profiles({4, "fig04_profiles_mu", "bottom-layer profiles against friction", "", ""}, series, "mu", false,
+           "Circularly averaged sigma_zz - <sigma_zz> at the bottom layer, F_app = " + fmt(F) + ", every friction of the sweep.");
+  {
+    const double m = nearest_mu(0.01);
+    profiles({5, "fig05_profiles_force", "bottom-layer profiles against F_app", "", ""}, at_friction(m), "F", false,
+             "Bottom-layer profiles at mu = " + fmt(m) + " (the sweep's friction nearest the paper's 0.01) for every F_app.");
+  }
+
+  {  // Fig. 6: (rho, z) maps
+    Figure f{6, "fig06_rho_z_maps", "stress response in planes parallel to the force", "", ""};
+    std::vector<const Point*> pick = series;
+    if (pick.size() > 6) {
+      std::vector<const Point*> p6;
+      for (std::size_t k = 0; k < 6; ++k) p6.push_back(pick[k * (pick.size() - 1) / 5]);
+      pick = p6;
+    }
+    if (pick.empty()) {
+      missing(f, "no point at the largest F_app");
+    } else {
+      std::vector<std::string> files;
+      const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
+      std::string body = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) +
+                         "\nset size ratio -1\nset palette rgb 33,13,10\nunset key\nset xlabel '{/Symbol r} (d)'\nset ylabel 'z (d)'\nset yrange [*:*] reverse\n";
+      for (std::size_t k = 0; k < pick.size(); ++k) {
+        const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
+        // mirrored in rho, z downward; rows of the table are rho-major, z ascending
+        std::map<double, std::map<double, double>> grid;
+        for (std::size_t i = 0; i < t.rows(); ++i)
+          if (t["count"][i] > 0) grid[t["z"][i]][t["rho"][i]] = t["sigma_zz"][i];
+        const std::string name = f.name + "_" + std::to_string(k) + ".dat";
+        dat(name, "rho (mirrored) z sigma_zz azimuthal average; " + label(*pick[k]), [&](std::ostream& o) {
+          std::size_t width = 0;
+          for (const auto& [z, row] : grid) width = std::max(width, row.size());
+          for (const auto& [z, row] : grid) {
+            if (row.size() != width) continue;  // keep a full rectangle
+            for (auto it = row.rbegin(); it != row.rend(); ++it) o << -it->first << " " << z << " " << it->second << "\n";
+            for (const auto& [rho, v] : row) o << rho << " " << z << " " << v << "\n";
+            o << "\n";
+          }
+        });
+        files.push_back(name);
+        body += "set title \"" + label(*pick[k]) + "\" font ',9'\nplot '" + name + "' u 1:2:3 with image\n";
+      }
+      f.caption = "Azimuthal average of sigma_zz - <sigma_zz> about the z axis through the source (rho mirrored, depth "
+                  "downward, +z and -z folded), F_app = " + fmt(F) + ".";
+      render(f, 400 * cols, 380 * rows, body);
+      use(f, files);
+    }
+  }
+  {
+    const double m = nearest_mu(10);
+    profiles({7, "fig07_boussinesq", "bottom-layer profiles and the Boussinesq field", "", ""}, at_friction(m), "F", true,
+             "Bottom-layer profiles at mu = " + fmt(m) + " for every F_app (solid) and the Boussinesq field 3 F z^3/(2 pi r^5) "
+             "with F = F_app, no free parameter (dashed).");
+  }
+
+  {  // Fig. 8: FWHM ratios
+    Figure f{8, "fig08_fwhm", "full width at half height over the Boussinesq width", "", ""};
+    std::map<double, std::vector<const Point*>> by_mu;
+    for (const auto& p : points_)
+      if (p.row["fwhm_ratio"].is_number()) by_mu[p.mu].push_back(&p);
+    if (by_mu.empty()) {
+      missing(f, "no single-peak point in the sweep");
+    } else {
+      const std::string name = dat(f.name + ".dat", "mu F_app Delta/Delta_B shifted (index of mu) Delta/Delta_B", [&](std::ostream& o) {
+        int shift = 0;
+        for (const auto& [mu, pts] : by_mu) {
+          for (const Point* p : pts) o << mu << " " << p->force << " " << p->row["fwhm_ratio"].get<double>() + shift << " "
+                                       << p->row["fwhm_ratio"].get<double>() << "\n";
+          o << "\n\n";
+          ++shift;
+        }
+      });
+      std::string body = "set logscale x\nset xlabel 'F_{app} (kd)'\nset ylabel '{/Symbol D}/{/Symbol D}_B (shifted by one per {/Symbol m})'\nset key outside right\nplot ";
+      int k = 0;
+      for (const auto& [mu, pts] : by_mu) {
+        body += std::string(k ? ", \\\n     " : "") + "'" + name + "' index " + std::to_string(k) + " u 2:3 w lp pt 7 t '{/Symbol m} = " + fmt(mu) +
+                "', " + std::to_string(k + 1) + " w l dt 3 lc " + std::to_string(k + 1) + " notitle";
+        ++k;
+      }
+      f.caption = "Delta/Delta_B of the single-peak bottom profiles, Delta_B = 2z sqrt(2^{2/5} - 1) = 1.1305 z (the paper prints "
+                  "1.113 z); each friction shifted by one unit, dotted lines at ratio 1.";
+      render(f, 760, 520, body);
+      use(f, {name});
+    }
+  }
+
+  // the point that shows the angular construction: mu nearest 0.05 at F max, anisotropic if possible
+  const Point* scan = find(nearest_mu(0.05), F);
+  {  // Fig. 9: angular scan
+    Figure f{9, "fig09_angular_scan", "scanning the response over angle and radius", "", ""};
+    if (!scan) {
+      missing(f, "no point at the largest F_app");
+    } else {
+      const CsvTable t = read_csv((scan->dir / "analysis" / "angular_scan.csv").string());
+      const double limit = scan->run["analysis"]["scan_limit"];
+      const std::string name = dat(f.name + ".dat", "theta r r^2 sigma_zz; " + label(*scan), [&](std::ostream& o) {
+        double last = -1;
+        for (std::size_t i = 0; i < t.rows(); ++i) {
+          if (t["r"][i] > limit) break;
+          if (t["r"][i] != last && last >= 0) o << "\n";
+          last = t["r"][i];
+          const double v = t["sigma_zz"][i];
+          o << t["theta"][i] << " " << t["r"][i] << " " << (std::isnan(v) ? 0.0 : v * t["r"][i] * t["r"][i]) << "\n";
+        }
+      });
+      const std::string body = "set palette rgb 33,13,10\nset xlabel '{/Symbol q} (degrees, signed by x)'\nset ylabel 'r (d)'\n"
+                               "set cblabel 'r^2 {/Symbol s}_{zz}'\nset title \"" + label(*scan) + "\"\nset arrow from 0,graph 0 to 0,graph 1 nohead dt 2 lc rgb 'white' front\n"
+                               "plot '" + name + "' u 1:2:3 with image notitle";
+      f.caption = "sigma_zz(r, theta) in 0.5 d radial layers and 4 degree bins, times r^2 to show the direction of the largest "
+                  "stress at every distance; dashed: the isotropic direction theta = 0. " + label(*scan) + ".";
+      render(f, 760, 560, body);
+      use(f, {name});
+    }
+  }
+  {  // Fig. 10: the angular profile and its two peaks
+    Figure f{10, "fig10_theta_profile", "angular profile and the two peaks", "", ""};
+    if (!scan) {
+      missing(f, "no point at the largest F_app");
+    } else if (scan->run["analysis"]["isotropic"].get<bool>()) {
+      missing(f, "the point " + label(*scan) + " is isotropic (no anisotropic layers to average)");
+    } else {
+      const CsvTable t = read_csv((scan->dir / "analysis" / "angular_profile_mean.csv").string());
+      const std::string name = dat(f.name + ".dat", "theta sigma_zz averaged over the anisotropic layers; " + label(*scan), [&](std::ostream& o) {
+        for (std::size_t i = 0; i < t.rows(); ++i) o << t["theta"][i] << " " << t["sigma_zz"][i] << "\n";
+      });
+      const double tl = scan->run["analysis"]["theta_mu_left"], tr = scan->run["analysis"]["theta_mu_right"];
+      const std::string body = "set xlabel '{/Symbol q} (degrees)'\nset ylabel '{/Symbol s}_{zz} (k/d)'\nset title \"" + label(*scan) + "\"\n"
+                               "set arrow from " + fmt(tl, 6) + ",graph 0 to " + fmt(tl, 6) + ",graph 1 nohead lc rgb 'red'\n"
+                               "set arrow from " + fmt(tr, 6) + ",graph 0 to " + fmt(tr, 6) + ",graph 1 nohead lc rgb 'red'\n"
+                               "plot '" + name + "' u 1:2 w lp pt 7 notitle";
+      f.caption = "The angular profile averaged over the anisotropic layers [r_min, xi_mu]; the peaks (red) at " + fmt(tl) + " and " +
+                  fmt(tr) + " degrees give theta_mu = " + fmt(scan->run["analysis"]["theta_mu"].get<double>()) + " degrees. " + label(*scan) + ".";
+      render(f, 760, 520, body);
+      use(f, {name});
+    }
+  }
+  {  // Fig. 11: sigma along theta_max and along the axis, xi_mu
+    Figure f{11, "fig11_xi", "stress along the peak direction against the axis; xi_mu", "", ""};
+    if (!scan) {
+      missing(f, "no point at the largest F_app");
+    } else {
+      const CsvTable t = read_csv((scan->dir / "analysis" / "shells.csv").string());
+      const std::string name = dat(f.name + ".dat", "r sigma(r, theta_max) sigma(r, 0) tolerance; " + label(*scan), [&](std::ostream& o) {
+        for (std::size_t i = 0; i < t.rows(); ++i)
+          o << t["r"][i] << " " << t["sigma_peak"][i] << " " << t["sigma_axis"][i] << " " << t["tolerance"][i] << "\n";
+      });
+      const auto& a = scan->run["analysis"];
+      const double xi = a["xi_mu"];
+      std::string body = "set xlabel 'r (d)'\nset ylabel '{/Symbol s}_{zz} (k/d)'\nset logscale y\nset title \"" + label(*scan) + "\"\n";
+      if (xi > 0) body += "set arrow from " + fmt(xi, 6) + ",graph 0 to " + fmt(xi, 6) + ",graph 1 nohead lc rgb 'black'\n";
+      body += "plot '" + name + "' u 1:2 w lp pt 7 t '{/Symbol s}(r, {/Symbol q}_{max})', '' u 1:3 w lp pt 6 t '{/Symbol s}(r, 0)'";
+      const std::string xi_text = a["isotropic"].get<bool>() ? "the response is isotropic from r_min on (xi_mu = 0)"
+                                  : a["spans_domain"].get<bool>() ? "the anisotropy spans the domain (xi_mu = the scan limit " + fmt(xi) + " d)"
+                                                                  : "xi_mu = " + fmt(xi) + " d (vertical line)";
+      f.caption = "sigma_zz along the peak direction theta_max(r) and along the axis theta = 0, layer by layer from r_min = R_c + 2 d; " +
+                  xi_text + ". Points where sigma <= 0 are not drawn on the log scale. " + label(*scan) + ".";
+      render(f, 760, 520, body);
+      use(f, {name});
+    }
+  }
+
+  const auto& fits = summary_["fits"];
+  {  // Fig. 12: power laws
+    Figure f{12, "fig12_power_laws", "xi_mu and theta_mu against friction, power-law fits", "", ""};
+    bool any = false;
+    for (const auto& s : fits["per_force"]) any = any || s["xi_mu"]["valid"].get<bool>() || s["theta_mu"]["valid"].get<bool>();
+    if (!any) {
+      missing(f, "no F_app series with three or more points with mu > 0 and a finite, non-zero xi_mu or theta_mu");
+    } else {
+      const std::string name = dat(f.name + ".dat", "per F_app block: mu xi_mu theta_mu (mu > 0, converged; xi only where finite and not domain-spanning)", [&](std::ostream& o) {
+        for (double F2 : forces_) {
+          for (const Point* p : at_force(F2)) {
+            if (p->mu <= 0) continue;
+            const auto& r = p->row;
+            const bool xi_ok = r["xi_mu"].is_number() && r["xi_mu"].get<double>() > 0 && !r["spans_domain"].get<bool>();
+            const bool th_ok = r["theta_mu"].is_number() && r["theta_mu"].get<double>() > 0;
+            o << p->mu << " " << (xi_ok ? fmt(r["xi_mu"].get<double>(), 9) : "NaN") << " "
+              << (th_ok ? fmt(r["theta_mu"].get<double>(), 9) : "NaN") << "\n";
+          }
+          o << "\n\n";
+        }
+      });
+      std::string px = "plot ", pt = "plot ", ftext;
+      for (std::size_t k = 0; k < forces_.size(); ++k) {
+        const auto& s = fits["per_force"][k];
+        const std::string lc = " lc " + std::to_string(k + 1);
+        px += std::string(k ? ", " : "") + "'" + name + "' index " + std::to_string(k) + " u 1:2 w p pt 7" + lc + " t 'F_{app} = " + fmt(forces_[k]) + "'";
+        pt += std::string(k ? ", " : "") + "'" + name + "' index " + std::to_string(k) + " u 1:3 w p pt 7" + lc + " t 'F_{app} = " + fmt(forces_[k]) + "'";
+        if (s["xi_mu"]["valid"].get<bool>()) {
+          px += ", " + fmt(s["xi_mu"]["prefactor"].get<double>(), 9) + "*x**(-" + fmt(s["xi_mu"]["exponent"].get<double>(), 9) + ") w l" + lc + " notitle";
+          ftext += "F_app = " + fmt(forces_[k]) + ": alpha = " + fmt(s["xi_mu"]["exponent"].get<double>()) + " +- " +
+                   fmt(s["xi_mu"]["exponent_error"].get<double>(), 2) + " (" + std::to_string(s["xi_mu"]["points"].get<int>()) + " points); ";
+        }
+        if (s["theta_mu"]["valid"].get<bool>()) {
+          pt += ", " + fmt(s["theta_mu"]["prefactor"].get<double>(), 9) + "*x**(-" + fmt(s["theta_mu"]["exponent"].get<double>(), 9) + ") w l" + lc + " notitle";
+          ftext += "F_app = " + fmt(forces_[k]) + ": beta = " + fmt(s["theta_mu"]["exponent"].get<double>()) + " +- " +
+                   fmt(s["theta_mu"]["exponent_error"].get<double>(), 2) + " (" + std::to_string(s["theta_mu"]["points"].get<int>()) + " points); ";
+        }
+      }
+      std::string collapse;
+      const auto& j = fits["xi_mu_joint"];
+      if (j["valid"].get<bool>()) {
+        const double g = j["force_exponent"];
+        const std::string cname = dat(f.name + "_collapse.dat", "mu xi_mu/F_app^gamma (joint fit gamma = " + fmt(g) + ")", [&](std::ostream& o) {
+          for (const auto& p : points_) {
+            const auto& r = p.row;
+            if (p.mu > 0 && r["xi_mu"].is_number() && r["xi_mu"].get<double>() > 0 && !r["spans_domain"].get<bool>())
+              o << p.mu << " " << r["xi_mu"].get<double>() / std::pow(p.force, g) << "\n";
+          }
+        });
+        collapse = "set title 'collapse: {/Symbol x}_{/Symbol m} / F_{app}^{" + fmt(g) + "}'\nplot '" + cname + "' u 1:2 w p pt 7 notitle, " +
+                   fmt(j["prefactor"].get<double>(), 9) + "*x**(-" + fmt(j["exponent"].get<double>(), 9) + ") w l notitle\n";
+        ftext += "joint fit xi = C F^gamma mu^-alpha: alpha = " + fmt(j["exponent"].get<double>()) + " +- " + fmt(j["exponent_error"].get<double>(), 2) +
+                 ", gamma = " + fmt(g) + " +- " + fmt(j["force_exponent_error"].get<double>(), 2) + "; ";
+        data_[f.name].push_back(cname);
+      }
+      const std::string body = "set multiplot layout 1," + std::string(collapse.empty() ? "2" : "3") +
+                               "\nset logscale xy\nset xlabel '{/Symbol m}'\nset key bottom left font ',8'\n"
+                               "set ylabel '{/Symbol x}_{/Symbol m} (d)'\n" + px + "\nset ylabel '{/Symbol q}_{/Symbol m} (degrees)'\n" + pt + "\n" + collapse;
+      f.caption = "Power laws xi_mu ~ mu^-alpha and theta_mu ~ mu^-beta (least squares in log-log over mu > 0). " + ftext +
+                  "The paper: alpha = 0.5 +- 0.06, beta = 0.37 +- 0.07.";
+      render(f, collapse.empty() ? 1000 : 1400, 480, body);
+      data_[f.name].push_back(name);
+      figures_.push_back(f);
+    }
+  }
+
+  // phase diagrams over (mu, F_app)
+  auto phase = [&](Figure f, const std::string& column, const std::string& title_text) {
+    if (points_.size() < 2) return missing(f, "needs at least two points");
+    const std::string name = dat(f.name + ".dat", "mu (0 drawn at the left edge) F_app " + column + " twin_peak", [&](std::ostream& o) {
+      double mu_min = 1e300;
+      for (const auto& p : points_)
+        if (p.mu > 0) mu_min = std::min(mu_min, p.mu);
+      for (const auto& p : points_) {
+        const auto& v = p.row[column];
+        o << (p.mu > 0 ? p.mu : (mu_min < 1e300 ? mu_min / 3 : 1e-3)) << " " << p.force << " " << (v.is_number() ? v.get<double>() : 0.0)
+          << " " << (p.row["response"] == "twin-peak" ? 1 : 0) << "\n";
+      }
+    });
+    const std::string body = "set logscale xy\nset xlabel '{/Symbol m} ({/Symbol m} = 0 at the left edge)'\nset ylabel 'F_{app} (kd)'\n"
+                             "set palette rgb 33,13,10\nset cblabel '" + title_text + "'\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
+                             "plot '" + name + "' u 1:2:3 w p pt 5 ps 3 lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps 3.6 lc rgb 'black' t 'twin-peak (anisotropic)'";
+    f.caption = "Phase diagram of " + title_text + " over friction and F_app; open circles mark the twin-peak (anisotropic) points, "
+                "the others are single-peak.";
+    render(f, 760, 560, body);
+    use(f, {name});
+  };
+  phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "{/Symbol x}_{/Symbol m}/L");
+  {
+    Figure f{13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""};
+    phase(f, "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)");
+  }
+  phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu", "l_{/Symbol m}");
+
+  // index.html
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>greenpack report</title>\n"
+       "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}figure{margin:2em 0;border-top:1px solid #ccc;padding-top:1em}"
+       "img{max-width:100%}figcaption{font-size:0.95em}.missing{color:#a33}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;font-size:0.85em}</style>\n"
+       "</head><body>\n<h1>greenpack report</h1>\n<p>Sweep: " << html_escape(fs::absolute(root_).string()) << ", " << points_.size()
+    << " analysed points. Figures follow the numbering of Cakir &amp; Silbert; each is rendered by gnuplot from the .dat files and the .gp "
+       "script linked under it. Summary table: <a href=\"../summary.csv\">summary.csv</a>, <a href=\"../summary.json\">summary.json</a>.</p>\n";
+  h << "<table><tr><th>mu</th><th>F_app target</th><th>F_app</th><th>response</th><th>xi_mu (d)</th><th>theta_mu (deg)</th><th>Delta/Delta_B</th></tr>\n";
+  for (const auto& p : points_) {
+    auto cell = [](const json& v) { return v.is_number() ? fmt(v.get<double>(), 4) : std::string("&ndash;"); };
+    h << "<tr><td>" << fmt(p.mu) << "</td><td>" << fmt(p.force) << "</td><td>" << cell(p.row["apparent_force"]) << "</td><td>"
+      << (p.row["response"].is_string() ? p.row["response"].get<std::string>() : "") << (p.row["spans_domain"] == true ? " (spans the domain)" : "")
+      << "</td><td>" << cell(p.row["xi_mu"]) << "</td><td>" << cell(p.row["theta_mu"]) << "</td><td>" << cell(p.row["fwhm_ratio"]) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  ReportResult res;
+  for (const auto& f : figures_) {
+    h << "<figure id=\"" << f.name << "\">\n<h2>Figure " << f.number << ": " << html_escape(f.title) << "</h2>\n";
+    if (!f.missing.empty()) {
+      h << "<p class=\"missing\">Not drawn: " << html_escape(f.missing) << ".</p>\n</figure>\n";
+      ++res.missing;
+      continue;
+    }
+    ++res.figures;
+    h << "<img src=\"" << f.name << ".png\" alt=\"Figure " << f.number << "\">\n<figcaption>" << html_escape(f.caption)
+      << "<br>Files: <a href=\"" << f.name << ".svg\">SVG</a>, <a href=\"" << f.name << ".gp\">" << f.name << ".gp</a>";
+    for (const auto& d : data_[f.name]) h << ", <a href=\"" << d << "\">" << d << "</a>";
+    h << "</figcaption>\n</figure>\n";
+  }
+  // records whether every figure loaded (read by the headless-browser test)
+  h << "<script>window.addEventListener('load', () => { let n = 0, broken = 0; for (const i of document.images) { n++; "
+       "if (!i.complete || i.naturalWidth === 0) broken++; } document.body.setAttribute('data-images', n); "
+       "document.body.setAttribute('data-broken-images', broken); });</script>\n";
+  h << "</body></html>\n";
+  const fs::path index = out_ / "index.html";
+  {
+    std::ofstream o(index.string() + ".tmp");
+    o << h.str();
+  }
+  fs::rename(index.string() + ".tmp", index);
+  res.index = fs::absolute(index).string();
+  return res;
+}
+
+ReportResult write_report(const std::string& sweep_dir) { return Report(sweep_dir).build(); }
+
+}  // namespace greenpack
