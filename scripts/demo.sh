@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on its built-in default. For now that is one point of the
-# Green-function protocol: FCC N = 32000 at phi = 0.742, mu = 0.05, the central 87 particles
-# (0.3 % of N, complete shells) swollen by 1 %, relaxed by the paper's damped dynamics to
-# 1e-5 of the initial unbalanced force, F_app measured.
+# `make demo`: the main job on its built-in default -- the demo sweep (examples/demo.toml):
+# FCC N = 32000 at phi = 0.742, mu = 0 ... 10 at F_app = 0.05 and 0.25, each point swollen,
+# relaxed by the paper's damped dynamics, calibrated to F_app, coarse-grained and analysed;
+# then the summary, the power laws and the report with every figure of the paper.
+# Resumable: run it again after an interruption and only the missing points run.
 set -euo pipefail
 BUILD=${1:-build}
 OUT=${DEMO_OUT:-out/demo}
-"$BUILD/greenpack" run -o "$OUT" --overwrite --progress
-echo "demo report: $(cd "$OUT" && pwd)/run.json (particles for ParaView: initial.vtu, final.vtu)"
+"$BUILD/greenpack" sweep examples/demo.toml -o "$OUT" --jobs 2
+echo "demo report: $(cd "$OUT" && pwd)/report/index.html"

@@ -323,10 +323,18 @@ ReportResult Report::build() {
           }
         });
         files.push_back(name);
-        body += "set title \"" + label(*pick[k]) + "\" font ',9'\nplot '" + name + "' u 1:2:3 with image\n";
+        // colour range from beyond r_min, so the source's own peak does not hide the response
+        const double rmin = pick[k]->run["analysis"]["r_min"];
+        double lo = 1e300, hi = -1e300;
+        for (const auto& [z, row] : grid)
+          for (const auto& [rho, v] : row)
+            if (std::hypot(rho, z) > rmin) lo = std::min(lo, v), hi = std::max(hi, v);
+        body += "set title \"" + label(*pick[k]) + "\" font ',9'\nset cbrange [" + fmt(lo, 6) + ":" + fmt(hi, 6) + "]\nplot '" + name +
+                "' u 1:2:3 with image\n";
       }
       f.caption = "Azimuthal average of sigma_zz - <sigma_zz> about the z axis through the source (rho mirrored, depth "
-                  "downward, +z and -z folded), F_app = " + fmt(F) + ".";
+                  "downward, +z and -z folded), F_app = " + fmt(F) + "; the colour scale spans the values beyond r_min = R_c + 2 d "
+                  "(the source region saturates).";
       render(f, 400 * cols, 380 * rows, body);
       use(f, files);
     }
