@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -78,6 +79,25 @@ struct Point {
   double mu, force;
   std::string name;
 };
+
+// The ranks of an mpirun (OpenMPI's environment): they share the points,
+// point i going to rank i mod size; no MPI library is needed for that.
+struct Ranks {
+  int rank = 0, size = 1, local_size = 1;
+  std::string job;
+};
+
+Ranks mpi_ranks() {
+  Ranks r;
+  auto env = [](const char* k) { const char* v = std::getenv(k); return v ? std::string(v) : std::string(); };
+  if (!env("OMPI_COMM_WORLD_SIZE").empty()) {
+    r.size = std::max(1, std::atoi(env("OMPI_COMM_WORLD_SIZE").c_str()));
+    r.rank = std::atoi(env("OMPI_COMM_WORLD_RANK").c_str());
+    r.local_size = std::max(1, std::atoi(env("OMPI_COMM_WORLD_LOCAL_SIZE").c_str()));
+    r.job = env("PMIX_NAMESPACE").empty() ? env("OMPI_MCA_ess_base_jobid") : env("PMIX_NAMESPACE");
+  }
+  return r;
+}
 
 nlohmann::json fit_json(const PowerLaw& f) {
   if (!f.valid) return {{"valid", false}, {"points", f.points}};
@@ -177,17 +197,23 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
   std::vector<Point> all, todo;
   for (double f : forces)
     for (double m : mus) all.push_back({m, f, point_name(m, f)});
+  const Ranks ranks = mpi_ranks();
   nlohmann::json plan = {{"config", cfg.to_json()}, {"points", nlohmann::json::array()}};
   for (const auto& p : all) plan["points"].push_back({{"friction", p.mu}, {"force", p.force}, {"dir", "points/" + p.name}});
-  write_json_file((root / "sweep.json").string(), plan);
-  for (const auto& p : all)
-    if (!finished(root / "points" / p.name)) todo.push_back(p);
+  if (ranks.rank == 0) write_json_file((root / "sweep.json").string(), plan);
+  std::size_t finished_before = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const bool f = finished(root / "points" / all[i].name);
+    finished_before += f;
+    if (!f && int(i % std::size_t(ranks.size)) == ranks.rank) todo.push_back(all[i]);
+  }
 
   const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
-  const int threads = int(std::max(1L, cores / jobs));
+  const int threads = int(std::max(1L, cores / (long(jobs) * ranks.local_size)));
   std::string self = fs::read_symlink("/proc/self/exe").string();
-  std::fprintf(stderr, "greenpack sweep: %zu points, %zu finished, %zu to run, %d at a time x %d threads\n", all.size(),
-               all.size() - todo.size(), todo.size(), jobs, threads);
+  std::fprintf(stderr, "greenpack sweep%s: %zu points, %zu finished, %zu to run, %d at a time x %d threads\n",
+               ranks.size > 1 ? (" rank " + std::to_string(ranks.rank) + "/" + std::to_string(ranks.size)).c_str() : "",
+               all.size(), finished_before, todo.size(), jobs, threads);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   std::map<pid_t, Point> running;
@@ -239,7 +265,25 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
     const double secs = std::chrono::duration<double>(clock::now() - t0).count();
     const double eta = done > 0 ? secs / double(done) * double(todo.size() - done) : 0;
     std::fprintf(stderr, "greenpack sweep: %zu/%zu done (%zu failed), %zu running, %.0f s elapsed, ETA ~%.0f s\n",
-                 all.size() - todo.size() + done, all.size(), failed, running.size(), secs, eta);
+                 finished_before + done, all.size(), failed, running.size(), secs, eta);
+  }
+  if (ranks.size > 1) {
+    // each rank marks its share done; rank 0 waits for all, then summarises
+    fs::create_directories(root / "ranks");
+    write_json_file((root / "ranks" / (ranks.job + "." + std::to_string(ranks.rank) + ".json")).string(),
+                    {{"rank", ranks.rank}, {"points", todo.size()}, {"failed", failed}});
+    if (ranks.rank != 0) {
+      std::printf("greenpack sweep rank %d: %zu points run, %zu failed\n", ranks.rank, todo.size(), failed);
+      return failed ? 5 : 0;
+    }
+    for (int r = 1; r < ranks.size; ++r) {
+      const fs::path mark = root / "ranks" / (ranks.job + "." + std::to_string(r) + ".json");
+      while (!fs::exists(mark)) usleep(200000);
+      std::ifstream in(mark);
+      nlohmann::json m;
+      in >> m;
+      failed += m["failed"].get<std::size_t>();
+    }
   }
   const nlohmann::json s = summarize_sweep(out_dir);
   std::printf("greenpack sweep: %zu of %zu points finished%s\n  summary: %s\n", s["points"].size(), all.size(),

@@ -168,3 +168,27 @@ TEST(Sweep, BadListsAreClearErrors) {
   const test::Cli j = test::run_cli("sweep -o " + d + " --jobs 0");
   EXPECT_NE(j.out.find("--jobs must be >= 1"), std::string::npos) << j.out;
 }
+
+TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
+  // OpenMPI (Debian openmpi-bin): two ranks, each runs every other point; rank 0 summarises
+  const std::string base = test::temp_dir("sweep_mpi");
+  const std::string a = base + "/plain", b = base + "/mpi";
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+  const test::Cli plain = test::run_cli("sweep -o " + a + tiny_sweep);
+  ASSERT_EQ(plain.rc, 0) << plain.out;
+  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string(GREENPACK_CLI) + " sweep -o " + b +
+                          tiny_sweep + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_NE(out.find("rank 0/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
+  EXPECT_NE(out.find("rank 1/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
+  EXPECT_NE(out.find("6 of 6 points finished"), std::string::npos) << out;
+  EXPECT_EQ(point_dirs(a), point_dirs(b));
+  for (const auto& d : point_dirs(a))
+    EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
+  EXPECT_EQ(summary_without_times(a), summary_without_times(b));
+}
