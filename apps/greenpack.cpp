@@ -12,7 +12,8 @@
 
 namespace greenpack {
 int simulate_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out);
-int run_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool overwrite);
+int run_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool overwrite,
+                const std::string& packing_cache);
 int cg_command(const std::string& run_dir, const std::vector<std::string>& lammps,
                const std::vector<std::string>& lammps_initial, const std::string& state, const std::string& config,
                const std::vector<std::string>& overrides, std::string out_dir);
@@ -41,11 +42,13 @@ int main(int argc, char** argv) {
   std::string run_config, run_out = "out/run";
   std::vector<std::string> run_sets;
   bool overwrite = false;
+  std::string packing_cache;
   auto* run = app.add_subcommand("run", "one (mu, F_app) point: packing, swelling, relaxation to equilibrium, F_app; writes a run directory");
   run->add_option("config", run_config, "TOML configuration (default: the built-in demo configuration)")->check(CLI::ExistingFile);
   run->add_option("--set", run_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
   run->add_option("-o,--output", run_out, "run directory")->capture_default_str();
   run->add_flag("--overwrite", overwrite, "replace a finished run directory");
+  run->add_option("--packing-cache", packing_cache, "keep/reuse the compressed unperturbed packing in this directory (packing.protocol = compress)");
   run->footer("Exit status 4: finished but not converged (or F_app not calibrated); recorded in run.json.\n"
               "Configuration keys (defaults):\n" + greenpack::Config::describe_keys());
 
@@ -89,7 +92,7 @@ int main(int argc, char** argv) {
   greenpack::Progress::set_default(quiet ? 0 : (progress ? 1 : -1));
   try {
     if (*sim) return greenpack::simulate_command(config, sets, out);
-    if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite);
+    if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite, packing_cache);
     if (*rp) return greenpack::report_command(rp_dir);
     if (*sw) return greenpack::sweep_command(sw_config, sw_sets, sw_out, sw_jobs);
     if (*an) return greenpack::analyze_command(an_run, an_config, an_sets);

@@ -81,7 +81,7 @@ Vec3 centre_position(const ProtocolResult& r) {
 }  // namespace
 
 int run_command(const std::string& config_path, const std::vector<std::string>& overrides, const std::string& out_dir,
-                bool overwrite) {
+                bool overwrite, const std::string& packing_cache) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const Config cfg = Config::load(config_path, overrides);
@@ -106,7 +106,8 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   const CgSettings cg = cg_settings(cfg);  // checked now, used after the relaxation
   const AnalysisParams ap = analysis_settings(cfg);
 
-  const Packing packing = make_packing(cfg);
+  std::string packing_source;
+  const Packing packing = make_packing_cached(cfg, packing_cache, &packing_source);
   const auto t_pack = clock::now();
   std::optional<Progress> bar;
   std::string stage;
@@ -173,6 +174,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   j["friction"] = cfg.contact.friction;
   j["background_stress"] = r.background_stress_zz();
   j["particles"] = r.initial.particles.size();
+  j["packing_source"] = packing_source;
   j["box_length"] = r.box.length;
   j["contacts"] = {{"initial", r.initial.contacts.size()}, {"final", r.final_state.contacts.size()}};
   j["centre_position"] = {c0.x, c0.y, c0.z};

@@ -1,5 +1,13 @@
 #include "setup.hpp"
 
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <nlohmann/json.hpp>
+
+#include "io/checkpoint.hpp"
+#include "io/json_file.hpp"
 #include "packing/compression.hpp"
 #include "packing/disorder.hpp"
 
@@ -37,6 +45,44 @@ Packing make_packing(const Config& c) {
     cp.stages = int(c.packing.compression_stages);
     p = compress(std::move(p), c.packing.phi, engine_params(c), cp);
   }
+  return p;
+}
+
+Packing make_packing_cached(const Config& c, const std::string& cache_dir, std::string* source) {
+  if (c.packing.protocol != "compress" || cache_dir.empty()) {
+    if (source) *source = c.packing.protocol == "compress" ? "computed" : "lattice";
+    return make_packing(c);
+  }
+  namespace fs = std::filesystem;
+  // everything the compressed state depends on; the thread count does not matter
+  nlohmann::json key = c.to_json();
+  key = {{"packing", key["packing"]}, {"contact", key["contact"]}, {"integration", key["integration"]}};
+  key["integration"].erase("threads");
+  const std::string text = key.dump();
+  char name[32];
+  std::snprintf(name, sizeof name, "%016zx", std::hash<std::string>{}(text));
+  const fs::path base = fs::path(cache_dir) / name;
+  // the key is stored beside the state and compared, so a hash collision cannot mix packings
+  std::ifstream kin(base.string() + ".json");
+  if (kin && fs::exists(base.string() + ".ckpt")) {
+    nlohmann::json stored;
+    kin >> stored;
+    if (stored == key) {
+      const Checkpoint ck = read_checkpoint(base.string() + ".ckpt");
+      if (source) *source = "cache";
+      return {ck.particles, ck.box};
+    }
+  }
+  Packing p = make_packing(c);
+  fs::create_directories(cache_dir);
+  Checkpoint ck;
+  ck.box = p.box;
+  ck.engine = engine_params(c);
+  ck.particles = p.particles;
+  ck.reference = p.particles.position;
+  write_checkpoint(base.string() + ".ckpt", ck);  // state first, key last: a key always has its state
+  write_json_file(base.string() + ".json", key);
+  if (source) *source = "computed";
   return p;
 }
 

@@ -231,7 +231,7 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
       std::snprintf(mu, sizeof mu, "contact.friction=%.17g", p.mu);
       std::snprintf(force, sizeof force, "perturbation.force=%.17g", p.force);
       args.insert(args.end(), {"--set", mu, "--set", force, "--set", "integration.threads=" + std::to_string(threads), "-o",
-                               dir.string(), "--quiet"});
+                               dir.string(), "--quiet", "--packing-cache", (root / "packings").string()});
       const std::string log = (dir / "run.log").string();
       const pid_t pid = fork();
       if (pid < 0) throw Error("cannot start a sweep point (fork failed)");

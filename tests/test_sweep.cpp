@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
@@ -191,4 +193,25 @@ TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
   for (const auto& d : point_dirs(a))
     EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
   EXPECT_EQ(summary_without_times(a), summary_without_times(b));
+}
+
+TEST(Sweep, PointsShareTheCompressedPackingWithIdenticalResults) {
+  // packing.protocol = compress: the first point compresses and keeps the packing, the
+  // second (same packing, contact and integration keys) loads it
+  const std::string base = test::temp_dir("sweep_cache");
+  std::filesystem::remove_all(base + "/s");
+  const std::string keys = " --set packing.cells=6 --set packing.protocol=compress --set packing.compression_stages=2 --set packing.jitter=0.02"
+                           " --set perturbation.cluster_radius=1.2 --set contact.friction=0.1";
+  const test::Cli s = test::run_cli("sweep --quiet -o " + base + "/s" + keys + " --set sweep.friction=0.1 --set sweep.force=0.01,0.02");
+  ASSERT_EQ(s.rc, 0) << s.out;
+  const auto a = nlohmann::json::parse(test::slurp(base + "/s/points/mu_0.1_F_0.01/run.json"));
+  const auto b = nlohmann::json::parse(test::slurp(base + "/s/points/mu_0.1_F_0.02/run.json"));
+  EXPECT_NE(a["packing_source"], b["packing_source"]);  // one computed, one from the cache (jobs run in order)
+  EXPECT_TRUE(a["packing_source"] == "cache" || b["packing_source"] == "cache");
+  // the same point computed from scratch, without a cache, is identical
+  const test::Cli r = test::run_cli("run --quiet -o " + base + "/alone --overwrite" + keys + " --set perturbation.force=0.02");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(base + "/alone/run.json"))["packing_source"], "computed");
+  EXPECT_EQ(test::slurp(base + "/alone/response.npy"), test::slurp(base + "/s/points/mu_0.1_F_0.02/response.npy"));
+  EXPECT_EQ(test::slurp(base + "/alone/final.contacts"), test::slurp(base + "/s/points/mu_0.1_F_0.02/final.contacts"));
 }
