@@ -519,25 +519,50 @@ ReportResult Report::build() {
   }
 
   // phase diagrams over (mu, F_app)
+  // the anisotropic/isotropic boundary: per F_app, the geometric mean of the largest friction
+  // still anisotropic (xi_mu > 0) and the next, isotropic one
+  double mu_floor = 1e300;
+  for (const auto& p : points_)
+    if (p.mu > 0) mu_floor = std::min(mu_floor, p.mu);
+  mu_floor = mu_floor < 1e300 ? mu_floor / 3 : 1e-3;  // where mu = 0 is drawn
+  std::vector<std::pair<double, double>> boundary;  // (F, mu)
+  for (double F2 : forces_) {
+    const auto s2 = at_force(F2);
+    for (std::size_t k = 0; k + 1 < s2.size(); ++k) {
+      const auto& a = s2[k]->row;
+      const auto& b = s2[k + 1]->row;
+      const bool aniso_a = a["xi_mu"].is_number() && a["xi_mu"].get<double>() > 0;
+      const bool aniso_b = b["xi_mu"].is_number() && b["xi_mu"].get<double>() > 0;
+      if (aniso_a && !aniso_b) {
+        const double ma = s2[k]->mu > 0 ? s2[k]->mu : mu_floor;
+        boundary.push_back({F2, std::sqrt(ma * s2[k + 1]->mu)});
+        break;
+      }
+    }
+  }
+  const std::string boundary_file = dat("phase_boundary.dat", "F_app mu at the anisotropic/isotropic boundary (geometric mean of the last anisotropic and the first isotropic friction)",
+                                        [&](std::ostream& o) { for (const auto& [F2, m] : boundary) o << m << " " << F2 << "\n"; });
+  std::string boundary_text;
+  for (const auto& [F2, m] : boundary) boundary_text += (boundary_text.empty() ? "" : ", ") + std::string("mu = ") + fmt(m) + " at F_app = " + fmt(F2);
   auto phase = [&](Figure f, const std::string& column, const std::string& title_text) {
     if (points_.size() < 2) return missing(f, "needs at least two points");
     const std::string name = dat(f.name + ".dat", "mu (0 drawn at the left edge) F_app " + column + " twin_peak", [&](std::ostream& o) {
-      double mu_min = 1e300;
-      for (const auto& p : points_)
-        if (p.mu > 0) mu_min = std::min(mu_min, p.mu);
       for (const auto& p : points_) {
         const auto& v = p.row[column];
-        o << (p.mu > 0 ? p.mu : (mu_min < 1e300 ? mu_min / 3 : 1e-3)) << " " << p.force << " " << (v.is_number() ? v.get<double>() : 0.0)
+        o << (p.mu > 0 ? p.mu : mu_floor) << " " << p.force << " " << (v.is_number() ? v.get<double>() : 0.0)
           << " " << (p.row["response"] == "twin-peak" ? 1 : 0) << "\n";
       }
     });
-    const std::string body = "set logscale xy\nset xlabel '{/Symbol m} ({/Symbol m} = 0 at the left edge)'\nset ylabel 'F_{app} (kd)'\n"
-                             "set palette rgb 33,13,10\nset cblabel '" + title_text + "'\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
-                             "plot '" + name + "' u 1:2:3 w p pt 5 ps 3 lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps 3.6 lc rgb 'black' t 'twin-peak (anisotropic)'";
-    f.caption = "Phase diagram of " + title_text + " over friction and F_app; open circles mark the twin-peak (anisotropic) points, "
-                "the others are single-peak.";
-    render(f, 760, 560, body);
-    use(f, {name});
+    std::string body = "set logscale xy\nset xlabel '{/Symbol m} ({/Symbol m} = 0 at the left edge)'\nset ylabel 'F_{app} (kd)'\n"
+                       "set palette rgb 33,13,10\nset cblabel '" + title_text + "'\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
+                       "set key outside bottom center horizontal\n"
+                       "plot '" + name + "' u 1:2:3 w p pt 5 ps 3 lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps 3.6 lc rgb 'black' t 'twin-peak bottom profile'";
+    if (!boundary.empty()) body += ", '" + boundary_file + "' u 1:2 w lp lw 2 dt 2 pt 2 lc rgb 'black' t 'anisotropic / isotropic ({/Symbol x}_{/Symbol m} > 0 / = 0)'";
+    f.caption = "Phase diagram of " + title_text + " over friction and F_app; open circles mark the twin-peak bottom profiles; the dashed "
+                "line is the anisotropic/isotropic boundary (between the largest friction with xi_mu > 0 and the next" +
+                std::string(boundary.empty() ? "; no series crosses it" : ": " + boundary_text) + ").";
+    render(f, 760, 600, body);
+    use(f, {name, boundary_file});
   };
   phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "{/Symbol x}_{/Symbol m}/L");
   {
