@@ -16,6 +16,9 @@ add_library(greenpack
   cg/fft_stress.cpp
   analysis/response.cpp
   sweep/power_law.cpp
+  sweep/grid.cpp
+  sweep/summary.cpp
+  sweep/scheduler.cpp
   report/report.cpp
   perturb/swelling.cpp
   io/config.cpp

@@ -1,0 +1,51 @@
+#include "sweep/scheduler.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <map>
+
+#include "core/error.hpp"
+
+namespace greenpack {
+
+void run_children(const std::vector<ChildTask>& tasks, int jobs,
+                  const std::function<void(std::size_t, int, std::size_t)>& done) {
+  if (jobs < 1) throw Error("--jobs must be >= 1 (got " + std::to_string(jobs) + ")");
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  const pid_t parent = getpid();
+  while (next < tasks.size() || !running.empty()) {
+    while (next < tasks.size() && int(running.size()) < jobs) {
+      const ChildTask& t = tasks[next];
+      std::vector<std::string> args = t.argv;
+      const pid_t pid = fork();
+      if (pid < 0) throw Error("cannot start a child process (fork failed)");
+      if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+        const int fd = open(t.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        _exit(127);
+      }
+      running[pid] = next++;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t index = it->second;
+    running.erase(it);
+    done(index, WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), running.size());
+  }
+}
+
+}  // namespace greenpack

@@ -1,0 +1,22 @@
+#pragma once
+// Runs tasks as child processes, at most `jobs` at a time, in order. Each
+// child writes its stdout and stderr to its log and dies with this process
+// (PR_SET_PDEATHSIG), so a killed sweep leaves nothing running unattended.
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace greenpack {
+
+struct ChildTask {
+  std::vector<std::string> argv;  // argv[0] is the program path
+  std::string log;
+};
+
+// done(index, exit status, still running) as each child ends; a child killed
+// by a signal reports 128 + the signal.
+void run_children(const std::vector<ChildTask>& tasks, int jobs,
+                  const std::function<void(std::size_t, int, std::size_t)>& done);
+
+}  // namespace greenpack

@@ -1,0 +1,104 @@
+#include "sweep/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "io/csv.hpp"
+#include "io/json_file.hpp"
+#include "sweep/grid.hpp"
+#include "sweep/power_law.hpp"
+
+namespace greenpack {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json fit_json(const PowerLaw& f) {
+  if (!f.valid) return {{"valid", false}, {"points", f.points}};
+  return {{"valid", true}, {"points", f.points}, {"exponent", f.exponent}, {"exponent_error", f.exponent_error},
+          {"prefactor", f.prefactor}, {"r_squared", f.r_squared}};
+}
+
+}  // namespace
+
+nlohmann::json summarize_sweep(const std::string& sweep_dir) {
+  const fs::path root(sweep_dir);
+  std::vector<nlohmann::json> rows;
+  if (fs::exists(root / "points"))
+    for (const auto& e : fs::directory_iterator(root / "points"))
+      if (e.is_directory() && point_finished(e.path().string())) {
+        std::ifstream in(e.path() / "run.json");
+        nlohmann::json j;
+        in >> j;
+        j["_dir"] = e.path().filename().string();
+        rows.push_back(std::move(j));
+      }
+  std::sort(rows.begin(), rows.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    const double fa = a["config"]["perturbation"]["force"], fb = b["config"]["perturbation"]["force"];
+    return fa != fb ? fa < fb : a["friction"].get<double>() < b["friction"].get<double>();
+  });
+  std::vector<double> c[15];
+  nlohmann::json points = nlohmann::json::array();
+  auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+  std::map<double, std::vector<std::size_t>> series;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& j = rows[i];
+    const auto& a = j.contains("analysis") ? j["analysis"] : nlohmann::json();
+    const bool has = a.is_object();
+    const double L = j["box_length"].get<double>();
+    const double v[15] = {j["friction"].get<double>(), j["config"]["perturbation"]["force"].get<double>(),
+                          j["apparent_force"].get<double>(), j["swelling"].get<double>(), j["converged"].get<bool>() ? 1.0 : 0.0,
+                          j["calibrated"].get<bool>() ? 1.0 : 0.0, has ? (a["response"] == "twin-peak" ? 1.0 : 0.0) : std::nan(""),
+                          has ? num(a["xi_mu"]) : std::nan(""), has ? num(a["xi_mu"]) / L : std::nan(""),
+                          has ? (a["spans_domain"].get<bool>() ? 1.0 : 0.0) : std::nan(""), has ? num(a["theta_mu"]) : std::nan(""),
+                          has ? num(a["ell_mu"]) : std::nan(""), has ? num(a["fwhm_ratio"]) : std::nan(""),
+                          double(j["particles"].get<std::size_t>()), num(j["timings"]["total_s"])};
+    for (int k = 0; k < 15; ++k) c[k].push_back(v[k]);
+    series[v[1]].push_back(i);
+    points.push_back({{"dir", j["_dir"]}, {"friction", v[0]}, {"force_target", v[1]}, {"apparent_force", v[2]},
+                      {"swelling", v[3]}, {"converged", v[4] == 1}, {"calibrated", v[5] == 1},
+                      {"response", has ? a["response"] : nlohmann::json(nullptr)}, {"xi_mu", has ? a["xi_mu"] : nlohmann::json(nullptr)},
+                      {"xi_mu_over_L", std::isfinite(v[8]) ? nlohmann::json(v[8]) : nlohmann::json(nullptr)},
+                      {"spans_domain", has ? a["spans_domain"] : nlohmann::json(nullptr)},
+                      {"theta_mu", has ? a["theta_mu"] : nlohmann::json(nullptr)}, {"ell_mu", has ? a["ell_mu"] : nlohmann::json(nullptr)},
+                      {"fwhm_ratio", has ? a["fwhm_ratio"] : nlohmann::json(nullptr)}, {"particles", v[13]}, {"wall_s", v[14]}});
+  }
+  // fits: mu > 0, converged, xi finite and not censored by the domain
+  auto usable = [&](std::size_t i, bool for_xi) {
+    return c[0][i] > 0 && c[4][i] == 1 && (!for_xi || c[9][i] == 0) && std::isfinite(for_xi ? c[7][i] : c[10][i]);
+  };
+  nlohmann::json per = nlohmann::json::array();
+  std::vector<double> jm, jf, jx;
+  for (const auto& [force, idx] : series) {
+    std::vector<double> mx, x, mt, t;
+    for (std::size_t i : idx) {
+      if (usable(i, true)) mx.push_back(c[0][i]), x.push_back(c[7][i]), jm.push_back(c[0][i]), jf.push_back(force), jx.push_back(c[7][i]);
+      if (usable(i, false)) mt.push_back(c[0][i]), t.push_back(c[10][i]);
+    }
+    per.push_back({{"force", force}, {"xi_mu", fit_json(fit_power_law(mx, x))}, {"theta_mu", fit_json(fit_power_law(mt, t))}});
+  }
+  std::vector<double> am, at;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (usable(i, false)) am.push_back(c[0][i]), at.push_back(c[10][i]);
+  const PowerLaw joint = fit_joint_power_law(jm, jf, jx);
+  nlohmann::json jj = fit_json(joint);
+  if (joint.valid) jj["force_exponent"] = joint.force_exponent, jj["force_exponent_error"] = joint.force_exponent_error;
+  nlohmann::json summary = {{"points", points},
+                            {"fits", {{"per_force", per}, {"xi_mu_joint", jj}, {"theta_mu_all", fit_json(fit_power_law(am, at))}}},
+                            {"paper", {{"alpha", "0.5 +- 0.06"}, {"beta", "0.37 +- 0.07"}}},
+                            {"notes", "fits in log-log over mu > 0 and converged points; xi_mu fits leave out isotropic (xi = 0) "
+                                      "and domain-spanning (censored) points"}};
+  write_csv((root / "summary.csv").string(),
+            "greenpack sweep summary: one row per finished point; lengths in d, forces in k d, angles in degrees; response 1 = twin-peak",
+            {{"friction", &c[0]}, {"force_target", &c[1]}, {"apparent_force", &c[2]}, {"swelling", &c[3]}, {"converged", &c[4]},
+             {"calibrated", &c[5]}, {"twin_peak", &c[6]}, {"xi_mu", &c[7]}, {"xi_mu_over_L", &c[8]}, {"spans_domain", &c[9]},
+             {"theta_mu", &c[10]}, {"ell_mu", &c[11]}, {"fwhm_ratio", &c[12]}, {"particles", &c[13]}, {"wall_s", &c[14]}});
+  write_json_file((root / "summary.json").string(), summary);
+  return summary;
+}
+
+}  // namespace greenpack
