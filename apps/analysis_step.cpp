@@ -12,16 +12,6 @@ namespace greenpack {
 
 namespace {
 
-std::vector<std::string> words(const std::string& s) {  // separated by spaces or commas
-  std::string t = s;
-  for (char& c : t)
-    if (c == ',') c = ' ';
-  std::istringstream in(t);
-  std::vector<std::string> w;
-  for (std::string x; in >> x;) w.push_back(x);
-  return w;
-}
-
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
@@ -29,7 +19,7 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 AnalysisParams analysis_settings(const Config& cfg) {
   AnalysisParams p;
   p.layer_depths.clear();
-  for (const auto& w : words(cfg.analysis.layers)) {
+  for (const auto& w : split_list(cfg.analysis.layers)) {
     std::size_t used = 0;
     double v = 0;
     try {
@@ -40,7 +30,7 @@ AnalysisParams analysis_settings(const Config& cfg) {
       throw Error("analysis.layers: '" + w + "' is not a number (give fractions of L/2, e.g. \"0.2 0.5 0.85\")");
     p.layer_depths.push_back(v);
   }
-  p.layer_names = words(cfg.analysis.layer_names);
+  p.layer_names = split_list(cfg.analysis.layer_names);
   if (p.layer_names.size() != p.layer_depths.size())
     throw Error("analysis.layer_names: " + std::to_string(p.layer_names.size()) + " names for " +
                 std::to_string(p.layer_depths.size()) + " analysis.layers");

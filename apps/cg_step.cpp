@@ -10,18 +10,6 @@
 
 namespace greenpack {
 
-namespace {
-
-std::vector<std::string> words(const std::string& s) {
-  std::string t = s;
-  std::replace(t.begin(), t.end(), ',', ' ');
-  std::istringstream in(t);
-  std::vector<std::string> w;
-  for (std::string x; in >> x;) w.push_back(x);
-  return w;
-}
-
-}  // namespace
 
 CgSettings cg_settings(const Config& cfg) {
   CgSettings s;
@@ -33,7 +21,7 @@ CgSettings cg_settings(const Config& cfg) {
   s.fft.threads = int(cfg.integration.threads);
   if (s.fft.spline_order % 2) throw Error("cg.spline_order must be even (got " + std::to_string(s.fft.spline_order) + ")");
   s.direct = {cfg.cg.width, cfg.cg.cutoff};
-  const auto names = words(cfg.cg.components);
+  const auto names = split_list(cfg.cg.components);
   if (names.empty()) throw Error("cg.components is empty (allowed: all, or some of xx yy zz xy yz xz)");
   if (names.size() == 1 && names[0] == "all") {
     s.components = all_components();
@@ -45,7 +33,7 @@ CgSettings cg_settings(const Config& cfg) {
       s.components.push_back(c);
     }
   }
-  for (const auto& w : words(cfg.cg.save_field)) {
+  for (const auto& w : split_list(cfg.cg.save_field)) {
     if (w == "vti") s.vti = true;
     else if (w == "npy") s.npy = true;
     else if (w != "none") throw Error("cg.save_field: unknown format '" + w + "' (allowed: vti, npy, none)");

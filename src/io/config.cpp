@@ -11,6 +11,17 @@
 #include "core/error.hpp"
 
 namespace greenpack {
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::string t = s;
+  for (char& c : t)
+    if (c == ',') c = ' ';
+  std::istringstream in(t);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
 namespace {
 
 struct Key {

@@ -10,6 +10,9 @@
 
 namespace greenpack {
 
+// The items of a list-valued string key ("0 0.05, 10"): separated by spaces or commas.
+std::vector<std::string> split_list(const std::string& s);
+
 struct Config {
   struct {
     std::int64_t cells = 20;

@@ -8,18 +8,15 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "io/config.hpp"
 
 namespace greenpack {
 
 namespace fs = std::filesystem;
 
 std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive) {
-  std::string t = s;
-  for (char& c : t)
-    if (c == ',') c = ' ';
-  std::istringstream in(t);
   std::vector<double> v;
-  for (std::string w; in >> w;) {
+  for (const std::string& w : split_list(s)) {
     std::size_t used = 0;
     double x = 0;
     try {
