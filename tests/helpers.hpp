@@ -51,9 +51,8 @@ struct Cli {
   std::string out;  // stdout and stderr
 };
 
-// Runs the greenpack binary with these arguments.
-inline Cli run_cli(const std::string& args) {
-  const std::string cmd = std::string(GREENPACK_CLI) + " " + args + " 2>&1";
+// Runs a shell command; its stdout (and stderr, if the command redirects it) and exit status.
+inline Cli run_shell(const std::string& cmd) {
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -61,6 +60,9 @@ inline Cli run_cli(const std::string& args) {
   const int status = pclose(p);
   return {WEXITSTATUS(status), out};
 }
+
+// Runs the greenpack binary with these arguments.
+inline Cli run_cli(const std::string& args) { return run_shell(std::string(GREENPACK_CLI) + " " + args + " 2>&1"); }
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

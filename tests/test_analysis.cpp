@@ -213,17 +213,9 @@ TEST(AnalysisRuns, FrictionlessIsTwinPeakAndHighFrictionSmallForceSinglePeak) {
                         "angular_profile_mean.csv", "bottom_references.csv"})
     EXPECT_TRUE(std::filesystem::exists(a["dir"].get<std::string>() + "/analysis/" + f)) << f;
   // the tables open in numpy with the header's columns
-  const std::string out = [&] {
-    FILE* p = popen(("/usr/bin/python3 -c \"import numpy as np; t = np.genfromtxt('" + a["dir"].get<std::string>() +
-                     "/analysis/shells.csv', delimiter=',', names=True, skip_header=1); print(t.dtype.names[:4], len(t))\" 2>&1")
-                        .c_str(),
-                    "r");
-    std::string s;
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p)) s += buf;
-    pclose(p);
-    return s;
-  }();
+  const std::string out = test::run_shell("/usr/bin/python3 -c \"import numpy as np; t = np.genfromtxt('" + a["dir"].get<std::string>() +
+                                           "/analysis/shells.csv', delimiter=',', names=True, skip_header=1); "
+                                           "print(t.dtype.names[:4], len(t))\" 2>&1").out;
   EXPECT_NE(out.find("('r', 'theta_left', 'theta_right', 'theta_max')"), std::string::npos) << out;
 
   // re-analysis with other settings needs no re-simulation

@@ -11,6 +11,7 @@
 #include "cg/direct.hpp"
 #include "cg/fft_stress.hpp"
 #include "cg/kernel.hpp"
+#include "cg/quadrature.hpp"
 #include "helpers.hpp"
 #include "packing/disorder.hpp"
 #include "perturb/swelling.hpp"
@@ -312,4 +313,23 @@ TEST(CoarseGraining, FftBadParametersNameTheKey) {
   fp.spacing = -1;
   EXPECT_THROW(fft_stress({{&none, 1.0}}, box, {StressComponent::zz}, fp), Error);
   EXPECT_THROW(parse_component("zx"), Error);
+}
+
+TEST(CoarseGraining, GaussLegendreIntegratesPolynomialsOfDegree2QMinus1Exactly) {
+  for (int q : {1, 2, 5, 6, 12}) {
+    const QuadratureRule r = gauss_legendre(q);
+    for (int k = 0; k <= 2 * q - 1; ++k) {
+      double s = 0;
+      for (int i = 0; i < q; ++i) s += r.weight[i] * std::pow(r.s[i], k);
+      EXPECT_NEAR(s, 1.0 / (k + 1), 1e-14) << "q = " << q << ", x^" << k;
+    }
+    // and not one degree more: the error on x^2q is (q!)^4 / ((2q+1) ((2q)!)^2) (1.4e-6 at q = 5)
+    if (q > 5) continue;
+    double s = 0;
+    for (int i = 0; i < q; ++i) s += r.weight[i] * std::pow(r.s[i], 2 * q);
+    double fq = 1, f2q = 1;
+    for (int k = 2; k <= q; ++k) fq *= k;
+    for (int k = 2; k <= 2 * q; ++k) f2q *= k;
+    EXPECT_NEAR(1.0 / (2 * q + 1) - s, std::pow(fq, 4) / ((2 * q + 1) * f2q * f2q), 1e-12) << q;
+  }
 }

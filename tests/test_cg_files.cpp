@@ -21,12 +21,9 @@ using namespace greenpack;
 namespace {
 
 std::string run_python(const std::string& script, const std::string& args) {
-  FILE* p = popen(("/usr/bin/python3 " + script + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  EXPECT_EQ(pclose(p), 0) << out;
-  return out;
+  const test::Cli r = test::run_shell("/usr/bin/python3 " + script + " " + args + " 2>&1");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  return r.out;
 }
 
 StressField small_field() {

@@ -41,11 +41,9 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // headless Chromium: the page loads and every image decodes
   const std::string cmd = "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --virtual-time-budget=5000 "
                           "--enable-logging=stderr --v=0 --dump-dom file://" + d + "/report/index.html 2>" + d + "/chromium.log";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string dom;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) dom += buf;
-  ASSERT_EQ(pclose(p), 0) << "headless chromium failed (Debian package chromium; `make deps`)";
+  const test::Cli browser = test::run_shell(cmd);
+  const std::string& dom = browser.out;
+  ASSERT_EQ(browser.rc, 0) << "headless chromium failed (Debian package chromium; `make deps`)";
   EXPECT_NE(dom.find("data-images=\"" + std::to_string(images) + "\""), std::string::npos) << dom.substr(0, 400);
   EXPECT_NE(dom.find("data-broken-images=\"0\""), std::string::npos);
   const std::string log = test::slurp(d + "/chromium.log");

@@ -47,11 +47,9 @@ print('swollen', int(big.sum()), 'radius', b['radius'].max())
 print('final_disp_max', abs(b['displacement']).max(), 'rel_mean', b['displacement_relative'].mean())
 )";
   const std::string cmd = "/usr/bin/python3 " + script + " " + d;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  ASSERT_EQ(pclose(p), 0) << "python3-vtk9 could not read the files: " << out;
+  const test::Cli py = test::run_shell(cmd);
+  const std::string& out = py.out;
+  ASSERT_EQ(py.rc, 0) << "python3-vtk9 could not read the files: " << out;
   EXPECT_NE(out.find("points 864 cells 864"), std::string::npos) << out;
   EXPECT_NE(out.find("arrays contacts displacement displacement_relative force id normal_force_sum radius"), std::string::npos) << out;
   EXPECT_NE(out.find("initial_contacts_min 12 max 12"), std::string::npos) << out;

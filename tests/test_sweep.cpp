@@ -123,10 +123,7 @@ TEST(Sweep, KilledSweepResumesWithIdenticalResultsAndNoRepeatedWork) {
 
   // start the same sweep, kill -9 it once some but not all points are finished
   const std::string cmd = std::string(GREENPACK_CLI) + " sweep -o " + b + tiny_sweep + " > " + base + "/killed.log 2>&1 & echo $!";
-  FILE* p = popen(cmd.c_str(), "r");
-  long pid = 0;
-  ASSERT_EQ(std::fscanf(p, "%ld", &pid), 1);
-  pclose(p);
+  const long pid = std::stol(test::run_shell(cmd).out);
   auto finished = [&] {
     std::vector<std::string> f;
     if (std::filesystem::exists(b + "/points"))
@@ -181,11 +178,9 @@ TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
   ASSERT_EQ(plain.rc, 0) << plain.out;
   const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string(GREENPACK_CLI) + " sweep -o " + b +
                           tiny_sweep + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  ASSERT_EQ(pclose(p), 0) << out;
+  const test::Cli mpi = test::run_shell(cmd);
+  const std::string& out = mpi.out;
+  ASSERT_EQ(mpi.rc, 0) << out;
   EXPECT_NE(out.find("rank 0/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
   EXPECT_NE(out.find("rank 1/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
   EXPECT_NE(out.find("6 of 6 points finished"), std::string::npos) << out;

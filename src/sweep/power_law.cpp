@@ -60,6 +60,23 @@ Ols ols(const std::vector<std::vector<double>>& X, const std::vector<double>& y)
   return o;
 }
 
+// The fit of ln y on columns (1, [ln F,] ln mu): the last column's coefficient is -a.
+PowerLaw log_log_fit(const std::vector<std::vector<double>>& X, const std::vector<double>& ly) {
+  PowerLaw f;
+  f.points = int(ly.size());
+  const Ols o = ols(X, ly);
+  if (!o.ok) return f;
+  const std::size_t last = o.b.size() - 1;
+  f.valid = true;
+  f.prefactor = std::exp(o.b[0]);
+  f.prefactor_log_error = o.se[0];
+  f.exponent = -o.b[last];
+  f.exponent_error = o.se[last];
+  if (last == 2) f.force_exponent = o.b[1], f.force_exponent_error = o.se[1];
+  f.r_squared = o.r2;
+  return f;
+}
+
 }  // namespace
 
 PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& y) {
@@ -67,17 +84,7 @@ PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& 
   std::vector<double> ly;
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
     if (x[i] > 0 && y[i] > 0) X.push_back({1.0, std::log(x[i])}), ly.push_back(std::log(y[i]));
-  PowerLaw f;
-  f.points = int(ly.size());
-  const Ols o = ols(X, ly);
-  if (!o.ok) return f;
-  f.valid = true;
-  f.prefactor = std::exp(o.b[0]);
-  f.prefactor_log_error = o.se[0];
-  f.exponent = -o.b[1];
-  f.exponent_error = o.se[1];
-  f.r_squared = o.r2;
-  return f;
+  return log_log_fit(X, ly);
 }
 
 PowerLaw fit_joint_power_law(const std::vector<double>& mu, const std::vector<double>& force, const std::vector<double>& y) {
@@ -86,19 +93,7 @@ PowerLaw fit_joint_power_law(const std::vector<double>& mu, const std::vector<do
   for (std::size_t i = 0; i < mu.size(); ++i)
     if (mu[i] > 0 && force[i] > 0 && y[i] > 0)
       X.push_back({1.0, std::log(force[i]), std::log(mu[i])}), ly.push_back(std::log(y[i]));
-  PowerLaw f;
-  f.points = int(ly.size());
-  const Ols o = ols(X, ly);
-  if (!o.ok) return f;
-  f.valid = true;
-  f.prefactor = std::exp(o.b[0]);
-  f.prefactor_log_error = o.se[0];
-  f.force_exponent = o.b[1];
-  f.force_exponent_error = o.se[1];
-  f.exponent = -o.b[2];
-  f.exponent_error = o.se[2];
-  f.r_squared = o.r2;
-  return f;
+  return log_log_fit(X, ly);
 }
 
 }  // namespace greenpack
