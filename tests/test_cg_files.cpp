@@ -125,6 +125,19 @@ TEST(CgCli, RunDirectoryFieldIsReproducedByGreenpackCg) {
   const auto st = nlohmann::json::parse(test::slurp(o + "/stress_initial.json"));
   EXPECT_NEAR(st["stats"]["zz"]["mean"].get<double>(), virial / box.volume(), 1e-12 * virial / box.volume());
   EXPECT_FALSE(std::filesystem::exists(o + "/stress_initial.vti"));
+
+  // cg.method = direct gives the same field through the command line (a coarse 0.5 d grid
+  // keeps the reference cheap; the FFT's window error is larger there than at 0.2 d)
+  const std::string coarse = " --set cg.spacing=0.5 --set cg.components=zz --set cg.save_field=npy --set cg.precision=float64";
+  ASSERT_EQ(test::run_cli("cg " + d + " -o " + o + "/fft" + coarse).rc, 0);
+  const test::Cli dr = test::run_cli("cg " + d + " -o " + o + "/direct" + coarse + " --set cg.method=direct");
+  ASSERT_EQ(dr.rc, 0) << dr.out;
+  const std::vector<double> vf = read_field_npy(o + "/fft/response.npy"), vd = read_field_npy(o + "/direct/response.npy");
+  ASSERT_EQ(vf.size(), vd.size());
+  double worst = 0, peak = 0;
+  for (std::size_t i = 0; i < vf.size(); ++i) worst = std::max(worst, std::fabs(vf[i] - vd[i])), peak = std::max(peak, std::fabs(vd[i]));
+  EXPECT_LT(worst, 5e-4 * peak) << worst / peak;  // measured 2.0e-4 at w / spacing = 2 (1.4e-7 at the default 5)
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(o + "/direct/response.json"))["method"], "direct");
 }
 
 TEST(CgCli, BadInputIsAClearError) {
