@@ -29,9 +29,11 @@ int analyze_command(const std::string& run_dir, const std::string& config, const
   } catch (const std::exception& e) {
     throw Error((d / "run.json").string() + " is not valid JSON: " + e.what());
   }
-  if (!j.contains("cg") || j["cg"].is_null())
+  // the field's record: response.json when greenpack cg rewrote the field, else the run's own
+  nlohmann::json cg = j.contains("cg") ? j["cg"] : nlohmann::json();
+  if (std::ifstream rj(d / "response.json"); rj) rj >> cg;
+  if (cg.is_null())
     throw Error(run_dir + ": the run has no coarse-grained field (cg.method = none); run greenpack cg on it first");
-  const auto& cg = j["cg"];
   const auto comps = cg["components"].get<std::vector<std::string>>();
   const auto zz = std::find(comps.begin(), comps.end(), "zz");
   if (zz == comps.end()) throw Error(run_dir + ": the response field has no zz component (cg.components)");

@@ -232,4 +232,13 @@ TEST(AnalysisRuns, FrictionlessIsTwinPeakAndHighFrictionSmallForceSinglePeak) {
   EXPECT_EQ(k["analysis"]["layers"][1]["name"], "far");
   EXPECT_TRUE(std::filesystem::exists(d + "/analysis/layer_far_map.csv"));
   EXPECT_EQ(k["response"], "twin-peak");
+
+  // greenpack cg rewriting the field with other components: analyze follows response.json
+  const test::Cli c = test::run_cli("cg " + d + " --set cg.components=xz,zz --set cg.precision=float64");
+  ASSERT_EQ(c.rc, 0) << c.out;
+  const test::Cli q2 = test::run_cli("analyze " + d);
+  ASSERT_EQ(q2.rc, 0) << q2.out;
+  const auto k2 = nlohmann::json::parse(test::slurp(d + "/run.json"));
+  EXPECT_EQ(k2["response"], "twin-peak");
+  EXPECT_NEAR(k2["theta_mu"].get<double>(), a["theta_mu"].get<double>(), 0.01);  // float64 file now, float32 before
 }
