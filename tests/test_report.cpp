@@ -23,6 +23,7 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // every figure 2..14 is there, drawn or explained
   for (int k = 2; k <= 14; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no F_app series with three or more points"), std::string::npos);  // Fig. 12 on 2 mu > 0
+  EXPECT_EQ(html.find("{/Symbol"), std::string::npos) << "gnuplot markup in the page's text";
   // every referenced file exists and is not empty
   const std::regex ref(R"((?:src|href)=\"([^\"]+)\")");
   std::set<std::string> refs;

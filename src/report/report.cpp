@@ -102,7 +102,9 @@ class Report {
     return nullptr;
   }
   double fmax() const { return forces_.empty() ? 0 : forces_.back(); }
+  // for gnuplot titles (enhanced text) and for plain text (captions, data headers, messages)
   std::string label(const Point& p) const { return "{/Symbol m} = " + fmt(p.mu) + ", F_{app} = " + fmt(p.force); }
+  std::string plain(const Point& p) const { return "mu = " + fmt(p.mu) + ", F_app = " + fmt(p.force); }
 
   std::string dat(const std::string& name, const std::string& header, const std::function<void(std::ostream&)>& body) {
     const fs::path path = out_ / name;
@@ -195,7 +197,7 @@ ReportResult Report::build() {
           if (std::fabs(d.y) < 0.5 && std::fabs(d.x) < 12 && std::fabs(d.z) < 12) slab.push_back({d, u});
         }
         const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-        dat(name, "x z |u|/<|u|> of the particles within 0.5 d of the xz plane through c0; " + label(*pick[k]), [&](std::ostream& o) {
+        dat(name, "x z |u|/<|u|> of the particles within 0.5 d of the xz plane through c0; " + plain(*pick[k]), [&](std::ostream& o) {
           for (const auto& [d, u] : slab) o << d.x << " " << d.z << " " << u / mean << "\n";
         });
         files.push_back(name);
@@ -237,7 +239,7 @@ ReportResult Report::build() {
           for (std::size_t i = 0; i < n; ++i) order[i] = i;
           std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return X[a] < X[b]; });
           const std::string name = f.name + "_" + std::to_string(r) + "_" + lname + ".dat";
-          dat(name, "x y sigma_zz at the " + lname + " layer (depth " + fmt(l["depth"].get<double>()) + " d); " + label(*rows[r]),
+          dat(name, "x y sigma_zz at the " + lname + " layer (depth " + fmt(l["depth"].get<double>()) + " d); " + plain(*rows[r]),
               [&](std::ostream& o) {
                 std::vector<std::size_t> yorder(n);
                 for (std::size_t i = 0; i < n; ++i) yorder[i] = i * n;
@@ -270,7 +272,7 @@ ReportResult Report::build() {
     for (std::size_t k = 0; k < pts.size(); ++k) {
       const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
       const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-      dat(name, "rho sigma_zz boussinesq(F_app) at the bottom layer; " + label(*pts[k]), [&](std::ostream& o) {
+      dat(name, "rho sigma_zz boussinesq(F_app) at the bottom layer; " + plain(*pts[k]), [&](std::ostream& o) {
         for (std::size_t i = 0; i < t.rows(); ++i) o << t["rho"][i] << " " << t["sigma_zz"][i] << " " << t["boussinesq"][i] << "\n";
       });
       files.push_back(name);
@@ -312,7 +314,7 @@ ReportResult Report::build() {
         for (std::size_t i = 0; i < t.rows(); ++i)
           if (t["count"][i] > 0) grid[t["z"][i]][t["rho"][i]] = t["sigma_zz"][i];
         const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-        dat(name, "rho (mirrored) z sigma_zz azimuthal average; " + label(*pick[k]), [&](std::ostream& o) {
+        dat(name, "rho (mirrored) z sigma_zz azimuthal average; " + plain(*pick[k]), [&](std::ostream& o) {
           std::size_t width = 0;
           for (const auto& [z, row] : grid) width = std::max(width, row.size());
           for (const auto& [z, row] : grid) {
@@ -386,7 +388,7 @@ ReportResult Report::build() {
     } else {
       const CsvTable t = read_csv((scan->dir / "analysis" / "angular_scan.csv").string());
       const double limit = scan->run["analysis"]["scan_limit"];
-      const std::string name = dat(f.name + ".dat", "theta r r^2 sigma_zz; " + label(*scan), [&](std::ostream& o) {
+      const std::string name = dat(f.name + ".dat", "theta r r^2 sigma_zz; " + plain(*scan), [&](std::ostream& o) {
         double last = -1;
         for (std::size_t i = 0; i < t.rows(); ++i) {
           if (t["r"][i] > limit) break;
@@ -400,7 +402,7 @@ ReportResult Report::build() {
                                "set cblabel 'r^2 {/Symbol s}_{zz}'\nset title \"" + label(*scan) + "\"\nset arrow from 0,graph 0 to 0,graph 1 nohead dt 2 lc rgb 'white' front\n"
                                "plot '" + name + "' u 1:2:3 with image notitle";
       f.caption = "sigma_zz(r, theta) in 0.5 d radial layers and 4 degree bins, times r^2 to show the direction of the largest "
-                  "stress at every distance; dashed: the isotropic direction theta = 0. " + label(*scan) + ".";
+                  "stress at every distance; dashed: the isotropic direction theta = 0. " + plain(*scan) + ".";
       render(f, 760, 560, body);
       use(f, {name});
     }
@@ -410,10 +412,10 @@ ReportResult Report::build() {
     if (!scan) {
       missing(f, "no point at the largest F_app");
     } else if (scan->run["analysis"]["isotropic"].get<bool>()) {
-      missing(f, "the point " + label(*scan) + " is isotropic (no anisotropic layers to average)");
+      missing(f, "the point " + plain(*scan) + " is isotropic (no anisotropic layers to average)");
     } else {
       const CsvTable t = read_csv((scan->dir / "analysis" / "angular_profile_mean.csv").string());
-      const std::string name = dat(f.name + ".dat", "theta sigma_zz averaged over the anisotropic layers; " + label(*scan), [&](std::ostream& o) {
+      const std::string name = dat(f.name + ".dat", "theta sigma_zz averaged over the anisotropic layers; " + plain(*scan), [&](std::ostream& o) {
         for (std::size_t i = 0; i < t.rows(); ++i) o << t["theta"][i] << " " << t["sigma_zz"][i] << "\n";
       });
       const double tl = scan->run["analysis"]["theta_mu_left"], tr = scan->run["analysis"]["theta_mu_right"];
@@ -422,7 +424,7 @@ ReportResult Report::build() {
                                "set arrow from " + fmt(tr, 6) + ",graph 0 to " + fmt(tr, 6) + ",graph 1 nohead lc rgb 'red'\n"
                                "plot '" + name + "' u 1:2 w lp pt 7 notitle";
       f.caption = "The angular profile averaged over the anisotropic layers [r_min, xi_mu]; the peaks (red) at " + fmt(tl) + " and " +
-                  fmt(tr) + " degrees give theta_mu = " + fmt(scan->run["analysis"]["theta_mu"].get<double>()) + " degrees. " + label(*scan) + ".";
+                  fmt(tr) + " degrees give theta_mu = " + fmt(scan->run["analysis"]["theta_mu"].get<double>()) + " degrees. " + plain(*scan) + ".";
       render(f, 760, 520, body);
       use(f, {name});
     }
@@ -433,7 +435,7 @@ ReportResult Report::build() {
       missing(f, "no point at the largest F_app");
     } else {
       const CsvTable t = read_csv((scan->dir / "analysis" / "shells.csv").string());
-      const std::string name = dat(f.name + ".dat", "r sigma(r, theta_max) sigma(r, 0) tolerance; " + label(*scan), [&](std::ostream& o) {
+      const std::string name = dat(f.name + ".dat", "r sigma(r, theta_max) sigma(r, 0) tolerance; " + plain(*scan), [&](std::ostream& o) {
         for (std::size_t i = 0; i < t.rows(); ++i)
           o << t["r"][i] << " " << t["sigma_peak"][i] << " " << t["sigma_axis"][i] << " " << t["tolerance"][i] << "\n";
       });
@@ -446,7 +448,7 @@ ReportResult Report::build() {
                                   : a["spans_domain"].get<bool>() ? "the anisotropy spans the domain (xi_mu = the scan limit " + fmt(xi) + " d)"
                                                                   : "xi_mu = " + fmt(xi) + " d (vertical line)";
       f.caption = "sigma_zz along the peak direction theta_max(r) and along the axis theta = 0, layer by layer from r_min = R_c + 2 d; " +
-                  xi_text + ". Points where sigma <= 0 are not drawn on the log scale. " + label(*scan) + ".";
+                  xi_text + ". Points where sigma <= 0 are not drawn on the log scale. " + plain(*scan) + ".";
       render(f, 760, 520, body);
       use(f, {name});
     }
@@ -544,7 +546,7 @@ ReportResult Report::build() {
                                         [&](std::ostream& o) { for (const auto& [F2, m] : boundary) o << m << " " << F2 << "\n"; });
   std::string boundary_text;
   for (const auto& [F2, m] : boundary) boundary_text += (boundary_text.empty() ? "" : ", ") + std::string("mu = ") + fmt(m) + " at F_app = " + fmt(F2);
-  auto phase = [&](Figure f, const std::string& column, const std::string& title_text) {
+  auto phase = [&](Figure f, const std::string& column, const std::string& title_text, const std::string& plain_name) {
     if (points_.size() < 2) return missing(f, "needs at least two points");
     const std::string name = dat(f.name + ".dat", "mu (0 drawn at the left edge) F_app " + column + " twin_peak", [&](std::ostream& o) {
       for (const auto& p : points_) {
@@ -558,18 +560,18 @@ ReportResult Report::build() {
                        "set key outside bottom center horizontal\n"
                        "plot '" + name + "' u 1:2:3 w p pt 5 ps 3 lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps 3.6 lc rgb 'black' t 'twin-peak bottom profile'";
     if (!boundary.empty()) body += ", '" + boundary_file + "' u 1:2 w lp lw 2 dt 2 pt 2 lc rgb 'black' t 'anisotropic / isotropic ({/Symbol x}_{/Symbol m} > 0 / = 0)'";
-    f.caption = "Phase diagram of " + title_text + " over friction and F_app; open circles mark the twin-peak bottom profiles; the dashed "
+    f.caption = "Phase diagram of " + plain_name + " over friction and F_app; open circles mark the twin-peak bottom profiles; the dashed "
                 "line is the anisotropic/isotropic boundary (between the largest friction with xi_mu > 0 and the next" +
                 std::string(boundary.empty() ? "; no series crosses it" : ": " + boundary_text) + ").";
     render(f, 760, 600, body);
     use(f, {name, boundary_file});
   };
-  phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "{/Symbol x}_{/Symbol m}/L");
+  phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "{/Symbol x}_{/Symbol m}/L", "xi_mu / L");
   {
     Figure f{13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""};
-    phase(f, "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)");
+    phase(f, "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "theta_mu (degrees)");
   }
-  phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu", "l_{/Symbol m}");
+  phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu", "l_{/Symbol m}", "ell_mu");
 
   // index.html
   std::ostringstream h;
