@@ -106,8 +106,9 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
     }
   }
   const nlohmann::json s = summarize_sweep(out_dir);
-  std::printf("greenpack sweep: %zu of %zu points finished%s\n  summary: %s\n", s["points"].size(), all.size(),
-              failed ? " (some failed: rerun to retry them)" : "", fs::absolute(root / "summary.csv").string().c_str());
+  std::printf("greenpack sweep: %zu of %zu points of this grid finished%s; %zu points in the summary\n  summary: %s\n",
+              all.size() - failed, all.size(), failed ? " (some failed: rerun to retry them)" : "", s["points"].size(),
+              fs::absolute(root / "summary.csv").string().c_str());
   const ReportResult r = write_report(out_dir);
   std::printf("  report: %s (%d figures, %d not drawn for want of points)\n", r.index.c_str(), r.figures, r.missing);
   return failed ? 5 : 0;

@@ -183,7 +183,7 @@ TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
   ASSERT_EQ(mpi.rc, 0) << out;
   EXPECT_NE(out.find("rank 0/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
   EXPECT_NE(out.find("rank 1/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
-  EXPECT_NE(out.find("6 of 6 points finished"), std::string::npos) << out;
+  EXPECT_NE(out.find("6 of 6 points of this grid finished; 6 points in the summary"), std::string::npos) << out;
   EXPECT_EQ(point_dirs(a), point_dirs(b));
   for (const auto& d : point_dirs(a))
     EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
