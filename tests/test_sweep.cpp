@@ -110,13 +110,26 @@ std::string summary_without_times(const std::string& root) {
   return out;
 }
 
+// A fresh directory for a sweep under `base`.
+std::string fresh(const std::string& base, const std::string& name) {
+  const std::string d = base + "/" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+// Two sweeps of the same grid hold the same points with the same fields and summary.
+void expect_same_sweep(const std::string& a, const std::string& b) {
+  EXPECT_EQ(point_dirs(a), point_dirs(b));
+  for (const auto& d : point_dirs(a))
+    EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
+  EXPECT_EQ(summary_without_times(a), summary_without_times(b));
+}
+
 }  // namespace
 
 TEST(Sweep, KilledSweepResumesWithIdenticalResultsAndNoRepeatedWork) {
   const std::string base = test::temp_dir("sweep");
-  const std::string a = base + "/whole", b = base + "/killed";
-  std::filesystem::remove_all(a);
-  std::filesystem::remove_all(b);
+  const std::string a = fresh(base, "whole"), b = fresh(base, "killed");
   const test::Cli whole = test::run_cli("sweep -o " + a + tiny_sweep);
   ASSERT_EQ(whole.rc, 0) << whole.out;
   ASSERT_EQ(point_dirs(a).size(), 6u);
@@ -148,10 +161,7 @@ TEST(Sweep, KilledSweepResumesWithIdenticalResultsAndNoRepeatedWork) {
             std::string::npos) << resumed.out;
   for (const auto& [d, json] : kept) EXPECT_EQ(json, test::slurp(b + "/points/" + d + "/run.json")) << d << " was redone";
   // every point, resumed or not, equals the uninterrupted sweep's
-  EXPECT_EQ(point_dirs(a), point_dirs(b));
-  for (const auto& d : point_dirs(a))
-    EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
-  EXPECT_EQ(summary_without_times(a), summary_without_times(b));
+  expect_same_sweep(a, b);
   // a finished sweep has nothing left to do
   const test::Cli again = test::run_cli("sweep -o " + b + tiny_sweep);
   EXPECT_NE(again.out.find("6 finished, 0 to run"), std::string::npos) << again.out;
@@ -171,9 +181,7 @@ TEST(Sweep, BadListsAreClearErrors) {
 TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
   // OpenMPI (Debian openmpi-bin): two ranks, each runs every other point; rank 0 summarises
   const std::string base = test::temp_dir("sweep_mpi");
-  const std::string a = base + "/plain", b = base + "/mpi";
-  std::filesystem::remove_all(a);
-  std::filesystem::remove_all(b);
+  const std::string a = fresh(base, "plain"), b = fresh(base, "mpi");
   const test::Cli plain = test::run_cli("sweep -o " + a + tiny_sweep);
   ASSERT_EQ(plain.rc, 0) << plain.out;
   const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string(GREENPACK_CLI) + " sweep -o " + b +
@@ -184,10 +192,7 @@ TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
   EXPECT_NE(out.find("rank 0/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
   EXPECT_NE(out.find("rank 1/2: 6 points, 0 finished, 3 to run"), std::string::npos) << out;
   EXPECT_NE(out.find("6 of 6 points of this grid finished; 6 points in the summary"), std::string::npos) << out;
-  EXPECT_EQ(point_dirs(a), point_dirs(b));
-  for (const auto& d : point_dirs(a))
-    EXPECT_EQ(test::slurp(a + "/points/" + d + "/response.npy"), test::slurp(b + "/points/" + d + "/response.npy")) << d;
-  EXPECT_EQ(summary_without_times(a), summary_without_times(b));
+  expect_same_sweep(a, b);
 }
 
 TEST(Sweep, PointsShareTheCompressedPackingWithIdenticalResults) {

@@ -72,20 +72,21 @@ class Report {
   ReportResult build();
 
  private:
-  // points at force f, by friction
-  std::vector<const Point*> at_force(double f) const {
+  // the points for which keep(p) holds, ordered by `by`
+  template <class Keep, class By>
+  std::vector<const Point*> points_where(Keep keep, By by) const {
     std::vector<const Point*> v;
     for (const auto& p : points_)
-      if (p.force == f) v.push_back(&p);
-    std::sort(v.begin(), v.end(), [](auto a, auto b) { return a->mu < b->mu; });
+      if (keep(p)) v.push_back(&p);
+    std::sort(v.begin(), v.end(), [&](auto a, auto b) { return by(*a) < by(*b); });
     return v;
   }
+  // points at force f, by friction; at friction mu, by force
+  std::vector<const Point*> at_force(double f) const {
+    return points_where([f](const Point& p) { return p.force == f; }, [](const Point& p) { return p.mu; });
+  }
   std::vector<const Point*> at_friction(double mu) const {
-    std::vector<const Point*> v;
-    for (const auto& p : points_)
-      if (p.mu == mu) v.push_back(&p);
-    std::sort(v.begin(), v.end(), [](auto a, auto b) { return a->force < b->force; });
-    return v;
+    return points_where([mu](const Point& p) { return p.mu == mu; }, [](const Point& p) { return p.force; });
   }
   // the friction of the sweep nearest `mu` (log distance; 0 only matches 0)
   double nearest_mu(double mu) const {
