@@ -15,6 +15,8 @@
 #include "pipeline/commands.hpp"
 #include "pipeline/setup.hpp"
 
+// Long because it is the command line's table: each command's options declared one after the
+// other, then one dispatch; it holds no logic of its own.
 int main(int argc, char** argv) {
   CLI::App app{"greenpack: stress response of frictional granular packings (DEM, Goldhirsch coarse graining, analysis)"};
   app.set_version_flag("--version", std::string("greenpack ") + greenpack::version + " (commit " + greenpack::build_commit +

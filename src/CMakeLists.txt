@@ -21,6 +21,7 @@ add_library(greenpack
   perturb/sliding_record.cpp
   cg/direct.cpp
   cg/fft_stress.cpp
+  cg/deposit_order.cpp
   cg/symmetric_fill.cpp
   analysis/response.cpp
   analysis/response_field.cpp
@@ -42,16 +43,21 @@ add_library(greenpack
   report/escape.cpp
   perturb/swelling.cpp
   io/config.cpp
+  io/config_schema.cpp
   io/checkpoint.cpp
   io/lammps.cpp
+  io/lammps_deck.cpp
   io/atomic_file.cpp
   io/json_file.cpp
   io/vtk.cpp
   io/contacts_file.cpp
   io/field_file.cpp
+  io/field_npy_read.cpp
   io/csv.cpp
   io/staged_directory.cpp
   io/thermo_log.cpp
+  io/run_record.cpp
+  io/summary_record.cpp
   pipeline/setup.cpp
   pipeline/cg_step.cpp
   pipeline/analysis_step.cpp

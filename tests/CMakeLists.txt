@@ -21,6 +21,7 @@ add_executable(greenpack_tests
   test_reliability.cpp
   test_dilatation.cpp
   test_symmetry.cpp
+  test_run_record.cpp
 )
 target_link_libraries(greenpack_tests PRIVATE greenpack GTest::gtest_main)
 target_compile_definitions(greenpack_tests PRIVATE GREENPACK_CLI="$<TARGET_FILE:greenpack_cli>" GREENPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -362,26 +362,33 @@ TEST(HostileIo, SummaryAndReportLeaveOutARunJsonWithoutItsKeysNamingTheFile) {
   const std::string base = test::temp_dir("bare_run_json"), dir = base + "/s";
   const std::string good = tiny_sweep(dir);
   fs::create_directories(dir + "/points/mu_1_F_0.05");
-  put(dir + "/points/mu_1_F_0.05/run.json", "{\"converged\":true}");
-  // a point whose analysis lacks what the report draws: in the summary, not in the report
+  put(dir + "/points/mu_1_F_0.05/run.json", "{\"schema\":1,\"converged\":true}");
+  // a record from before the schema: refused, saying to run the point again
+  fs::create_directories(dir + "/points/mu_2_F_0.05");
+  put(dir + "/points/mu_2_F_0.05/run.json", "{\"converged\":true,\"friction\":2}");
+  // a point whose analysis lacks what the report draws: left out, the key named
   auto j = nlohmann::json::parse(test::slurp(good + "/run.json"));
   j["friction"] = 0.5;
   j["analysis"].erase("layers");
   fs::create_directories(dir + "/points/mu_0.5_F_0.05");
   for (const char* f : {"initial.contacts", "final.contacts"}) fs::copy_file(good + "/" + f, dir + "/points/mu_0.5_F_0.05/" + f);
   write_json_file(dir + "/points/mu_0.5_F_0.05/run.json", j);
-  // both belong to the sweep's grid (the summary takes only the points sweep.json lists)
+  // all belong to the sweep's grid (the summary takes only the points sweep.json lists)
   auto plan = nlohmann::json::parse(test::slurp(dir + "/sweep.json"));
-  for (const char* p : {"points/mu_1_F_0.05", "points/mu_0.5_F_0.05"}) plan["points"].push_back({{"dir", p}});
+  for (const char* p : {"points/mu_1_F_0.05", "points/mu_2_F_0.05", "points/mu_0.5_F_0.05"}) plan["points"].push_back({{"dir", p}});
   write_json_file(dir + "/sweep.json", plan);
   const test::Cli r = run_greenpack({"report", dir}, base + "/report.log");
   EXPECT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: " + dir + "/points/mu_1_F_0.05/run.json: no number \"friction\"; the point is left out of the summary"),
+  EXPECT_NE(r.out.find("warning: " + dir + "/points/mu_1_F_0.05/run.json: \"version\" is missing or not a text; the point is left out of the summary"),
             std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("warning: " + dir + "/points/mu_0.5_F_0.05/run.json: no list \"analysis.layers\"; the point is left out of the report"),
+  EXPECT_NE(r.out.find("warning: " + dir + "/points/mu_2_F_0.05/run.json has no \"schema\": it was written by a greenpack before 0.2.0"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("run the point again (greenpack run --overwrite; greenpack sweep reruns it); the point is left out of the summary"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warning: " + dir + "/points/mu_0.5_F_0.05/run.json: \"analysis.layers\" is missing or not a list; the point is left out of the summary"),
             std::string::npos) << r.out;
   const auto s = nlohmann::json::parse(test::slurp(dir + "/summary.json"));
-  EXPECT_EQ(s["points"].size(), 2u);
+  EXPECT_EQ(s["points"].size(), 1u);
   EXPECT_NE(test::slurp(dir + "/report/index.html").find(", 1 analysed points."), std::string::npos);
 }
 
@@ -688,7 +695,7 @@ TEST(HostileIo, TwoHundredRandomCorruptionsGiveTheRightResultOrAClearError) {
       }
       testing::internal::CaptureStderr();
       try {
-        const nlohmann::json s = summarize_sweep(dir);
+        const nlohmann::json s = summarize_sweep(dir).to_json();
         const std::string err = testing::internal::GetCapturedStderr();
         if (s["points"].empty()) {
           EXPECT_NE(err.find("warning: " + path + ": "), std::string::npos) << "run.json corruption " << k << " left out silently";

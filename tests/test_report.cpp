@@ -147,10 +147,8 @@ std::string g3(double v) {
 
 // a point as it was before the sliding record: no slid/opened/closed counts or radii in run.json,
 // no slid_fraction column in shells.csv
-void strip_sliding_record(const std::string& point) {
-  auto j = nlohmann::json::parse(test::slurp(point + "/run.json"));
-  for (const char* k : {"slid_contacts", "opened_contacts", "closed_contacts", "R_s", "R_s50", "sliding"}) j.erase(k);
-  write_json_file(point + "/run.json", j);
+// a point analysed before shells.csv had its slid_fraction column
+void strip_slid_fraction(const std::string& point) {
   const CsvTable t = read_csv(point + "/analysis/shells.csv");
   std::vector<CsvColumn> cols;
   for (std::size_t k = 0; k < t.names.size(); ++k)
@@ -201,28 +199,36 @@ TEST(Report, SlidingFiguresShowTheRecordOrSayWhyNot) {
   }
   EXPECT_EQ(html.find("{/Symbol"), std::string::npos) << "gnuplot markup in the page's text";
 
-  // one point from before the sliding record: named as left out of both figures
+  // one point whose shells.csv has no slid fraction: named as left out of Fig. 16
   std::string old_dir;
   for (const auto& p : s["points"])
     if (p["friction"] == 1.0) old_dir = d + "/points/" + p["dir"].get<std::string>();
   ASSERT_FALSE(old_dir.empty());
-  strip_sliding_record(old_dir);
+  strip_slid_fraction(old_dir);
   write_report(d);
   html = test::slurp(d + "/report/index.html");
-  f15 = figure_section(html, 15), f16 = figure_section(html, 16);
-  EXPECT_NE(f15.find("no sliding record in run.json (run before greenpack recorded sliding; rerun the point): mu = 1, F_app = 0.05"),
-            std::string::npos) << f15;
+  f16 = figure_section(html, 16);
   EXPECT_NE(f16.find("(the F_app with the most points that have a slid fraction: 1)"), std::string::npos) << f16;
   EXPECT_NE(f16.find("no slid fraction in shells.csv (analysed before the sliding record): mu = 1, F_app = 0.05"), std::string::npos) << f16;
 
-  // every point from before it: neither figure is drawn, and each says why
-  for (const auto& p : s["points"]) strip_sliding_record(d + "/points/" + p["dir"].get<std::string>());
+  // a run.json without its sliding record is not a run record of this schema: the report names
+  // the file and the key and leaves the point out
+  {
+    auto j = nlohmann::json::parse(test::slurp(old_dir + "/run.json"));
+    j.erase("slid_contacts");
+    write_json_file(old_dir + "/run.json", j);
+    const test::Cli rr = test::run_cli("report " + d);
+    EXPECT_NE(rr.out.find("warning: " + old_dir + "/run.json: \"slid_contacts\" is missing or not a count (an integer >= 0); the point is left out"),
+              std::string::npos) << rr.out;
+  }
+
+  // no point with a slid fraction: Fig. 16 is not drawn, and says why
+  for (const auto& p : s["points"]) strip_slid_fraction(d + "/points/" + p["dir"].get<std::string>());
   write_report(d);
   html = test::slurp(d + "/report/index.html");
-  f15 = figure_section(html, 15), f16 = figure_section(html, 16);
-  EXPECT_NE(f15.find("Not drawn: no point of the sweep has a sliding record"), std::string::npos) << f15;
+  f16 = figure_section(html, 16);
   EXPECT_NE(f16.find("Not drawn: no point of the sweep has a slid fraction"), std::string::npos) << f16;
-  EXPECT_EQ(f15.find("<img"), std::string::npos) << f15;
+  EXPECT_EQ(f16.find("<img"), std::string::npos) << f16;
 }
 
 namespace {

@@ -21,6 +21,7 @@
 #include "perturb/protocol.hpp"
 #include "perturb/sliding_record.hpp"
 #include "perturb/swelling.hpp"
+#include "pipeline/analysis_step.hpp"
 
 using namespace greenpack;
 
@@ -302,8 +303,9 @@ TEST(Sliding, RecordOfKnownContacts) {
   EXPECT_DOUBLE_EQ(f[1], 0.0);  // 1.9
   EXPECT_DOUBLE_EQ(f[2], 1.0);  // 3.7
   EXPECT_TRUE(std::isnan(f[3])) << "no contact in the shell";
-  nlohmann::json j;
-  merge_sliding(j, r);
+  RunRecord rj;
+  record_sliding(rj, r);
+  const nlohmann::json j = rj.to_json();
   EXPECT_EQ(j["slid_contacts"], 2);
   EXPECT_EQ(j["opened_contacts"], 1);
   EXPECT_EQ(j["closed_contacts"], 2);
@@ -314,8 +316,9 @@ TEST(Sliding, RecordOfKnownContacts) {
   const SlidingRecord none = sliding_record(stuck, stuck, c0, box);
   EXPECT_EQ(none.slid, 0u);
   EXPECT_EQ(none.opened + none.closed, 0u);
-  nlohmann::json k;
-  merge_sliding(k, none);
+  RunRecord rk;
+  record_sliding(rk, none);
+  const nlohmann::json k = rk.to_json();
   EXPECT_TRUE(k["R_s"].is_null());
   EXPECT_TRUE(k["R_s50"].is_null());
   // ten slid contacts at radii 1..10: R_s = 9 (9 of 10 within), R_s50 = 5

@@ -20,6 +20,7 @@
 #include "packing/disorder.hpp"
 #include "sweep/guess.hpp"
 #include "sweep/power_law.hpp"
+#include "io/run_record.hpp"
 #include "sweep/summary.hpp"
 
 using namespace greenpack;
@@ -159,21 +160,23 @@ TEST(PowerLaw, SeriesFitNeedsFourPointsOverAFrictionRatioOfThree) {
 
 namespace {
 
-// A finished point's run.json with the keys the summary reads.
+// A finished point's run.json, a complete record with the values the summary reads.
 void fake_point(const std::string& root, double mu, double F, double xi, bool box_limited, double theta) {
   char name[64];
   std::snprintf(name, sizeof name, "mu_%g_F_%g", mu, F);
   const std::string d = root + "/points/" + name;
   std::filesystem::create_directories(d);
-  const bool iso = xi == 0;
-  nlohmann::json a = {{"response", "twin-peak"}, {"xi_mu", xi}, {"spans_domain", false}, {"box_limited", box_limited},
-                      {"xi_half", 0.98 * xi}, {"xi_half_box_limited", box_limited}, {"xi_cross", 1.02 * xi},
-                      {"xi_cross_box_limited", box_limited}, {"xi_estimators_disagree", false}, {"theta_mu", theta},
-                      {"theta_first", 1.1 * theta}, {"ell_mu", 0.1}, {"fwhm_ratio", nullptr}, {"isotropic", iso}};
-  const nlohmann::json j = {{"config", {{"perturbation", {{"force", F}}}}}, {"friction", mu}, {"box_length", 28.26},
-                            {"apparent_force", F}, {"swelling", 0.01}, {"converged", true}, {"calibrated", true},
-                            {"particles", 32000}, {"timings", {{"total_s", 1.0}}}, {"analysis", a}};
-  std::ofstream(d + "/run.json") << j.dump();
+  AnalysisRecord a;
+  a.response = "twin-peak";
+  a.xi_mu = xi, a.box_limited = box_limited, a.xi_half = 0.98 * xi, a.xi_half_box_limited = box_limited;
+  a.xi_cross = 1.02 * xi, a.xi_cross_box_limited = box_limited, a.theta_mu = theta, a.theta_first = 1.1 * theta;
+  a.ell_mu = 0.1, a.isotropic = xi == 0;
+  RunRecord j;
+  j.version = "test";
+  j.config = {{"perturbation", {{"force", F}}}};
+  j.friction = mu, j.box_length = 28.26, j.apparent_force = F, j.swelling = 0.01, j.converged = true, j.calibrated = true;
+  j.particles = 32000, j.timings = {{"total_s", 1.0}}, j.analysis = a;
+  write_run_record(d, j);
 }
 
 }  // namespace
@@ -188,7 +191,7 @@ TEST(Summary, FitsLeaveOutBoxLimitedPointsAndRecordTheirWindow) {
   fake_point(root, 0.0, 0.05, 14.0, true, 40);  // mu = 0 never enters a fit
   // F = 0.25: three usable points only
   for (double m : {0.01, 0.1, 1.0}) fake_point(root, m, 0.25, 2 * std::pow(m, -0.5), false, 10);
-  const nlohmann::json s = summarize_sweep(root);
+  const nlohmann::json s = summarize_sweep(root).to_json();
   ASSERT_EQ(s["points"].size(), 11u);
   const auto& per = s["fits"]["per_force"];
   ASSERT_EQ(per.size(), 2u);
@@ -236,7 +239,6 @@ TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   std::filesystem::remove_all(root);
   fake_point(root, 0.05, 0.25, 9.0, false, 20);  // slid
   fake_point(root, 10, 0.25, 0.0, false, 0);     // nothing slid: R_s null
-  fake_point(root, 0.1, 0.25, 8.0, false, 18);   // from before the sliding record
   auto add = [&](const char* name, const nlohmann::json& rec) {
     const std::string f = root + "/points/" + name + "/run.json";
     auto j = nlohmann::json::parse(test::slurp(f));
@@ -252,8 +254,8 @@ TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
     j["analysis"]["dilatation_reference"] = {{"l2_error", 0.0725}};
     std::ofstream(f) << j.dump();
   }
-  const nlohmann::json s = summarize_sweep(root);
-  ASSERT_EQ(s["points"].size(), 3u);
+  const nlohmann::json s = summarize_sweep(root).to_json();
+  ASSERT_EQ(s["points"].size(), 2u);
   std::map<double, nlohmann::json> by_mu;
   for (const auto& p : s["points"]) by_mu[p["friction"].get<double>()] = p;
   EXPECT_EQ(by_mu[0.05]["slid_contacts"], 1234);
@@ -267,7 +269,6 @@ TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   EXPECT_EQ(by_mu[10.0]["dilatation_l2"], 0.0725);
   EXPECT_EQ(by_mu[10.0]["full_shell_radial_force"], 1.01);
   EXPECT_TRUE(by_mu[0.05]["dilatation_l2"].is_null());
-  for (const char* k : {"slid_contacts", "opened_contacts", "closed_contacts", "R_s", "R_s50"}) EXPECT_TRUE(by_mu[0.1][k].is_null()) << k;
   // summary.csv: the named columns, NaN where a point has no value
   std::istringstream in(test::slurp(root + "/summary.csv"));
   std::string comment, header, line;
@@ -289,7 +290,6 @@ TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   EXPECT_EQ(std::stod(rows[0.05]["R_s50"]), 6.25);
   EXPECT_EQ(std::stod(rows[10]["slid_contacts"]), 0);
   EXPECT_EQ(rows[10]["R_s"], "nan");
-  EXPECT_EQ(rows[0.1]["slid_contacts"], "nan");
 }
 
 // ------------------------------------------------------------ the sweep runner

@@ -1,4 +1,5 @@
 #include "cg/fft_stress.hpp"
+#include "cg/deposit_order.hpp"
 #include "core/constants.hpp"
 
 #include <algorithm>
@@ -26,11 +27,6 @@ struct PaddedLayout {
   explicit PaddedLayout(int n)
       : row(std::size_t(n) + 2), plane((std::size_t(n) * row + 7) / 8 * 8), total(plane * std::size_t(n)) {}
 };
-
-int wrap_index(long j, int n) {
-  j %= n;
-  return int(j < 0 ? j + n : j);
-}
 
 // The deposition of one branch's Gauss-Legendre points, all chosen
 // components. Each point's weight is a tensor product wx (x) wy (x) wz, so a
@@ -158,118 +154,13 @@ int auto_line_points(double longest_branch, double width) {
   return std::clamp(std::max(5, int(std::ceil(3.0 + 1.5 * longest_branch / width))), 1, 32);
 }
 
-StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
-                       const std::vector<StressComponent>& components, const FftParams& params,
-                       FftTimings* timings) {
-  const double t_start = omp_get_wtime();
-  if (!(params.width > 0)) throw Error("cg.width must be > 0 (got " + std::to_string(params.width) + ")");
-  if (params.spline_order < 2 || params.spline_order > max_spline_order || params.spline_order % 2)
-    throw Error("cg.spline_order must be even, 2.." + std::to_string(max_spline_order) + " (got " +
-                std::to_string(params.spline_order) + ")");
-  if (components.empty() || components.size() > 6) throw Error("cg.components must name 1 to 6 components");
-  double longest = 0;
-  for (const auto& st : states)
-    for (const auto& c : *st.contacts) longest = std::max(longest, norm(c.xi - c.xj));
-  const QuadratureRule rule = gauss_legendre(params.line_points > 0 ? params.line_points
-                                                                    : auto_line_points(longest, params.width));
-  const CgGrid grid = make_grid(box, params.spacing);
+namespace {
+
+// The deposited grids smoothed in Fourier space: each multiplied by the Gaussian's transform over
+// the B-spline window (the deconvolution of the deposit), and the padding dropped.
+void smooth_in_fourier(std::vector<AlignedVector<double>>& grids, const CgGrid& grid, const Box& box, const PaddedLayout& lay,
+                       const FftParams& params, int nt) {
   const int n = grid.n, p = params.spline_order;
-  if (n < p) throw Error("cg grid of " + std::to_string(n) + " points per side is smaller than cg.spline_order");
-  const double h = grid.spacing();
-  const int nt = params.threads > 0 ? params.threads : omp_get_max_threads();
-  const PaddedLayout lay(n);
-
-  // the group's fill, where it applies (see FftParams::symmetry)
-  std::optional<GridWedge> fill;
-  if (params.symmetry && components_closed(components, params.symmetry->group.kind))
-    fill = grid_wedge(grid, *params.symmetry);
-  // every branch of every state, in order, with its sign; with the fill only
-  // those whose spline footprint can reach a node of the closed wedge. A
-  // node takes weight from points within p/2 nodes per axis, and the wedge's
-  // distance function is 1-Lipschitz, so a branch whose nearer end lies
-  // farther than that reach plus half its length contributes nothing there.
-  // (The offsets fold at L/4 beyond the wedge: in boxes too small for that to
-  // be safe every branch is deposited, which the fill does not mind.)
-  const double reach = std::sqrt(3.0) * 0.5 * p * h + 1e-6;
-  const bool select = fill && reach + longest < 0.25 * box.length;
-  std::vector<std::pair<const ContactRecord*, double>> lines;
-  for (const auto& st : states)
-    for (const auto& c : *st.contacts) {
-      if (select) {
-        const WedgeGeometry& w = *params.symmetry;
-        const double near = std::min(w.outside(w.offset(c.xi)), w.outside(w.offset(c.xj)));
-        if (near > reach + 0.5 * norm(c.xi - c.xj)) continue;
-      }
-      lines.push_back({&c, st.sign});
-    }
-
-  // z slabs: a branch is dealt to the slab of its lowest node plane and
-  // touches at most `extent` planes, so slabs of thickness > extent only
-  // reach into the next one; even slabs are then independent, and so are odd.
-  std::vector<int> lowest(lines.size());
-  int extent = 0;
-  for (std::size_t k = 0; k < lines.size(); ++k) {
-    const ContactRecord& c = *lines[k].first;
-    const double z0 = std::floor(std::min(c.xi.z, c.xj.z) / h), z1 = std::floor(std::max(c.xi.z, c.xj.z) / h);
-    lowest[k] = wrap_index(long(z0) - p / 2 + 1, n);
-    extent = std::max(extent, int(z1 - z0) + p);
-  }
-  const int thick = extent + 1;
-  int slabs = n / thick;
-  if (slabs % 2) --slabs;
-  if (slabs < 2) slabs = 1;
-  std::vector<std::size_t> start(slabs + 1, 0), order(lines.size());
-  auto slab_of = [&](std::size_t k) { return slabs == 1 ? 0 : std::min(lowest[k] / thick, slabs - 1); };
-  for (std::size_t k = 0; k < lines.size(); ++k) ++start[slab_of(k) + 1];
-  for (int s = 0; s < slabs; ++s) start[s + 1] += start[s];
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t k = 0; k < lines.size(); ++k) order[fill[slab_of(k)]++] = k;
-  }
-  // within a slab, branches in Morton order of their midpoint's 1 d tile, the
-  // states interleaved: neighbouring branches reuse the grid rows in cache
-  {
-    std::vector<std::uint64_t> key(lines.size());
-    auto spread = [](std::uint64_t v) {  // 21 bits to every third bit
-      v &= 0x1fffff;
-      v = (v | v << 32) & 0x1f00000000ffffULL;
-      v = (v | v << 16) & 0x1f0000ff0000ffULL;
-      v = (v | v << 8) & 0x100f00f00f00f00fULL;
-      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-      v = (v | v << 2) & 0x1249249249249249ULL;
-      return v;
-    };
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      const ContactRecord& c = *lines[k].first;
-      const Vec3 m = (c.xi + c.xj) * 0.5;
-      const auto t = [&](double x) { return std::uint64_t(wrap_index(long(std::floor(x)), 1 << 20)); };
-      key[k] = spread(t(m.x)) | spread(t(m.y)) << 1 | spread(t(m.z)) << 2;
-    }
-    for (int s = 0; s < slabs; ++s)
-      std::stable_sort(order.begin() + std::ptrdiff_t(start[s]), order.begin() + std::ptrdiff_t(start[s + 1]),
-                       [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-  }
-
-  std::vector<AlignedVector<double>> grids(components.size());
-  for (auto& g : grids) {
-    g.resize(lay.total);  // uninitialised: zeroed below by all threads (first touch of ~1 GB)
-    double* a = g.data();
-#pragma omp parallel for schedule(static) num_threads(nt)
-    for (int z = 0; z < n; ++z) std::memset(a + std::size_t(z) * lay.plane, 0, lay.plane * sizeof(double));
-  }
-  switch (p) {
-    case 2: deposit_all<2>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    case 4: deposit_all<4>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    case 6: deposit_all<6>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    case 8: deposit_all<8>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    default: deposit_all<10>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-  }
-  if (fill) {
-    std::vector<double*> ptr;
-    for (auto& g : grids) ptr.push_back(g.data());
-    fill_from_wedge(*fill, components, ptr, lay.row, lay.plane, nt);
-  }
-  const double t_deposited = omp_get_wtime();
   // phi^(k) / window(k) per axis; the 3D factor is the product over V
   std::vector<double> g1(n);
   for (int m = 0; m < n; ++m) {
@@ -337,6 +228,80 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     for (fftw_plan pl : {plane_fwd, plane_bwd, col_fwd, col_bwd}) fftw_destroy_plan(pl);
   }
+}
+
+}  // namespace
+
+StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
+                       const std::vector<StressComponent>& components, const FftParams& params,
+                       FftTimings* timings) {
+  const double t_start = omp_get_wtime();
+  if (!(params.width > 0)) throw Error("cg.width must be > 0 (got " + std::to_string(params.width) + ")");
+  if (params.spline_order < 2 || params.spline_order > max_spline_order || params.spline_order % 2)
+    throw Error("cg.spline_order must be even, 2.." + std::to_string(max_spline_order) + " (got " +
+                std::to_string(params.spline_order) + ")");
+  if (components.empty() || components.size() > 6) throw Error("cg.components must name 1 to 6 components");
+  double longest = 0;
+  for (const auto& st : states)
+    for (const auto& c : *st.contacts) longest = std::max(longest, norm(c.xi - c.xj));
+  const QuadratureRule rule = gauss_legendre(params.line_points > 0 ? params.line_points
+                                                                    : auto_line_points(longest, params.width));
+  const CgGrid grid = make_grid(box, params.spacing);
+  const int n = grid.n, p = params.spline_order;
+  if (n < p) throw Error("cg grid of " + std::to_string(n) + " points per side is smaller than cg.spline_order");
+  const double h = grid.spacing();
+  const int nt = params.threads > 0 ? params.threads : omp_get_max_threads();
+  const PaddedLayout lay(n);
+
+  // the group's fill, where it applies (see FftParams::symmetry)
+  std::optional<GridWedge> fill;
+  if (params.symmetry && components_closed(components, params.symmetry->group.kind))
+    fill = grid_wedge(grid, *params.symmetry);
+  // every branch of every state, in order, with its sign; with the fill only
+  // those whose spline footprint can reach a node of the closed wedge. A
+  // node takes weight from points within p/2 nodes per axis, and the wedge's
+  // distance function is 1-Lipschitz, so a branch whose nearer end lies
+  // farther than that reach plus half its length contributes nothing there.
+  // (The offsets fold at L/4 beyond the wedge: in boxes too small for that to
+  // be safe every branch is deposited, which the fill does not mind.)
+  const double reach = std::sqrt(3.0) * 0.5 * p * h + 1e-6;
+  const bool select = fill && reach + longest < 0.25 * box.length;
+  std::vector<std::pair<const ContactRecord*, double>> lines;
+  for (const auto& st : states)
+    for (const auto& c : *st.contacts) {
+      if (select) {
+        const WedgeGeometry& w = *params.symmetry;
+        const double near = std::min(w.outside(w.offset(c.xi)), w.outside(w.offset(c.xj)));
+        if (near > reach + 0.5 * norm(c.xi - c.xj)) continue;
+      }
+      lines.push_back({&c, st.sign});
+    }
+
+  const SlabOrder so = slab_order(lines, n, h, p);
+  const int slabs = so.slabs;
+  const auto& start = so.start;
+  const auto& order = so.order;
+  std::vector<AlignedVector<double>> grids(components.size());
+  for (auto& g : grids) {
+    g.resize(lay.total);  // uninitialised: zeroed below by all threads (first touch of ~1 GB)
+    double* a = g.data();
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (int z = 0; z < n; ++z) std::memset(a + std::size_t(z) * lay.plane, 0, lay.plane * sizeof(double));
+  }
+  switch (p) {
+    case 2: deposit_all<2>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    case 4: deposit_all<4>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    case 6: deposit_all<6>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    case 8: deposit_all<8>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+    default: deposit_all<10>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
+  }
+  if (fill) {
+    std::vector<double*> ptr;
+    for (auto& g : grids) ptr.push_back(g.data());
+    fill_from_wedge(*fill, components, ptr, lay.row, lay.plane, nt);
+  }
+  const double t_deposited = omp_get_wtime();
+  smooth_in_fourier(grids, grid, box, lay, params, nt);
   if (timings)
     *timings = {t_deposited - t_start, omp_get_wtime() - t_deposited, int(rule.s.size()), slabs, fill.has_value(), lines.size()};
   StressField field;

@@ -121,12 +121,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   });
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("checkpoint " + path + ": cannot open for reading");
-  std::vector<unsigned char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (all.size() < header_bytes || std::memcmp(all.data(), magic, 8) != 0)
-    throw Error("checkpoint " + path + ": not a greenpack checkpoint (bad magic)");
+namespace {
+
+// The header checked (magic, byte order, version, size, checksum); returns the payload's size.
+std::uint64_t checked_payload_size(const std::vector<unsigned char>& all, const std::string& path, std::uint32_t* version_out) {
   std::uint32_t version, endian;
   std::uint64_t size, sum;
   std::memcpy(&version, &all[8], 4);
@@ -146,6 +144,84 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (fnv1a(all.data() + header_bytes, size) != sum)
     throw Error("checkpoint " + path + ": checksum mismatch (the file is corrupt)");
 
+  *version_out = version;
+  return size;
+}
+
+// the shear history, per particle in CSR order (version 1 has no slid flags)
+void read_history(Reader& r, std::uint64_t n, std::uint32_t version, ContactHistory& history) {
+  const std::string& path = r.path;
+  const std::uint64_t nh = r.get<std::uint64_t>();
+  history.offset.assign(n + 1, 0);
+  history.partner_id.resize(nh);
+  history.shear.resize(3 * nh);
+  history.slid.assign(nh, 0);  // version 1 has no slid record: nothing slid yet
+  std::int64_t prev = -1;
+  for (std::uint64_t e = 0; e < nh; ++e) {
+    const auto idi = r.get<std::int64_t>();
+    if (idi < prev || idi < 0 || std::uint64_t(idi) >= n) throw Error("checkpoint " + path + ": bad history record");
+    prev = idi;
+    ++history.offset[idi + 1];
+    history.partner_id[e] = r.get<std::int64_t>();
+    for (int d = 0; d < 3; ++d) history.shear[3 * e + d] = r.get<double>();
+    if (version >= 2) {
+      const auto f = r.get<std::uint8_t>();
+      if (f > 1) throw Error("checkpoint " + path + ": bad slid flag in a history record");
+      history.slid[e] = f;
+    }
+  }
+  for (std::uint64_t i = 0; i < n; ++i) history.offset[i + 1] += history.offset[i];
+}
+
+// the wedge of a symmetry-reduced run (version 3): its group about c0 and the orbit tables
+WedgeSpec read_wedge(Reader& r, std::uint64_t n, const Box& box) {
+  const std::string& path = r.path;
+  const auto kind = r.get<std::int32_t>();
+  if (kind != 1 && kind != 2) throw Error("checkpoint " + path + ": bad symmetry kind " + std::to_string(kind));
+  Vec3 c0;
+  c0.x = r.get<double>(); c0.y = r.get<double>(); c0.z = r.get<double>();
+  const double tol = r.get<double>();
+  WedgeSpec ws;
+  ws.geometry = WedgeGeometry(kind == 2 ? SymmetryKind::cubic : SymmetryKind::octant, box, c0, tol);
+  const std::int32_t order = std::int32_t(ws.geometry.group.order());
+  auto ints = [&](auto& v, std::uint64_t expect, std::int32_t lo, std::int32_t hi, const char* what) {
+    const auto m = r.get<std::uint64_t>();
+    if (expect != ~std::uint64_t(0) && m != expect)
+      throw Error("checkpoint " + path + ": the wedge's " + what + " has " + std::to_string(m) + " entries, expected " +
+                  std::to_string(expect));
+    r.need(m * 4);
+    v.resize(m);
+    for (auto& x : v) {
+      x = r.get<std::int32_t>();
+      if (x < lo || x > hi) throw Error("checkpoint " + path + ": bad value in the wedge's " + what);
+    }
+  };
+  const std::int32_t big = std::numeric_limits<std::int32_t>::max();
+  ints(ws.stab_offset, n + 1, 0, big, "stabiliser offsets");
+  ints(ws.stab_ops, ~std::uint64_t(0), 0, order - 1, "stabilisers");
+  ints(ws.coset_offset, n + 1, 0, big, "coset offsets");
+  ints(ws.coset_ops, ~std::uint64_t(0), 0, order - 1, "coset representatives");
+  ints(ws.orbit_size, n, 1, order, "orbit sizes");
+  auto csr_ok = [&](const std::vector<std::int32_t>& off, std::size_t total) {
+    for (std::size_t i = 0; i + 1 < off.size(); ++i)
+      if (off[i] > off[i + 1]) return false;
+    return off.front() == 0 && std::size_t(off.back()) == total;
+  };
+  if (!csr_ok(ws.stab_offset, ws.stab_ops.size()) || !csr_ok(ws.coset_offset, ws.coset_ops.size()))
+    throw Error("checkpoint " + path + ": the wedge's stabiliser or coset table is inconsistent");
+  return ws;
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("checkpoint " + path + ": cannot open for reading");
+  std::vector<unsigned char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (all.size() < header_bytes || std::memcmp(all.data(), magic, 8) != 0)
+    throw Error("checkpoint " + path + ": not a greenpack checkpoint (bad magic)");
+  std::uint32_t version = 0;
+  const std::uint64_t size = checked_payload_size(all, path, &version);
   Reader r{all.data() + header_bytes, size, 0, path};
   Checkpoint c;
   c.step = r.get<std::int64_t>();
@@ -160,62 +236,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   r.get_array(p.position, n); r.get_array(p.velocity, n); r.get_array(p.omega, n);
   r.get_array(p.force, n); r.get_array(p.torque, n); r.get_array(c.reference, n);
   r.get_array(p.radius, n); r.get_array(p.mass, n); r.get_array(p.id, n);
-  const std::uint64_t nh = r.get<std::uint64_t>();
-  c.history.offset.assign(n + 1, 0);
-  c.history.partner_id.resize(nh);
-  c.history.shear.resize(3 * nh);
-  c.history.slid.assign(nh, 0);  // version 1 has no slid record: nothing slid yet
-  std::int64_t prev = -1;
-  for (std::uint64_t e = 0; e < nh; ++e) {
-    const auto idi = r.get<std::int64_t>();
-    if (idi < prev || idi < 0 || std::uint64_t(idi) >= n) throw Error("checkpoint " + path + ": bad history record");
-    prev = idi;
-    ++c.history.offset[idi + 1];
-    c.history.partner_id[e] = r.get<std::int64_t>();
-    for (int d = 0; d < 3; ++d) c.history.shear[3 * e + d] = r.get<double>();
-    if (version >= 2) {
-      const auto f = r.get<std::uint8_t>();
-      if (f > 1) throw Error("checkpoint " + path + ": bad slid flag in a history record");
-      c.history.slid[e] = f;
-    }
-  }
-  for (std::uint64_t i = 0; i < n; ++i) c.history.offset[i + 1] += c.history.offset[i];
-  if (version >= 3 && r.get<std::uint8_t>() != 0) {
-    const auto kind = r.get<std::int32_t>();
-    if (kind != 1 && kind != 2) throw Error("checkpoint " + path + ": bad symmetry kind " + std::to_string(kind));
-    Vec3 c0;
-    c0.x = r.get<double>(); c0.y = r.get<double>(); c0.z = r.get<double>();
-    const double tol = r.get<double>();
-    WedgeSpec ws;
-    ws.geometry = WedgeGeometry(kind == 2 ? SymmetryKind::cubic : SymmetryKind::octant, c.box, c0, tol);
-    const std::int32_t order = std::int32_t(ws.geometry.group.order());
-    auto ints = [&](auto& v, std::uint64_t expect, std::int32_t lo, std::int32_t hi, const char* what) {
-      const auto m = r.get<std::uint64_t>();
-      if (expect != ~std::uint64_t(0) && m != expect)
-        throw Error("checkpoint " + path + ": the wedge's " + what + " has " + std::to_string(m) + " entries, expected " +
-                    std::to_string(expect));
-      r.need(m * 4);
-      v.resize(m);
-      for (auto& x : v) {
-        x = r.get<std::int32_t>();
-        if (x < lo || x > hi) throw Error("checkpoint " + path + ": bad value in the wedge's " + what);
-      }
-    };
-    const std::int32_t big = std::numeric_limits<std::int32_t>::max();
-    ints(ws.stab_offset, n + 1, 0, big, "stabiliser offsets");
-    ints(ws.stab_ops, ~std::uint64_t(0), 0, order - 1, "stabilisers");
-    ints(ws.coset_offset, n + 1, 0, big, "coset offsets");
-    ints(ws.coset_ops, ~std::uint64_t(0), 0, order - 1, "coset representatives");
-    ints(ws.orbit_size, n, 1, order, "orbit sizes");
-    auto csr_ok = [&](const std::vector<std::int32_t>& off, std::size_t total) {
-      for (std::size_t i = 0; i + 1 < off.size(); ++i)
-        if (off[i] > off[i + 1]) return false;
-      return off.front() == 0 && std::size_t(off.back()) == total;
-    };
-    if (!csr_ok(ws.stab_offset, ws.stab_ops.size()) || !csr_ok(ws.coset_offset, ws.coset_ops.size()))
-      throw Error("checkpoint " + path + ": the wedge's stabiliser or coset table is inconsistent");
-    c.wedge = std::move(ws);
-  }
+  read_history(r, n, version, c.history);
+  if (version >= 3 && r.get<std::uint8_t>() != 0) c.wedge = read_wedge(r, n, c.box);
   if (r.at != size) throw Error("checkpoint " + path + ": payload has unread bytes");
   return c;
 }

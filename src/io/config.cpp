@@ -13,6 +13,7 @@
 #include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
+#include "io/config_schema.hpp"
 
 namespace greenpack {
 
@@ -45,85 +46,8 @@ std::vector<double> parse_numbers(const std::string& s, const std::string& key, 
 
 namespace {
 
-struct Key {
-  std::string name;
-  std::variant<double*, std::int64_t*, std::string*, bool*> target;
-  double lo, hi;           // allowed range (numbers)
-  bool lo_open, hi_open;   // exclusive bounds
-  std::vector<std::string> choices;  // allowed strings (empty: any)
-  std::string help;
-};
-
-constexpr double inf = std::numeric_limits<double>::infinity();
-
-std::vector<Key> schema(Config& c) {
-  return {
-      {"packing.cells", &c.packing.cells, 2, 400, false, false, {}, "FCC cells per side n (N = 4 n^3)"},
-      {"packing.phi", &c.packing.phi, 0, 1, true, true, {}, "packing fraction"},
-      {"packing.jitter", &c.packing.jitter, 0, 0.5, false, true, {}, "position jitter, uniform per coordinate, in d"},
-      {"packing.polydispersity", &c.packing.polydispersity, 0, 1, false, true, {}, "diameters uniform in d[1-p, 1+p]"},
-      {"packing.vacancies", &c.packing.vacancies, 0, 1, false, true, {}, "fraction of lattice sites left empty"},
-      {"packing.seed", &c.packing.seed, 0, 9.2e18, false, false, {}, "random seed for disorder"},
-      {"packing.protocol", &c.packing.protocol, 0, 0, false, false, {"lattice", "compress"}, "place at phi, or compress isotropically from phi_start"},
-      {"packing.phi_start", &c.packing.phi_start, 0, 1, true, true, {}, "packing fraction where compression starts"},
-      {"packing.compression_stages", &c.packing.compression_stages, 1, 10000, false, false, {}, "affine compression stages"},
-      {"packing.symmetry", &c.packing.symmetry, 0, 0, false, false, {"auto", "full", "cubic", "octant"}, "simulate the 1/48 wedge (cubic), the 1/8 octant, or the full box; auto: cubic when the setup is symmetric"},
-      {"contact.kn", &c.contact.kn, 0, inf, true, false, {}, "normal stiffness k_n, in k (the unit of stiffness: forces are in k d, stresses in k/d)"},
-      {"contact.kt_over_kn", &c.contact.kt_over_kn, 0, inf, false, false, {}, "kt / kn"},
-      {"contact.restitution", &c.contact.restitution, 0, 1, false, true, {}, "normal restitution e (0: critical damping)"},
-      {"contact.gammat_over_gamman", &c.contact.gammat_over_gamman, 0, inf, false, false, {}, "gamma_t / gamma_n"},
-      {"contact.friction", &c.contact.friction, 0, 10000, false, false, {}, "friction coefficient mu"},
-      {"contact.density", &c.contact.density, 0, inf, true, false, {}, "particle density, mass per d^3 (6/pi gives m = 1 for d = 1)"},
-      {"integration.dt", &c.integration.dt, 0, 1, true, false, {}, "time step in tau = sqrt(m/k)"},
-      {"integration.skin", &c.integration.skin, 0, 10, false, false, {}, "neighbour list skin in d"},
-      {"integration.threads", &c.integration.threads, 0, 4096, false, false, {}, "OpenMP threads (0: all)"},
-      {"integration.sort_every", &c.integration.sort_every, 0, 1e9, false, false, {}, "spatial re-sort every this many list builds (0: never)"},
-      {"perturbation.cluster_fraction", &c.perturbation.cluster_fraction, 0, 1, false, false, {}, "largest fraction of N in the swollen cluster (complete shells)"},
-      {"perturbation.cluster_radius", &c.perturbation.cluster_radius, 0, inf, false, false, {}, "swell within this radius of c0 instead (0: use cluster_fraction)"},
-      {"perturbation.swelling", &c.perturbation.swelling, -1, 10, true, false, {}, "swelling s: d -> d(1+s) (0: none)"},
-      {"perturbation.force", &c.perturbation.force, 0, inf, false, false, {}, "target apparent force F_app, in k d; s is calibrated to it (0: use perturbation.swelling)"},
-      {"perturbation.swelling_guess", &c.perturbation.swelling_guess, 0, 10, false, false, {}, "first iterate of the F_app calibration (0: use perturbation.swelling); greenpack sweep sets it from finished points of the same friction; not part of the point hash"},
-      {"perturbation.force_tolerance", &c.perturbation.force_tolerance, 0, 1, true, true, {}, "relative tolerance of the F_app calibration"},
-      {"cg.method", &c.cg.method, 0, 0, false, false, {"fft", "direct", "none"}, "coarse graining: FFT, the direct reference (slow on large grids), or none"},
-      {"cg.width", &c.cg.width, 0, 100, true, false, {}, "Gaussian width w, in d"},
-      {"cg.spacing", &c.cg.spacing, 0, 100, true, false, {}, "largest grid spacing, in d (rounded down to an FFT-friendly grid)"},
-      {"cg.cutoff", &c.cg.cutoff, 1, 20, false, false, {}, "direct method cutoff, in w"},
-      {"cg.spline_order", &c.cg.spline_order, 2, 10, false, false, {}, "FFT deposition B-spline order (even)"},
-      {"cg.line_points", &c.cg.line_points, 0, 32, false, false, {}, "Gauss-Legendre points per branch (0: automatic from branch length / w)"},
-      {"cg.components", &c.cg.components, 0, 0, false, false, {}, "stress components (k/d, compression positive): all, or some of xx yy zz xy yz xz"},
-      {"cg.save_field", &c.cg.save_field, 0, 0, false, false, {}, "field files: any of vti npy, or none"},
-      {"cg.precision", &c.cg.precision, 0, 0, false, false, {"float32", "float64"}, "precision of the field files"},
-      {"analysis.layers", &c.analysis.layers, 0, 0, false, false, {}, "depths of the xy planes below c0, fractions of L/2"},
-      {"analysis.layer_names", &c.analysis.layer_names, 0, 0, false, false, {}, "their names, one per depth"},
-      {"analysis.halves", &c.analysis.halves, 0, 0, false, false, {"fold", "upper", "lower"}, "fold the +z and -z halves together, or use one"},
-      {"analysis.background", &c.analysis.background, 0, 0, false, false, {"subtract", "keep"}, "profiles, fits and classification use sigma - <sigma> (subtract) or sigma"},
-      {"analysis.profile_bin", &c.analysis.profile_bin, 0, 100, false, false, {}, "bin width of circular profiles and (rho, z) maps, d (0: grid spacing)"},
-      {"analysis.angle_bin", &c.analysis.angle_bin, 0, 45, true, false, {}, "angular bin of the scan, degrees (an odd number of bins in 180)"},
-      {"analysis.shell_width", &c.analysis.shell_width, 0, 100, true, false, {}, "radial layers of the angular scan, d"},
-      {"analysis.r_min_offset", &c.analysis.r_min_offset, 0, 1000, false, false, {}, "the scan starts at R_c + this, d"},
-      {"analysis.scan_limit", &c.analysis.scan_limit, 0, 1e6, false, false, {}, "the scan ends here, d (0: L/2)"},
-      {"analysis.tolerance_errors", &c.analysis.tolerance_errors, 0, 100, false, false, {}, "indistinguishable within this many combined standard errors"},
-      {"analysis.tolerance_fraction", &c.analysis.tolerance_fraction, 0, 1, false, false, {}, "... or within this fraction of sigma(r, theta_max)"},
-      {"sweep.friction", &c.sweep.friction, 0, 0, false, false, {}, "greenpack sweep: the friction values (spaces or commas)"},
-      {"sweep.force", &c.sweep.force, 0, 0, false, false, {}, "greenpack sweep: the target F_app values"},
-      {"relaxation.method", &c.relaxation.method, 0, 0, false, false, {"damped", "fire"}, "damped dynamics (the paper's protocol) or FIRE"},
-      {"relaxation.tolerance", &c.relaxation.tolerance, 0, 1, true, true, {}, "converged when max|F| and max|T|/R <= tolerance x F0"},
-      {"relaxation.max_steps", &c.relaxation.max_steps, 1, 1e12, false, false, {}, "step limit of one relaxation (hitting it is recorded as not converged)"},
-      {"relaxation.check_every", &c.relaxation.check_every, 1, 1e9, false, false, {}, "steps between convergence checks"},
-      {"relaxation.fire_dt_max", &c.relaxation.fire_dt_max, 1, 100, false, false, {}, "FIRE's largest time step in units of integration.dt"},
-      {"engine.name", &c.engine.name, 0, 0, false, false, {"native", "lammps"}, "relaxation engine of greenpack run: greenpack's own, or LAMMPS (gran/hooke/history + nve/sphere)"},
-      {"engine.ranks", &c.engine.ranks, 1, 1e7, false, false, {}, "engine.name = lammps: MPI ranks"},
-      {"engine.launcher", &c.engine.launcher, 0, 0, false, false, {}, "engine.name = lammps: the words before the executable, {ranks} replaced (\"\": none on 1 rank, else \"mpirun -np {ranks}\"); no shell"},
-      {"engine.executable", &c.engine.executable, 0, 0, false, false, {}, "engine.name = lammps: the LAMMPS executable (a path, or a name looked up in PATH)"},
-      {"output.contacts", &c.output.contacts, 0, 0, false, false, {}, "keep initial.contacts and final.contacts (greenpack cg RUN_DIR and analyze RUN_DIR need them)"},
-      {"output.vtu", &c.output.vtu, 0, 0, false, false, {}, "keep initial.vtu, final.vtu and states.pvd (field files: cg.save_field)"},
-      {"output.field_components", &c.output.field_components, 0, 0, false, false, {}, "the components the field files keep: all (every one of cg.components), or some of them, e.g. zz (what greenpack analyze RUN_DIR needs)"},
-      {"simulate.steps", &c.simulate.steps, 0, 1e15, false, false, {}, "time steps to run"},
-      {"simulate.checkpoint_every", &c.simulate.checkpoint_every, 0, 1e15, false, false, {}, "write a checkpoint every this many steps (0: only at the end)"},
-      {"simulate.dump_every", &c.simulate.dump_every, 0, 1e15, false, false, {}, "write the particles as trajectory/step_<step>.vtu (+ trajectory.pvd) every this many steps (0: never)"},
-      {"simulate.restart", &c.simulate.restart, 0, 0, false, false, {}, "continue from this checkpoint file"},
-  };
-}
+using config_schema::Key;
+using config_schema::schema;
 
 std::string range_text(const Key& k) {
   if (std::holds_alternative<bool*>(k.target)) return "true or false";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "dem/symmetry.hpp"
@@ -56,6 +57,67 @@ RelaxRecord relax_with(System& s, const ProtocolParams& p, const RelaxParams& rp
   return p.method == RelaxMethod::fire ? relax_fire(s, rp, p.fire, cb) : relax(s, rp, cb);
 }
 
+// The symmetry group the relaxations run under (DESIGN.md section 13) and the wedge's orbits
+// (found once: swelling keeps them). `auto` falls back to the full box where the setup is not
+// symmetric; an explicit group that does not hold throws SymmetryError naming the cause.
+struct SymmetryChoice {
+  SymmetryKind kind = SymmetryKind::full;
+  std::optional<WedgeSetup> wedge;
+};
+
+SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_t>& cluster, const Box& box, Vec3 centre,
+                               const ProtocolParams& params) {
+  SymmetryChoice out;
+  const bool automatic = params.symmetry == "auto";
+  const SymmetryKind asked = automatic ? SymmetryKind::cubic : parse_symmetry(params.symmetry);
+  if (asked == SymmetryKind::full) return out;
+  const std::string name = "packing.symmetry = " + std::string(symmetry_name(asked));
+  try {
+    Particles q = p0;
+    swell(q, cluster, params.swelling != 0 ? params.swelling : 0.01, params.density);
+    double rmax = 0;
+    for (double r : q.radius) rmax = std::max(rmax, r);
+    if (2 * rmax + params.engine.skin >= 0.25 * box.length)
+      throw SymmetryError(name + ": the box is too small for the wedge (L must exceed four times the list cutoff)");
+    out.wedge = make_wedge_setup(q, box, centre, asked);  // throws naming what breaks the symmetry
+    out.kind = asked;
+  } catch (const SymmetryError&) {
+    if (!automatic) throw;
+  }
+  return out;
+}
+
+using Relaxed = std::tuple<RelaxRecord, StateSnapshot, ApparentForce>;
+
+// One swollen relaxation on the wedge, unfolded to the full box. The cluster is made of whole
+// shells, so any swelling keeps the orbits: only the representatives' radii and masses change.
+Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& cluster, double s, const WedgeSetup& wedge,
+                       const ProtocolParams& params, const Box& box, int relaxation, const ProtocolObserver& observer,
+                       const ProtocolResult& out, Vec3 centre) {
+  Particles q = p0;
+  swell(q, cluster, s, params.density);
+  WedgeSetup ws = wedge;
+  for (std::size_t k = 0; k < ws.owned.size(); ++k) {
+    ws.owned.radius[k] = q.radius[ws.orbits.rep[k]];
+    ws.owned.mass[k] = q.mass[ws.orbits.rep[k]];
+  }
+  System sys(ws.owned, box, params.engine, ws.spec);
+  RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
+  StateSnapshot fin;
+  const Particles u = unfold_particles(sys, ws);  // indexed by id: put back in p0's order
+  fin.particles.resize(u.size());
+  for (std::size_t i = 0; i < p0.size(); ++i) {
+    const std::size_t k = std::size_t(p0.id[i]);
+    fin.particles.position[i] = u.position[k]; fin.particles.velocity[i] = u.velocity[k];
+    fin.particles.omega[i] = u.omega[k]; fin.particles.force[i] = u.force[k]; fin.particles.torque[i] = u.torque[k];
+    fin.particles.radius[i] = u.radius[k]; fin.particles.mass[i] = u.mass[k]; fin.particles.id[i] = u.id[k];
+  }
+  fin.contacts = unfold_contacts(sys, ws);
+  fin.virial_zz = virial_zz(fin.contacts);
+  ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, box, out.cluster_radius, params.apparent);
+  return {std::move(rec), std::move(fin), std::move(af)};
+}
+
 }  // namespace
 
 ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
@@ -77,86 +139,32 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
   out.cluster_radius = cluster_radius(p0, packing.box, out.c0, cluster);
   for (std::size_t i : cluster) out.cluster_ids.push_back(p0.id[i]);
   const Vec3 centre = p0.position[out.c0];
-
-  // the symmetry group the relaxations run under (DESIGN.md section 13)
-  SymmetryKind kind = SymmetryKind::full;
-  std::optional<WedgeSetup> wedge;  // the orbits of the lattice, found once: swelling keeps them
-  {
-    const bool automatic = params.symmetry == "auto";
-    const SymmetryKind asked = automatic ? SymmetryKind::cubic : parse_symmetry(params.symmetry);
-    if (asked != SymmetryKind::full) {
-      const std::string name = "packing.symmetry = " + std::string(symmetry_name(asked));
-      try {
-        Particles q = p0;
-        swell(q, cluster, params.swelling != 0 ? params.swelling : 0.01, params.density);
-        double rmax = 0;
-        for (double r : q.radius) rmax = std::max(rmax, r);
-        if (2 * rmax + params.engine.skin >= 0.25 * packing.box.length)
-          throw SymmetryError(name + ": the box is too small for the wedge (L must exceed four times the list cutoff)");
-        wedge = make_wedge_setup(q, packing.box, centre, asked);  // throws naming what breaks the symmetry
-        kind = asked;
-      } catch (const SymmetryError&) {
-        if (!automatic) throw;
-      }
-    }
-  }
-  out.symmetry = symmetry_name(kind);
-  out.symmetry_order = int(SymmetryGroup::make(kind).order());
-  out.owned_particles = p0.size();
+  const SymmetryChoice sym = choose_symmetry(p0, cluster, packing.box, centre, params);
+  out.symmetry = symmetry_name(sym.kind);
+  out.symmetry_order = int(SymmetryGroup::make(sym.kind).order());
+  out.owned_particles = sym.wedge ? sym.wedge->owned.size() : p0.size();
 
   int relaxation = 0;  // the swollen relaxations so far
-  auto one_wedge = [&](double s) {
-    // the cluster is made of whole shells, so any swelling keeps the orbits
-    // found above: only the representatives' radii and masses change
-    Particles q = p0;
-    swell(q, cluster, s, params.density);
-    WedgeSetup ws = *wedge;
-    for (std::size_t k = 0; k < ws.owned.size(); ++k) {
-      ws.owned.radius[k] = q.radius[ws.orbits.rep[k]];
-      ws.owned.mass[k] = q.mass[ws.orbits.rep[k]];
-    }
-    System sys(ws.owned, packing.box, params.engine, ws.spec);
-    out.owned_particles = ws.owned.size();
-    RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-    StateSnapshot fin;
-    const Particles u = unfold_particles(sys, ws);  // indexed by id: put back in p0's order
-    fin.particles.resize(u.size());
-    for (std::size_t i = 0; i < p0.size(); ++i) {
-      const std::size_t k = std::size_t(p0.id[i]);
-      fin.particles.position[i] = u.position[k]; fin.particles.velocity[i] = u.velocity[k];
-      fin.particles.omega[i] = u.omega[k]; fin.particles.force[i] = u.force[k]; fin.particles.torque[i] = u.torque[k];
-      fin.particles.radius[i] = u.radius[k]; fin.particles.mass[i] = u.mass[k]; fin.particles.id[i] = u.id[k];
-    }
-    fin.contacts = unfold_contacts(sys, ws);
-    fin.virial_zz = virial_zz(fin.contacts);
-    ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, packing.box,
-                                              out.cluster_radius, params.apparent);
-    return std::make_tuple(std::move(rec), std::move(fin), std::move(af));
-  };
-
-  auto one = [&](double s) {
+  auto one = [&](double s) -> Relaxed {
     ++relaxation;
-    RelaxRecord rec;
-    StateSnapshot fin;
     if (params.external) {
       ExternalRelaxation x = params.external(base, cluster, s);
       out.initial = std::move(x.initial);  // the other engine's unperturbed state: the response is all its own
-      rec = std::move(x.relax);
-      fin = std::move(x.final_state);
-    } else {
-      if (kind != SymmetryKind::full) return one_wedge(s);
-      System sys = base;
-      sys.clear_slid();  // the slid record covers this relaxation only
-      swell(sys.particles_mut(), cluster, s, params.density);
-      sys.invalidate();
-      rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-      fin = snapshot(sys);
+      ApparentForce af = measure_apparent_force(out.initial.contacts, x.final_state.contacts, centre, packing.box,
+                                                out.cluster_radius, params.apparent);
+      return {std::move(x.relax), std::move(x.final_state), std::move(af)};
     }
-    ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, packing.box,
-                                              out.cluster_radius, params.apparent);
-    return std::make_tuple(std::move(rec), std::move(fin), std::move(af));
+    if (sym.wedge) return relax_on_wedge(p0, cluster, s, *sym.wedge, params, packing.box, relaxation, observer, out, centre);
+    System sys = base;
+    sys.clear_slid();  // the slid record covers this relaxation only
+    swell(sys.particles_mut(), cluster, s, params.density);
+    sys.invalidate();
+    RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
+    StateSnapshot fin = snapshot(sys);
+    ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, packing.box, out.cluster_radius, params.apparent);
+    return {std::move(rec), std::move(fin), std::move(af)};
   };
-  auto keep = [&](double s, std::tuple<RelaxRecord, StateSnapshot, ApparentForce>&& r) {
+  auto keep = [&](double s, Relaxed&& r) {
     out.swelling = s;
     out.relax = std::move(std::get<0>(r));
     out.final_state = std::move(std::get<1>(r));

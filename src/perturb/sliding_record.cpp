@@ -30,8 +30,6 @@ std::size_t count_missing(const std::vector<Pair>& a, const std::vector<Pair>& b
   return n;
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 }  // namespace
 
 SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
@@ -85,17 +83,5 @@ std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<doub
   return out;
 }
 
-void merge_sliding(nlohmann::json& run, const SlidingRecord& r) {
-  run["slid_contacts"] = r.slid;
-  run["opened_contacts"] = r.opened;
-  run["closed_contacts"] = r.closed;
-  run["R_s"] = number_or_null(r.R_s);
-  run["R_s50"] = number_or_null(r.R_s50);
-  run["sliding"] = {{"contacts_initial", r.contacts_initial},
-                    {"contacts_final", r.contacts_final},
-                    {"slid_fraction", r.contacts_final ? double(r.slid) / double(r.contacts_final) : 0.0},
-                    {"slid_radius_max", r.slid_radius.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.slid_radius.back())},
-                    {"position", "midpoint of the final-state branch, minimum-image distance from c0"}};
-}
 
 }  // namespace greenpack

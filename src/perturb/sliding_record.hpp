@@ -19,8 +19,6 @@
 #include <cstdint>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "core/box.hpp"
 #include "dem/contact_forces.hpp"
 
@@ -45,9 +43,5 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 // (the angular scan's layers: centres (i + 1/2) w), slid contacts over the
 // final contacts whose midpoint lies in it; NaN for a shell without contacts.
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width);
-
-// The run.json keys: slid_contacts, opened_contacts, closed_contacts, R_s, R_s50
-// (radii null when nothing slid), and "sliding" with the counts behind them.
-void merge_sliding(nlohmann::json& run, const SlidingRecord& r);
 
 }  // namespace greenpack

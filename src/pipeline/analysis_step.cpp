@@ -79,22 +79,22 @@ void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, doubl
     in.reference_note = "disordered packing: G is the perfect lattice's";
 }
 
-nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir,
-                             const SlidingRecord* sliding) {
-  const double t0 = omp_get_wtime();
-  const AnalysisResult r = analyze_response(in, p);
-  const DilatationResult dref = analyze_dilatation(in, r, p);
-  const double t1 = omp_get_wtime();
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::path(run_dir) / "analysis";
-  fs::create_directories(dir);
-  const std::string units = "lengths in d, stress sigma_zz in k/d, angles in degrees";
-  const std::string bg = p.subtract_background ? " (background <sigma_zz> subtracted)" : " (background kept)";
+namespace {
+
+// The analysis tables of one run: CSV files in RUN_DIR/analysis/, each listed in `files`.
+struct AnalysisTables {
+  std::filesystem::path dir;
+  std::string background;  // how the background was treated, for each table's comment
   nlohmann::json files = nlohmann::json::array();
-  auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) {
-    write_csv((dir / name).string(), what + bg + "; " + units, cols);
+  void csv(const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) {
+    write_csv((dir / name).string(), what + background + "; lengths in d, stress sigma_zz in k/d, angles in degrees", cols);
     files.push_back("analysis/" + name);
-  };
+  }
+};
+
+// each layer's xy map and circular profile; returns the layers' record
+nlohmann::json write_layer_tables(AnalysisTables& t, const AnalysisInput& in, const AnalysisResult& r, const AnalysisParams& p) {
+  auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) { t.csv(name, what, cols); };
   nlohmann::json layers = nlohmann::json::array();
   for (const auto& l : r.layers) {
     csv("layer_" + l.name + "_map.csv", "xy map of sigma_zz at depth " + std::to_string(l.depth) + " d below/above c0 (" + p.halves + ")",
@@ -110,6 +110,12 @@ nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
                       {"fwhm_ratio", l.twin_peak ? nlohmann::json(nullptr) : nlohmann::json(l.fwhm_ratio)},
                       {"asymmetry", l.asymmetry}});
   }
+  return layers;
+}
+
+// the bottom layer against its references, and the (rho, z) map
+void write_reference_tables(AnalysisTables& t, const AnalysisResult& r) {
+  auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) { t.csv(name, what, cols); };
   const LayerResult& bottom = r.bottom_layer();
   {
     std::vector<double> fit(bottom.profile.x.size());
@@ -120,6 +126,12 @@ nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
   }
   csv("rho_z_map.csv", "azimuthal average sigma(rho, z) about the z axis through c0",
       {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}});
+}
+
+// the angular scan, the per-layer table shells.csv and the mean angular profile
+void write_scan_tables(AnalysisTables& t, const AnalysisResult& r, const AnalysisParams& p, const DilatationResult& dref,
+                       const SlidingRecord* sliding) {
+  auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) { t.csv(name, what, cols); };
   {
     std::vector<double> sr, st;
     for (double rr : r.shell_r)
@@ -166,6 +178,12 @@ nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
     csv("angular_profile_mean.csv", "angular profile averaged over the anisotropic zone (zeros if isotropic)",
         {{"theta", &r.angle_centres}, {"sigma_zz", &r.mean_angular_profile}});
   }
+}
+
+// the forces across spheres about c0 (the dilatation reference's input), when the run recorded them
+void write_hemisphere_table(AnalysisTables& t, const DilatationResult& dref) {
+  const auto& dir = t.dir;
+  auto& files = t.files;
   if (!dref.radius.empty()) {
     std::vector<double> frad = dref.radial_force;
     if (frad.size() != dref.radius.size()) frad.assign(dref.radius.size(), NAN);
@@ -180,6 +198,10 @@ nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
                {"F_rad", &frad}, {"F_rad_over_F_hemi", &ratio}});
     files.push_back("analysis/hemisphere_force.csv");
   }
+}
+
+// the dilatation reference's record (run.json analysis.dilatation_reference)
+nlohmann::json dilatation_record(const DilatationResult& dref, const AnalysisResult& r, const AnalysisInput& in) {
   nlohmann::json dil = {
       {"available", dref.available},
       {"note", dref.note},
@@ -210,8 +232,29 @@ nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
   } else {
     dil["l2_error"] = nullptr;
   }
+  return dil;
+}
+
+}  // namespace
+
+AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir,
+                             const SlidingRecord* sliding) {
+  const double t0 = omp_get_wtime();
+  const AnalysisResult r = analyze_response(in, p);
+  const DilatationResult dref = analyze_dilatation(in, r, p);
+  const double t1 = omp_get_wtime();
+  AnalysisTables tables{std::filesystem::path(run_dir) / "analysis",
+                        p.subtract_background ? " (background <sigma_zz> subtracted)" : " (background kept)"};
+  std::filesystem::create_directories(tables.dir);
+  const nlohmann::json layers = write_layer_tables(tables, in, r, p);
+  write_reference_tables(tables, r);
+  write_scan_tables(tables, r, p, dref, sliding);
+  write_hemisphere_table(tables, dref);
+  const nlohmann::json dil = dilatation_record(dref, r, in);
+  const nlohmann::json& files = tables.files;
+  const LayerResult& bottom = r.bottom_layer();
   const double L = in.grid.length;
-  return {{"dilatation_reference", dil},
+  const nlohmann::json record = {{"dilatation_reference", dil},
           {"background", r.background},
           {"asymmetry", r.asymmetry},
           {"response", r.response},
@@ -260,12 +303,20 @@ nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
           {"origin", {in.origin.x, in.origin.y, in.origin.z}},
           {"files", files},
           {"timings", {{"analysis_s", t1 - t0}, {"write_s", omp_get_wtime() - t1}}}};
+  return AnalysisRecord::from_json(record, "the analysis stage's record");  // checked as every reader checks it
 }
 
-void merge_analysis(nlohmann::json& run, const nlohmann::json& a) {
-  run["analysis"] = a;
-  for (const char* k : {"xi_mu", "theta_mu", "response", "fwhm_ratio", "xi_half", "xi_cross", "theta_first", "box_limited"})
-    run[k] = a[k];
+void record_sliding(RunRecord& run, const SlidingRecord& r) {
+  run.slid_contacts = r.slid;
+  run.opened_contacts = r.opened;
+  run.closed_contacts = r.closed;
+  run.R_s = std::isfinite(r.R_s) ? std::optional<double>(r.R_s) : std::nullopt;
+  run.R_s50 = std::isfinite(r.R_s50) ? std::optional<double>(r.R_s50) : std::nullopt;
+  run.sliding = {{"contacts_initial", r.contacts_initial},
+                 {"contacts_final", r.contacts_final},
+                 {"slid_fraction", r.contacts_final ? double(r.slid) / double(r.contacts_final) : 0.0},
+                 {"slid_radius_max", r.slid_radius.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.slid_radius.back())},
+                 {"position", "midpoint of the final-state branch, minimum-image distance from c0"}};
 }
 
 }  // namespace greenpack

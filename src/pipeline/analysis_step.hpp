@@ -2,13 +2,14 @@
 // The analysis step shared by `greenpack run` and `greenpack analyze`: the
 // analysis.* settings (checked before any work), and one response field
 // analysed, its CSV tables written to DIR/analysis/ and its results returned
-// as JSON for run.json.
+// as run.json's "analysis" record.
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "analysis/response.hpp"
 #include "io/config.hpp"
+#include "io/run_record.hpp"
 #include "perturb/sliding_record.hpp"
 
 namespace greenpack {
@@ -25,18 +26,19 @@ void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, doubl
                           const std::vector<double>& hemisphere_force, const std::vector<double>& radial_force);
 
 // sliding: the run's sliding record, for the slid_fraction column of shells.csv (NaN without one).
-nlohmann::json analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir,
+AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir,
                              const SlidingRecord* sliding = nullptr);
 
-// `greenpack analyze`'s work (apps/analyze.cpp): the run directory's response
-// field analysed with CFG's analysis.* settings; RUN (its run.json) updated
-// and written back; the analysis returned.
-nlohmann::json analyze_run_directory(const std::string& run_dir, nlohmann::json& run, const Config& cfg);
+// `greenpack analyze`'s work: the run directory's response field analysed with
+// CFG's analysis.* settings; RUN (its run.json) updated and written back; the
+// analysis returned.
+AnalysisRecord analyze_run_directory(const std::string& run_dir, RunRecord& run, const Config& cfg);
 // After greenpack cg rewrote a run's response field: the analysis again, with
 // the settings the run was last analysed with.
 int reanalyze_after_cg(const std::string& run_dir);
 
-// Puts the scalars the sweep needs at the top level of run.json.
-void merge_analysis(nlohmann::json& run, const nlohmann::json& analysis);
+// The run record's sliding fields: slid_contacts, opened_contacts, closed_contacts,
+// R_s, R_s50 (null when nothing slid), and "sliding" with the counts behind them.
+void record_sliding(RunRecord& run, const SlidingRecord& r);
 
 }  // namespace greenpack

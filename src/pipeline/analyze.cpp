@@ -20,27 +20,20 @@ namespace greenpack {
 
 namespace {
 
-nlohmann::json read_run_json(const std::string& run_dir) {
-  const std::filesystem::path d(run_dir);
-  std::ifstream in(d / "run.json");
-  if (!in) throw Error("run directory " + run_dir + " has no run.json (is it a finished greenpack run?)");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw Error((d / "run.json").string() + " is not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw Error((d / "run.json").string() + " is not a JSON object");
-  return j;
+// a run directory's record, of a run that finished (a failed run has nothing to analyse)
+RunRecord finished_record(const std::string& run_dir) {
+  RunRecord r = read_run_record(run_dir);
+  if (r.error) throw Error("run directory " + run_dir + " holds a failed run (" + r.error->kind + "): nothing to analyse");
+  return r;
 }
 
 // The analysis settings the run was last analysed with, then CONFIG and the overrides on top.
-Config analysis_config(const nlohmann::json& run, const std::string& run_dir, const std::string& config,
+Config analysis_config(const RunRecord& run, const std::string& run_dir, const std::string& config,
                        const std::vector<std::string>& overrides) {
   Config base;
   const nlohmann::json* recorded = nullptr;
-  if (run.contains("analysis_config")) recorded = &run["analysis_config"];
-  else if (run.contains("config") && run["config"].is_object() && run["config"].contains("analysis")) recorded = &run["config"]["analysis"];
+  if (!run.analysis_config.is_null()) recorded = &run.analysis_config;
+  else if (run.config.contains("analysis")) recorded = &run.config["analysis"];
   if (recorded) base.set_from_json({{"analysis", *recorded}}, run_dir + "/run.json");
   return Config::load(config, overrides, base);
 }
@@ -51,36 +44,33 @@ int analyze_command(const std::string& run_dir, const std::string& config, const
   Config::load(config, overrides)
       .only({"analysis", "integration"}, "analyze",
             "cg.* keys change the field: greenpack cg RUN_DIR --set ... rewrites it (and re-analyses); other keys need greenpack run");
-  nlohmann::json j = read_run_json(run_dir);
-  const nlohmann::json a = analyze_run_directory(run_dir, j, analysis_config(j, run_dir, config, overrides));
+  RunRecord j = finished_record(run_dir);
+  const AnalysisRecord a = analyze_run_directory(run_dir, j, analysis_config(j, run_dir, config, overrides));
   std::printf("greenpack analyze: %s, theta_mu = %.1f deg (theta_first %.1f), xi_mu = %.2f d%s%s, xi_half = %.2f d, xi_cross = %.2f d%s; "
               "tables in %s\n",
-              a["response"].get<std::string>().c_str(), a["theta_mu"].get<double>(), a["theta_first"].get<double>(),
-              a["xi_mu"].get<double>(), a["spans_domain"].get<bool>() ? " (spans the domain)" : "",
-              a["box_limited"].get<bool>() ? " (box-limited)" : "", a["xi_half"].get<double>(), a["xi_cross"].get<double>(),
-              a["xi_estimators_disagree"].get<bool>() ? " (the estimators disagree)" : "",
+              a.response.c_str(), a.theta_mu, a.theta_first, a.xi_mu, a.spans_domain ? " (spans the domain)" : "",
+              a.box_limited ? " (box-limited)" : "", a.xi_half, a.xi_cross, a.xi_estimators_disagree ? " (the estimators disagree)" : "",
               std::filesystem::absolute(std::filesystem::path(run_dir) / "analysis").string().c_str());
   return 0;
 }
 
 int reanalyze_after_cg(const std::string& run_dir) {
-  nlohmann::json j = read_run_json(run_dir);
+  RunRecord j = finished_record(run_dir);
   analyze_run_directory(run_dir, j, analysis_config(j, run_dir, "", {}));
   return 0;
 }
 
-nlohmann::json analyze_run_directory(const std::string& run_dir, nlohmann::json& j, const Config& cfg) {
+AnalysisRecord analyze_run_directory(const std::string& run_dir, RunRecord& j, const Config& cfg) {
   namespace fs = std::filesystem;
   const AnalysisParams p = analysis_settings(cfg);
   const fs::path d(run_dir);
   // a run made with output.contacts = false kept no contact lists: the sliding record cannot be made again
-  if (j.contains("config") && j["config"].is_object() && j["config"].contains("output") && j["config"]["output"].is_object() &&
-      j["config"]["output"].value("contacts", true) == false &&
+  if (j.config.contains("output") && j.config["output"].is_object() && j.config["output"].value("contacts", true) == false &&
       !(fs::exists(d / "initial.contacts") && fs::exists(d / "final.contacts")))
     throw Error("run directory " + run_dir + " has no initial.contacts / final.contacts: the run was made with "
                 "output.contacts = false, and greenpack analyze RUN_DIR needs them; rerun the point with output.contacts = true");
   // the field's record: response.json when greenpack cg rewrote the field, else the run's own
-  nlohmann::json cg = j.contains("cg") ? j["cg"] : nlohmann::json();
+  nlohmann::json cg = j.cg;
   std::string record = (d / "run.json").string() + " (its \"cg\" record)";
   if (std::ifstream rj(d / "response.json"); rj) {
     record = (d / "response.json").string();
@@ -113,20 +103,7 @@ nlohmann::json analyze_run_directory(const std::string& run_dir, nlohmann::json&
                                                  "the grid of " + std::to_string(n) + " points per side and the " +
                                                      std::to_string(comps.size()) + " components recorded in " + record);
   const CgGrid grid{n, cg["grid"]["box_length"].get<double>()};
-  std::vector<double> c0;
-  if (j.contains("centre_position")) {
-    c0 = j["centre_position"].get<std::vector<double>>();
-  } else {  // runs written before run.json recorded it: c0 from the final contact list
-    const std::int64_t id = j["centre_id"].get<std::int64_t>();
-    const Box box{grid.length};
-    for (const auto& c : read_contacts((d / "final.contacts").string()))
-      if (c.id_i == id || c.id_j == id) {
-        const Vec3 x = c.id_i == id ? c.xi : c.xj;
-        c0 = {box.wrap(x.x), box.wrap(x.y), box.wrap(x.z)};
-        break;
-      }
-    if (c0.empty()) throw Error(run_dir + ": the centre particle " + std::to_string(id) + " has no contact in final.contacts");
-  }
+  const std::vector<double> c0 = {j.centre_position.x, j.centre_position.y, j.centre_position.z};
   const double* sigma_zz = all.data() + std::size_t(zz - comps.begin()) * grid.points();
   // the sliding record again from the contact files, for shells.csv (files written before it: none)
   std::optional<SlidingRecord> sliding;
@@ -137,27 +114,13 @@ nlohmann::json analyze_run_directory(const std::string& run_dir, nlohmann::json&
     const auto fin = read_contacts((d / "final.contacts").string(), nullptr, &flags_f);
     if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box);
   }
-  AnalysisInput in{grid, sigma_zz, {c0[0], c0[1], c0[2]}, j["cluster_radius"].get<double>(), j["apparent_force"].get<double>()};
-  {  // the dilatation reference's inputs from the run's record (runs without them: no reference)
-    auto numbers = [&](const char* key) {
-      std::vector<double> v;
-      if (j.contains("hemisphere_force") && j["hemisphere_force"].is_object() && j["hemisphere_force"].contains(key) &&
-          j["hemisphere_force"][key].is_array())
-        for (const auto& x : j["hemisphere_force"][key]) v.push_back(x.is_number() ? x.get<double>() : NAN);
-      return v;
-    };
-    auto number = [&](const nlohmann::json& o, const char* key) {
-      return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : 0.0;
-    };
-    const std::size_t cluster = j.contains("cluster_size") && j["cluster_size"].is_number_unsigned() ? j["cluster_size"].get<std::size_t>() : 0;
-    set_reference_inputs(in, j.contains("config") ? j["config"] : nlohmann::json(), grid.length, number(j, "swelling"), cluster,
-                         number(cg, "width"), numbers("radius"), numbers("force"), numbers("full_shell_radial_force"));
-  }
-  const nlohmann::json a = analysis_step(in, p, run_dir, sliding ? &*sliding : nullptr);
-  merge_analysis(j, a);
-  j["analysis_config"] = cfg.to_json()["analysis"];
-  write_json_file((d / "run.json").string(), j);
-  return a;
+  AnalysisInput in{grid, sigma_zz, {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
+  set_reference_inputs(in, j.config, grid.length, j.swelling, j.cluster_size, cg.contains("width") && cg["width"].is_number() ? cg["width"].get<double>() : 0.0,
+                       j.hemisphere_force.radius, j.hemisphere_force.force, j.hemisphere_force.full_shell_radial_force);
+  j.analysis = analysis_step(in, p, run_dir, sliding ? &*sliding : nullptr);
+  j.analysis_config = cfg.to_json()["analysis"];
+  write_run_record(run_dir, j);
+  return *j.analysis;
 }
 
 }  // namespace greenpack

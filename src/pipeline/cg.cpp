@@ -15,9 +15,36 @@
 #include "greenpack_version.hpp"
 #include "io/contacts_file.hpp"
 #include "io/json_file.hpp"
+#include "io/run_record.hpp"
 #include "io/lammps.hpp"
 
 namespace greenpack {
+
+namespace {
+
+// After greenpack cg rewrote a run's own response field: run.json's field record follows, and
+// the analysis is made again (or removed, when the new field has no sigma_zz in response.npy).
+void update_run_record(const std::string& run_dir, const nlohmann::json& j, const CgSettings& s) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  RunRecord run = read_run_record(run_dir);
+  run.cg = j;
+  run.cg.erase("inputs");
+  const bool zz = std::find(s.components.begin(), s.components.end(), StressComponent::zz) != s.components.end();
+  if (zz && s.npy) {
+    write_run_record(run_dir, run);
+    reanalyze_after_cg(run_dir);
+    std::printf("  re-analysed with the run's analysis settings: %s\n", fs::absolute(fs::path(run_dir) / "run.json").string().c_str());
+  } else {
+    run.analysis.reset();
+    fs::remove_all(fs::path(run_dir) / "analysis", ec);
+    write_run_record(run_dir, run);
+    std::printf("  the new field has no %s: the run's analysis was removed (run.json records no analysis)\n",
+                zz ? "response.npy (cg.save_field)" : "zz component");
+  }
+}
+
+}  // namespace
 
 int cg_command(const std::string& run_dir, const std::vector<std::string>& lammps,
                const std::vector<std::string>& lammps_initial, const std::string& state, const std::string& config,
@@ -41,12 +68,10 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
       if (!fs::exists(d / f)) {
         // say so when the run's record shows it kept no contact lists (output.contacts = false)
         bool kept = true;
-        if (std::ifstream in(d / "run.json"); in) try {
-            nlohmann::json rj;
-            in >> rj;
-            kept = rj.at("config").at("output").value("contacts", true);
-          } catch (const std::exception&) {
-          }
+        try {
+          kept = read_run_record(run_dir).config.at("output").value("contacts", true);
+        } catch (const std::exception&) {
+        }
         if (!kept)
           throw Error("run directory " + run_dir + " has no " + f + ": the run was made with output.contacts = false, and "
                       "greenpack cg RUN_DIR needs the contact lists; rerun the point with output.contacts = true");
@@ -91,34 +116,8 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
   j["config"] = cfg.to_json()["cg"];
   write_json_file((fs::path(out_dir) / (stem + ".json")).string(), j);
   std::error_code ec;
-  if (!run_dir.empty() && stem == "response" && fs::equivalent(out_dir, run_dir, ec)) {
-    // the run's own field was replaced: its record and its analysis follow, never stale
-    const fs::path rj = fs::path(run_dir) / "run.json";
-    nlohmann::json run;
-    if (std::ifstream in(rj); in) {
-      try {
-        in >> run;
-      } catch (const std::exception& e) {
-        throw Error(rj.string() + " is not valid JSON: " + e.what());
-      }
-    }
-    if (run.is_object()) {
-      run["cg"] = j;
-      run["cg"].erase("inputs");
-      const bool zz = std::find(s.components.begin(), s.components.end(), StressComponent::zz) != s.components.end();
-      if (zz && s.npy) {
-        write_json_file(rj.string(), run);
-        reanalyze_after_cg(run_dir);
-        std::printf("  re-analysed with the run's analysis settings: %s\n", fs::absolute(rj).string().c_str());
-      } else {
-        for (const char* k : {"analysis", "xi_mu", "theta_mu", "response", "fwhm_ratio"}) run[k] = nullptr;
-        fs::remove_all(fs::path(run_dir) / "analysis", ec);
-        write_json_file(rj.string(), run);
-        std::printf("  the new field has no %s: the run's analysis was removed (run.json records no analysis)\n",
-                    zz ? "response.npy (cg.save_field)" : "zz component");
-      }
-    }
-  }
+  if (!run_dir.empty() && stem == "response" && fs::equivalent(out_dir, run_dir, ec) && fs::exists(fs::path(run_dir) / "run.json"))
+    update_run_record(run_dir, j, s);  // the run's own field was replaced: its record and its analysis follow, never stale
   std::printf("greenpack cg: %s on a %d^3 grid (spacing %.4g, w = %g), %zu components, %.2f s\n  record: %s\n",
               j["field"].get<std::string>().c_str(), j["grid"]["points_per_side"].get<int>(),
               j["grid"]["spacing"].get<double>(), s.fft.width, s.components.size(),

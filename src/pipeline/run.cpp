@@ -21,7 +21,7 @@
 #include "io/config.hpp"
 #include "io/contacts_file.hpp"
 #include "io/csv.hpp"
-#include "io/json_file.hpp"
+#include "io/run_record.hpp"
 #include "io/staged_directory.hpp"
 #include "io/vtk.hpp"
 #include "perturb/lammps_relaxation.hpp"
@@ -118,16 +118,9 @@ Vec3 centre_position(const ProtocolResult& r) {
   throw Error("the centre particle is missing from the final state");
 }
 
-}  // namespace
-
-int run_command(const std::string& config_path, const std::vector<std::string>& overrides, const std::string& out_dir,
-                bool overwrite, const std::string& packing_cache) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  const Config cfg = Config::load(config_path, overrides);
+// DIR must be new, empty, or (with --overwrite) a finished run
+void check_run_directory(const std::string& out_dir, bool overwrite) {
   namespace fs = std::filesystem;
-  check_memory(cfg, true);  // before any work
-  const std::string point_hash = cfg.result_hash();
   if (fs::exists(fs::path(out_dir) / "run.json")) {
     if (!overwrite)
       throw Error("run directory " + out_dir + " already holds a finished run (run.json); pass --overwrite to replace it");
@@ -135,27 +128,157 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
     throw Error(out_dir + " exists and is not a greenpack run directory (no run.json); refusing to replace it: "
                 "give a new or empty directory");
   }
+}
+
+// the first line of log.txt after the command: what is run
+std::string run_headline(const Config& cfg, const ProtocolParams& pp, std::size_t n) {
+  return "N = " + std::to_string(n) + ", mu = " + shortest_decimal(cfg.contact.friction) +
+         (pp.force_target > 0 ? ", F_app target = " + shortest_decimal(pp.force_target) + " k d (within " +
+                                    shortest_decimal(100 * pp.force_tolerance) + " %)"
+                              : ", fixed swelling s = " + shortest_decimal(pp.swelling)) +
+         ", engine " + cfg.engine.name;
+}
+
+// The state files output.* keeps (the field files: cg.save_field is the field stage's); returns their names.
+std::vector<std::string> write_state_files(const Config& cfg, const ProtocolResult& r, const std::filesystem::path& dir) {
+  std::vector<std::string> files;
+  if (cfg.output.contacts) {
+    write_contacts((dir / "initial.contacts").string(), r.initial.contacts, r.box);
+    write_contacts((dir / "final.contacts").string(), r.final_state.contacts, r.box);
+    files.insert(files.end(), {"initial.contacts", "final.contacts"});
+  }
+  if (cfg.output.vtu) {
+    write_state_vtu((dir / "initial.vtu").string(), r.initial, r.initial, r.box);
+    write_state_vtu((dir / "final.vtu").string(), r.final_state, r.initial, r.box);
+    write_pvd((dir / "states.pvd").string(), {{0.0, "initial.vtu"}, {1.0, "final.vtu"}});  // both states as one series
+    files.insert(files.end(), {"initial.vtu", "final.vtu", "states.pvd"});
+  }
+  write_displacement_slab((dir / "displacement_slab.csv").string(), r.final_state, r.initial, r.box, centre_position(r));
+  files.insert(files.end(), {"displacement_slab.csv", "log.txt"});
+  return files;
+}
+
+// What the field and analysis stages give the record.
+struct ResponseStages {
+  nlohmann::json cg_record;                // null for cg.method = none
+  std::optional<AnalysisRecord> analysis;  // none without a sigma_zz field
+  SlidingRecord sliding;
+  double cg_s = 0;                         // the field stage's wall time
+};
+
+// The response field sigma_f - sigma_i (both states in one pass, opposite signs), the sliding
+// record and the analysis of the field, their files written to DIR.
+ResponseStages response_stages(const Config& cfg, const RunSettings& settings, const ProtocolResult& r, const std::filesystem::path& dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ResponseStages out;
+  StressField field;
+  const Vec3 c0 = centre_position(r);
+  // the contacts of a symmetry-reduced run have its group about c0 (which the
+  // symmetry keeps in place): the field deposits the wedge only
+  std::optional<WedgeGeometry> group;
+  if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
+  out.cg_record = coarse_grain_step({{&r.final_state.contacts, +1.0}, {&r.initial.contacts, -1.0}}, r.box, settings.cg,
+                                    dir.string(), "response", &field, group ? &*group : nullptr);
+  out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.sliding = sliding_record(r.initial.contacts, r.final_state.contacts, c0, r.box);
+  if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
+    AnalysisInput ain{field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force};
+    set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
+                         r.apparent.hemisphere_force, r.apparent.full_shell_radial_force);
+    out.analysis = analysis_step(ain, settings.analysis, dir.string(), &out.sliding);
+  }
+  return out;
+}
+
+// run.json of a finished point (the timings and files are the caller's)
+RunRecord finished_record(const Config& cfg, const RunSettings& settings, const ProtocolResult& r, ResponseStages&& st,
+                          const std::string& packing_source, const LammpsRunInfo& lammps_info) {
+  const ProtocolParams& pp = settings.protocol;
+  RunRecord rec;
+  rec.version = version;
+  rec.config = cfg.to_json();
+  rec.point_hash = cfg.result_hash();
+  rec.converged = r.converged();
+  rec.steps = r.relax.steps;
+  rec.swelling = r.swelling;
+  rec.cluster_size = r.cluster_ids.size();
+  rec.cluster_radius = r.cluster_radius;
+  rec.centre_id = r.c0_id;
+  rec.apparent_force = r.apparent.apparent_force;
+  if (pp.force_target > 0) rec.apparent_force_target = pp.force_target;
+  rec.calibrated = r.calibrated;
+  rec.radial_force_per_contact = r.apparent.radial_force_per_contact;
+  rec.full_shell_radial_force = r.apparent.radial_force;  // mean F_rad(R) over the F_app window
+  rec.hemisphere_force = {r.apparent.radius, r.apparent.hemisphere_force, r.apparent.full_shell_radial_force};
+  rec.friction = cfg.contact.friction;
+  rec.background_stress = r.background_stress_zz();
+  rec.particles = r.initial.particles.size();
+  rec.symmetry = r.symmetry;
+  rec.symmetry_order = r.symmetry_order;
+  rec.simulated_particles = r.owned_particles;
+  rec.packing_source = packing_source;
+  rec.box_length = r.box.length;
+  rec.contacts_initial = r.initial.contacts.size();
+  rec.contacts_final = r.final_state.contacts.size();
+  rec.centre_position = centre_position(r);
+  rec.cg = std::move(st.cg_record);
+  rec.analysis = std::move(st.analysis);
+  record_sliding(rec, st.sliding);
+  rec.relaxation = {{"method", relax_method_name(pp.method)}, {"initial", relax_json(r.initial_relax)}, {"final", relax_json(r.relax)}};
+  for (const auto& c : r.calibration) rec.calibration.push_back({c.swelling, c.apparent_force, c.steps, c.converged});
+  if (cfg.engine.name == "lammps") {
+    std::string cmd;
+    for (const auto& a : lammps_info.argv) cmd += (cmd.empty() ? "" : " ") + a;
+    rec.engine = {{"name", "lammps"}, {"lammps_version", lammps_info.version}, {"ranks", lammps_info.ranks}, {"command", cmd},
+                  {"lammps_runs", lammps_info.runs}, {"lammps_initial_steps", lammps_info.initial_steps},
+                  {"files", "lammps/run_<k>: relax.in, packing.data, log.lammps, screen.txt, the four dumps"}};
+  } else {
+    rec.engine = {{"name", "native"}};
+  }
+  rec.relaxations = int(r.calibration.size());  // full relaxations of the swollen state (DESIGN.md section 12)
+  // the first iterate: perturbation.swelling_guess (a sweep's estimate) or perturbation.swelling
+  rec.swelling_guess = r.calibration.empty() ? r.swelling : r.calibration.front().swelling;
+  rec.swelling_guess_source = settings.swelling_guessed ? "perturbation.swelling_guess" : "perturbation.swelling";
+  rec.threads = pp.engine.threads > 0 ? pp.engine.threads : omp_get_max_threads();
+  return rec;
+}
+
+void print_result(const RunRecord& rec, const LammpsRunInfo& lammps_info, const std::string& dir) {
+  std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n", rec.particles, rec.friction,
+              rec.swelling, rec.apparent_force, rec.steps, rec.converged ? "converged" : "NOT CONVERGED (step limit reached)",
+              rec.calibrated ? "" : ", F_app NOT CALIBRATED to target");
+  if (const auto& a = rec.analysis)
+    std::printf("  response: %s, theta_mu = %.1f deg, xi_mu = %.2f d%s, Delta/Delta_B = %s\n", a->response.c_str(), a->theta_mu,
+                a->xi_mu, a->spans_domain ? " (spans the domain)" : "",
+                a->fwhm_ratio ? std::to_string(*a->fwhm_ratio).c_str() : "n/a (twin peak)");
+  if (rec.engine.value("name", "") == "lammps")
+    std::printf("  engine: LAMMPS %s on %d rank(s), %d run(s)\n", lammps_info.version.c_str(), lammps_info.ranks, lammps_info.runs);
+  std::printf("  run directory: %s\n", dir.c_str());
+}
+
+}  // namespace
+
+int run_command(const std::string& config_path, const std::vector<std::string>& overrides, const std::string& out_dir,
+                bool overwrite, const std::string& packing_cache) {
+  using clock = std::chrono::steady_clock;
+  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  const auto t0 = clock::now();
+  const Config cfg = Config::load(config_path, overrides);
+  namespace fs = std::filesystem;
+  check_memory(cfg, true);  // before any work
+  check_run_directory(out_dir, overwrite);
   // every file goes to a staging directory that replaces DIR in one rename at the end
   StagedDirectory staged(out_dir);
   const fs::path dir(staged.path());
-
-  RunSettings settings = run_settings(cfg);
+  RunSettings settings = run_settings(cfg);  // the field and analysis settings are checked now, used after the relaxation
   ProtocolParams& pp = settings.protocol;
-  const CgSettings& cg = settings.cg;  // checked now, used after the relaxation
-  const AnalysisParams& ap = settings.analysis;
 
   std::string packing_source;
   const Packing packing = make_packing_cached(cfg, packing_cache, &packing_source);
   const auto t_pack = clock::now();
   // progress lines and log.txt (in the staging directory while the run goes, in DIR after)
-  RunProgress progress((dir / "log.txt").string(),
-                       {"greenpack " + std::string(version) + ": greenpack run -o " + out_dir,
-                        "N = " + std::to_string(packing.particles.size()) + ", mu = " + shortest_decimal(cfg.contact.friction) +
-                            (pp.force_target > 0 ? ", F_app target = " + shortest_decimal(pp.force_target) + " k d (within " +
-                                                       shortest_decimal(100 * pp.force_tolerance) + " %)"
-                                                 : ", fixed swelling s = " + shortest_decimal(pp.swelling)) +
-                            ", engine " + cfg.engine.name});
-  const ProtocolObserver observer = progress.observer();
+  RunProgress progress((dir / "log.txt").string(), {"greenpack " + std::string(version) + ": greenpack run -o " + out_dir,
+                                                    run_headline(cfg, pp, packing.particles.size())});
   // engine.name = lammps: the swollen relaxation runs in LAMMPS (files in DIR/lammps/run_<k>, one per relaxation)
   LammpsRunInfo lammps_info;
   if (cfg.engine.name == "lammps")
@@ -165,14 +288,17 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   // reader see why, and what the run left is kept
   auto record_failure = [&](const char* kind, const char* message) {
     progress.finish();
-    write_json_file((dir / "run.json").string(),
-                    {{"version", version}, {"config", cfg.to_json()}, {"point_hash", point_hash}, {"converged", false},
-                     {"error", {{"kind", kind}, {"message", message}}}});
+    RunRecord failed;
+    failed.version = version;
+    failed.config = cfg.to_json();
+    failed.point_hash = cfg.result_hash();
+    failed.error = RunFailure{kind, message};
+    write_run_record(dir.string(), failed);
     staged.commit();
   };
   ProtocolResult r;
   try {
-    r = run_protocol(packing, pp, observer);
+    r = run_protocol(packing, pp, progress.observer());
   } catch (const DivergenceError& e) {
     record_failure("diverged", e.what());
     throw;
@@ -187,125 +313,25 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
     throw DivergenceError("the relaxed state gives a non-finite F_app or background stress");
   progress.finish();
   const auto t_relax = clock::now();
-
-  // the files output.* keeps (the field files: cg.save_field); "files" below lists exactly these
-  nlohmann::json files = nlohmann::json::array();
-  if (cfg.output.contacts) {
-    write_contacts((dir / "initial.contacts").string(), r.initial.contacts, r.box);
-    write_contacts((dir / "final.contacts").string(), r.final_state.contacts, r.box);
-    files.insert(files.end(), {"initial.contacts", "final.contacts"});
-  }
-  if (cfg.output.vtu) {
-    write_state_vtu((dir / "initial.vtu").string(), r.initial, r.initial, r.box);
-    write_state_vtu((dir / "final.vtu").string(), r.final_state, r.initial, r.box);
-    write_pvd((dir / "states.pvd").string(), {{0.0, "initial.vtu"}, {1.0, "final.vtu"}});  // both states as one series
-    files.insert(files.end(), {"initial.vtu", "final.vtu", "states.pvd"});
-  }
-  write_displacement_slab((dir / "displacement_slab.csv").string(), r.final_state, r.initial, r.box, centre_position(r));
-  files.insert(files.end(), {"displacement_slab.csv", "log.txt"});
+  std::vector<std::string> files = write_state_files(cfg, r, dir);
   const auto t_out = clock::now();
-  // the response field sigma_f - sigma_i: both states in one pass, opposite signs
-  StressField field;
-  const Vec3 c0 = centre_position(r);
-  // the contacts of a symmetry-reduced run have its group about c0 (which the
-  // symmetry keeps in place): the field deposits the wedge only
-  std::optional<WedgeGeometry> group;
-  if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
-  const nlohmann::json cg_record = coarse_grain_step({{&r.final_state.contacts, +1.0}, {&r.initial.contacts, -1.0}}, r.box,
-                                                     cg, dir.string(), "response", &field, group ? &*group : nullptr);
-  const auto t_cg = clock::now();
-  const SlidingRecord sliding = sliding_record(r.initial.contacts, r.final_state.contacts, c0, r.box);
-  nlohmann::json analysis = nullptr;
-  const bool has_zz = std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end();
-  if (has_zz) {
-    AnalysisInput ain{field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force};
-    set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
-                         r.apparent.hemisphere_force, r.apparent.full_shell_radial_force);
-    analysis = analysis_step(ain, ap, dir.string(), &sliding);
-  }
-  field = StressField();
+  ResponseStages st = response_stages(cfg, settings, r, dir);
+  const double cg_s = st.cg_s;
   const auto t_an = clock::now();
 
-  const bool converged = r.converged();
-  nlohmann::json j;
-  j["version"] = version;
-  j["config"] = cfg.to_json();
-  j["point_hash"] = point_hash;
-  j["converged"] = converged;
-  j["steps"] = r.relax.steps;
-  j["swelling"] = r.swelling;
-  j["cluster_size"] = r.cluster_ids.size();
-  j["cluster_radius"] = r.cluster_radius;
-  j["centre_id"] = r.c0_id;
-  j["apparent_force"] = r.apparent.apparent_force;
-  j["apparent_force_target"] = pp.force_target > 0 ? nlohmann::json(pp.force_target) : nlohmann::json(nullptr);
-  j["calibrated"] = r.calibrated;
-  j["radial_force_per_contact"] = r.apparent.radial_force_per_contact;
-  j["full_shell_radial_force"] = r.apparent.radial_force;  // mean F_rad(R) over the F_app window
-  j["hemisphere_force"] = {{"radius", r.apparent.radius}, {"force", r.apparent.hemisphere_force},
-                           {"full_shell_radial_force", r.apparent.full_shell_radial_force}};
-  j["friction"] = cfg.contact.friction;
-  j["background_stress"] = r.background_stress_zz();
-  j["particles"] = r.initial.particles.size();
-  j["symmetry"] = r.symmetry;
-  j["symmetry_order"] = r.symmetry_order;
-  j["simulated_particles"] = r.owned_particles;
-  j["packing_source"] = packing_source;
-  j["box_length"] = r.box.length;
-  j["contacts"] = {{"initial", r.initial.contacts.size()}, {"final", r.final_state.contacts.size()}};
-  j["centre_position"] = {c0.x, c0.y, c0.z};
-  // the analysis fills these; null when the field has no sigma_zz (or cg.method = none)
-  j["xi_mu"] = nullptr;
-  j["theta_mu"] = nullptr;
-  j["response"] = nullptr;
-  j["fwhm_ratio"] = nullptr;
-  j["analysis"] = nullptr;
-  if (!analysis.is_null()) merge_analysis(j, analysis);
-  merge_sliding(j, sliding);
-  j["relaxation"] = {{"method", relax_method_name(pp.method)}, {"initial", relax_json(r.initial_relax)}, {"final", relax_json(r.relax)}};
-  nlohmann::json cal = nlohmann::json::array();
-  for (const auto& c : r.calibration)
-    cal.push_back({{"swelling", c.swelling}, {"apparent_force", c.apparent_force}, {"steps", c.steps}, {"converged", c.converged}});
-  j["calibration"] = cal;
-  if (cfg.engine.name == "lammps") {
-    std::string cmd;
-    for (const auto& a : lammps_info.argv) cmd += (cmd.empty() ? "" : " ") + a;
-    j["engine"] = {{"name", "lammps"}, {"lammps_version", lammps_info.version}, {"ranks", lammps_info.ranks}, {"command", cmd},
-                   {"lammps_runs", lammps_info.runs}, {"lammps_initial_steps", lammps_info.initial_steps},
-                   {"files", "lammps/run_<k>: relax.in, packing.data, log.lammps, screen.txt, the four dumps"}};
-  } else {
-    j["engine"] = {{"name", "native"}};
-  }
-  j["relaxations"] = r.calibration.size();  // full relaxations of the swollen state (DESIGN.md section 12)
-  // the first iterate: perturbation.swelling_guess (a sweep's estimate) or perturbation.swelling
-  j["swelling_guess"] = {{"swelling", r.calibration.empty() ? r.swelling : r.calibration.front().swelling},
-                         {"source", settings.swelling_guessed ? "perturbation.swelling_guess" : "perturbation.swelling"}};
-  j["threads"] = pp.engine.threads > 0 ? pp.engine.threads : omp_get_max_threads();
-  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  j["cg"] = cg_record;
-  j["timings"] = {{"packing_s", secs(t0, t_pack)}, {"protocol_s", secs(t_pack, t_relax)}, {"output_s", secs(t_relax, t_out)},
-                  {"cg_s", secs(t_out, t_cg)}, {"analysis_s", secs(t_cg, t_an)}, {"total_s", secs(t0, clock::now())}};
-  j["files"] = files;
-  if (!cg_record.is_null())
-    for (const auto& f : cg_record["files"]) j["files"].push_back(f);
-  if (!analysis.is_null())
-    for (const auto& f : analysis["files"]) j["files"].push_back(f);
-  write_json_file((dir / "run.json").string(), j);  // last: its presence marks a finished run
+  RunRecord rec = finished_record(cfg, settings, r, std::move(st), packing_source, lammps_info);
+  rec.timings = {{"packing_s", secs(t0, t_pack)}, {"protocol_s", secs(t_pack, t_relax)}, {"output_s", secs(t_relax, t_out)},
+                 {"cg_s", cg_s}, {"analysis_s", secs(t_out, t_an) - cg_s}, {"total_s", secs(t0, clock::now())}};
+  // "files" lists exactly what the directory holds: the state files, the field's, the analysis's
+  rec.files = files;
+  if (!rec.cg.is_null())
+    for (const auto& f : rec.cg["files"]) rec.files.push_back(f);
+  if (rec.analysis)
+    for (const auto& f : rec.analysis->detail["files"]) rec.files.push_back(f);
+  write_run_record(dir.string(), rec);  // last: its presence marks a finished run
   staged.commit();
-
-  std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n",
-              r.initial.particles.size(), cfg.contact.friction, r.swelling, r.apparent.apparent_force,
-              (long long)r.relax.steps, converged ? "converged" : "NOT CONVERGED (step limit reached)",
-              r.calibrated ? "" : ", F_app NOT CALIBRATED to target");
-  if (!analysis.is_null())
-    std::printf("  response: %s, theta_mu = %.1f deg, xi_mu = %.2f d%s, Delta/Delta_B = %s\n",
-                analysis["response"].get<std::string>().c_str(), analysis["theta_mu"].get<double>(),
-                analysis["xi_mu"].get<double>(), analysis["spans_domain"].get<bool>() ? " (spans the domain)" : "",
-                analysis["fwhm_ratio"].is_null() ? "n/a (twin peak)" : std::to_string(analysis["fwhm_ratio"].get<double>()).c_str());
-  if (cfg.engine.name == "lammps")
-    std::printf("  engine: LAMMPS %s on %d rank(s), %d run(s)\n", lammps_info.version.c_str(), lammps_info.ranks, lammps_info.runs);
-  std::printf("  run directory: %s\n", staged.target().c_str());
-  return converged && r.calibrated ? 0 : 4;
+  print_result(rec, lammps_info, staged.target());
+  return rec.converged && rec.calibrated ? 0 : 4;
 }
 
 }  // namespace greenpack

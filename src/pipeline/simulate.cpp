@@ -97,6 +97,46 @@ nlohmann::json ran_config(const Config& cfg, const EngineParams& e, const std::s
   return j;
 }
 
+// The system to simulate: from simulate.restart's checkpoint, or a new packing (swollen when
+// perturbation.swelling is set); what it was made from goes into REPORT.
+System make_system(const Config& cfg, nlohmann::json& report) {
+  const int threads = int(cfg.integration.threads);
+    if (!cfg.simulate.restart.empty()) {
+      report["restart"] = cfg.simulate.restart;
+      Checkpoint ck = read_checkpoint(cfg.simulate.restart);
+      const nlohmann::json made_with = checkpoint_config(cfg.simulate.restart);
+      ck.engine = restart_engine(cfg, ck.engine, made_with);
+      report["config"] = ran_config(cfg, ck.engine, cfg.simulate.restart, made_with);
+      return ck.resume(threads);
+    }
+    Packing pk = make_packing(cfg);
+    if (cfg.perturbation.swelling != 0) {
+      const std::size_t c0 = centre_particle(pk.particles, pk.box);
+      const auto cluster = swelling_cluster(pk.particles, pk.box, c0, cfg.perturbation.cluster_radius,
+                                            cfg.perturbation.cluster_fraction, true);
+      report["cluster_size"] = cluster.size();
+      report["cluster_radius"] = cluster_radius(pk.particles, pk.box, c0, cluster);
+      report["swelling"] = cfg.perturbation.swelling;
+      swell(pk.particles, cluster, cfg.perturbation.swelling, cfg.contact.density);
+    }
+    return System(std::move(pk.particles), pk.box, engine_params(cfg));
+}
+
+// the final state's figures for simulate.json
+void record_final_state(nlohmann::json& report, const System& sys, int threads) {
+  report["particles"] = sys.particles().size();
+  report["box_length"] = sys.box().length;
+  report["final_step"] = sys.step_count();
+  report["threads"] = threads > 0 ? threads : omp_get_max_threads();
+  report["list_builds"] = sys.list_builds();
+  report["contacts"] = sys.touching();
+  report["contacts_at_limit"] = sys.sliding();  // in the last force evaluation
+  report["slid_contacts"] = sys.slid_count();   // at the limit at some step and closed since (carried across restarts)
+  report["max_force"] = sys.max_force();
+  report["max_torque_over_radius"] = sys.max_torque_over_radius();
+  report["kinetic_energy"] = sys.kinetic_energy();
+}
+
 }  // namespace
 
 int simulate_command(const std::string& config_path, const std::vector<std::string>& overrides,
@@ -125,28 +165,7 @@ int simulate_command(const std::string& config_path, const std::vector<std::stri
   report["symmetry_order"] = 1;
   const int threads = int(cfg.integration.threads);
 
-  auto make_system = [&]() -> System {
-    if (!cfg.simulate.restart.empty()) {
-      report["restart"] = cfg.simulate.restart;
-      Checkpoint ck = read_checkpoint(cfg.simulate.restart);
-      const nlohmann::json made_with = checkpoint_config(cfg.simulate.restart);
-      ck.engine = restart_engine(cfg, ck.engine, made_with);
-      report["config"] = ran_config(cfg, ck.engine, cfg.simulate.restart, made_with);
-      return ck.resume(threads);
-    }
-    Packing pk = make_packing(cfg);
-    if (cfg.perturbation.swelling != 0) {
-      const std::size_t c0 = centre_particle(pk.particles, pk.box);
-      const auto cluster = swelling_cluster(pk.particles, pk.box, c0, cfg.perturbation.cluster_radius,
-                                            cfg.perturbation.cluster_fraction, true);
-      report["cluster_size"] = cluster.size();
-      report["cluster_radius"] = cluster_radius(pk.particles, pk.box, c0, cluster);
-      report["swelling"] = cfg.perturbation.swelling;
-      swell(pk.particles, cluster, cfg.perturbation.swelling, cfg.contact.density);
-    }
-    return System(std::move(pk.particles), pk.box, engine_params(cfg));
-  };
-  System sys = make_system();
+  System sys = make_system(cfg, report);
   if (sys.needs_setup()) sys.setup();
   const double initial_overlap = sys.max_overlap_ratio();
   const auto t_setup = clock::now();
@@ -184,28 +203,18 @@ int simulate_command(const std::string& config_path, const std::vector<std::stri
   const auto t_end = clock::now();
   const double run_s = std::chrono::duration<double>(t_end - t_setup).count();
 
-  const auto& p = sys.particles();
-  report["particles"] = p.size();
-  report["box_length"] = sys.box().length;
+  const std::size_t n = sys.particles().size();
+  record_final_state(report, sys, threads);
   report["steps"] = steps;
-  report["final_step"] = sys.step_count();
-  report["threads"] = threads > 0 ? threads : omp_get_max_threads();
-  report["list_builds"] = sys.list_builds();
-  report["contacts"] = sys.touching();
-  report["contacts_at_limit"] = sys.sliding();  // in the last force evaluation
-  report["slid_contacts"] = sys.slid_count();   // at the limit at some step and closed since (carried across restarts)
-  report["max_force"] = sys.max_force();
-  report["max_torque_over_radius"] = sys.max_torque_over_radius();
-  report["kinetic_energy"] = sys.kinetic_energy();
   report["checkpoint"] = ckpt;
   if (dump > 0) report["trajectory"] = {{"pvd", "trajectory.pvd"}, {"frames", frames.size()}, {"every", dump}};
   report["timings"] = {{"setup_s", std::chrono::duration<double>(t_setup - t0).count()},
                        {"run_s", run_s},
-                       {"atom_steps_per_s", run_s > 0 ? double(p.size()) * double(steps) / run_s : 0.0}};
+                       {"atom_steps_per_s", run_s > 0 ? double(n) * double(steps) / run_s : 0.0}};
   const std::string json_path = (std::filesystem::path(out_dir) / "simulate.json").string();
   write_json_file(json_path, report);
   std::printf("greenpack simulate: N = %zu, %lld steps in %.2f s (%.3g atom-steps/s)\n  report: %s\n  checkpoint: %s\n",
-              p.size(), (long long)steps, run_s, run_s > 0 ? double(p.size()) * double(steps) / run_s : 0.0,
+              n, (long long)steps, run_s, run_s > 0 ? double(n) * double(steps) / run_s : 0.0,
               json_path.c_str(), ckpt.c_str());
   return 0;
 }

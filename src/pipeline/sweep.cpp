@@ -67,107 +67,50 @@ void print_fits(const fs::path& root) {
     if (!line.empty() && line[0] != '#') std::printf("    %s\n", line.c_str());
 }
 
-}  // namespace
-
-int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs,
-                  bool fresh, bool dry_run) {
-  const Config cfg = Config::load(config, overrides);
-  cg_settings(cfg);  // every setting is checked before the first point starts
-  analysis_settings(cfg);
-  const auto mus = parse_number_list(cfg.sweep.friction, "sweep.friction", false);
-  const auto forces = parse_number_list(cfg.sweep.force, "sweep.force", true);
-  if (jobs < 1) throw Error("--jobs must be >= 1 (got " + std::to_string(jobs) + ")");  // before any work
-  const Ranks ranks = mpi_ranks();
-  if (!dry_run) check_memory(cfg, true, jobs * ranks.local_size);
-  const fs::path root(out_dir);
-  std::vector<SweepPoint> all = sweep_grid(mus, forces);
-  // each point's configuration (what its run will have) and identity, and the state of its directory, read once
-  std::vector<PointState> state(all.size());
+// The sweep's points with their configurations' hashes and the state of their directories.
+struct SweepPlan {
+  std::vector<SweepPoint> all;
+  std::vector<PointState> state;
   std::vector<std::string> stale;  // finished points of another configuration: refused, or set aside with --fresh
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    SweepPoint& p = all[i];
+  std::size_t finished_before = 0;
+};
+
+SweepPlan plan_sweep(const Config& cfg, const std::vector<double>& mus, const std::vector<double>& forces, const fs::path& root) {
+  SweepPlan plan;
+  plan.all = sweep_grid(mus, forces);
+  plan.state.resize(plan.all.size());
+  for (std::size_t i = 0; i < plan.all.size(); ++i) {
+    SweepPoint& p = plan.all[i];
     Config pc = cfg;
     pc.set("contact.friction=" + shortest_decimal(p.friction));
     pc.set("perturbation.force=" + shortest_decimal(p.force));
     p.hash = pc.result_hash();
-    nlohmann::json old;
-    state[i] = point_state((root / "points" / p.name).string(), p.hash, &old);
-    if (state[i] == PointState::stale)
-      stale.push_back(p.name + " (" + config_difference(old.contains("config") ? old["config"] : nlohmann::json(), pc.to_json()) + ")");
+    RunRecord old;
+    std::string why;
+    plan.state[i] = point_state((root / "points" / p.name).string(), p.hash, &old, &why);
+    if (plan.state[i] == PointState::stale)
+      plan.stale.push_back(p.name + " (" + (old.point_hash.empty() ? why : config_difference(old.config, pc.to_json())) + ")");
   }
-  const std::size_t finished_before = std::size_t(std::count(state.begin(), state.end(), PointState::finished));
-  if (dry_run) {
-    const std::size_t to_run = all.size() - finished_before;
-    std::printf("greenpack sweep (dry run): nothing is computed or written\n  %zu points (%zu frictions x %zu forces): %zu finished, "
-                "%zu made with another configuration (%s), %zu to run, %d at a time\n%s"
-                "  disk for the points to run: about %.3g GB\n  sweep directory: %s\n",
-                all.size(), mus.size(), forces.size(), finished_before, stale.size(),
-                stale.empty() ? "none" : fresh ? "set aside and rerun with --fresh" : "refused without --fresh", to_run, jobs,
-                point_plan(cfg, true).c_str(), double(to_run) * double(estimated_disk(cfg)) / 1e9, out_dir.c_str());
-    if (jobs > 1) std::printf("  peak memory of %d points side by side: about %.3g GB\n", jobs, double(jobs) * double(estimated_peak_memory(cfg, true)) / 1e9);
-    return 0;
-  }
-  fs::create_directories(root / "points");
-  fs::create_directories(root / "logs");
-  if (ranks.size == 1) StagedDirectory::remove_leftovers((root / "points").string());  // of a killed sweep
-  if (!stale.empty() && !fresh) {
-    std::string list;
-    for (const auto& s : stale) list += "\n  points/" + s;
-    throw Error("sweep directory " + out_dir + " holds " + std::to_string(stale.size()) +
-                " finished point(s) made with another configuration:" + list +
-                "\nrerun with --fresh to set them aside in " + (root / "stale").string() +
-                " and run them again, or give another -o directory");
-  }
-  // the rank that runs point i: all the points of one friction on one rank when there are at least
-  // as many frictions as ranks (so each point's first guess comes from the points before it, whatever
-  // the timing), else point i on rank i mod size
-  auto owner = [&](std::size_t i) {
-    if (ranks.size == 1) return 0;
-    if (mus.size() >= std::size_t(ranks.size)) {
-      const std::size_t j = std::size_t(std::find(mus.begin(), mus.end(), all[i].friction) - mus.begin());
-      return int(j % std::size_t(ranks.size));
-    }
-    return int(i % std::size_t(ranks.size));
-  };
-  for (std::size_t i = 0; i < all.size(); ++i)  // each rank sets aside the points it will run
-    if (const SweepPoint& p = all[i]; owner(i) == ranks.rank && state[i] == PointState::stale) {
-      const fs::path aside = root / "stale" / (p.name + "." + hash_hex(std::to_string(::time(nullptr)) + p.name));
-      fs::create_directories(aside.parent_path());
-      fs::rename(root / "points" / p.name, aside);
-      state[i] = PointState::missing;
-      std::fprintf(stderr, "greenpack sweep: set aside %s (another configuration) in %s\n", p.name.c_str(), aside.string().c_str());
-    }
-  std::vector<SweepPoint> todo;
-  nlohmann::json plan = {{"config", cfg.to_json()}, {"points", nlohmann::json::array()}};
-  for (const auto& p : all)
-    plan["points"].push_back({{"friction", p.friction}, {"force", p.force}, {"dir", "points/" + p.name}, {"point_hash", p.hash}});
-  if (ranks.rank == 0) write_json_file((root / "sweep.json").string(), plan);
-  std::vector<bool> usable_for_guess(all.size(), false);  // finished before this sweep, or run by this rank
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const bool f = state[i] == PointState::finished;
-    usable_for_guess[i] = f || owner(i) == ranks.rank;
-    if (!f && owner(i) == ranks.rank) todo.push_back(all[i]);
-  }
+  plan.finished_before = std::size_t(std::count(plan.state.begin(), plan.state.end(), PointState::finished));
+  return plan;
+}
 
-  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
-  const int threads = int(std::max(1L, cores / (long(jobs) * ranks.local_size)));
-  std::string self = fs::read_symlink("/proc/self/exe").string();
-  std::fprintf(stderr, "greenpack sweep%s: %zu points, %zu finished, %zu to run, %d at a time x %d threads; about %.3g GB of disk for them\n",
-               ranks.size > 1 ? (" rank " + std::to_string(ranks.rank) + "/" + std::to_string(ranks.size)).c_str() : "",
-               all.size(), finished_before, todo.size(), jobs, threads, double(todo.size()) * double(estimated_disk(cfg)) / 1e9);
-  // engine.name = lammps: each running point's relaxation is engine.ranks LAMMPS processes
-  // (greenpack's own threads, above, serve the field and analysis after it)
-  if (cfg.engine.name == "lammps" && long(jobs) * cfg.engine.ranks * ranks.local_size > cores)
-    std::fprintf(stderr, "greenpack sweep: warning: --jobs %d x engine.ranks %lld%s = %lld LAMMPS processes at once on %ld cores; "
-                 "the points will share the cores (use fewer --jobs or engine.ranks, or a launcher that places them elsewhere)\n",
-                 jobs, (long long)cfg.engine.ranks, ranks.local_size > 1 ? (" x " + std::to_string(ranks.local_size) + " local ranks").c_str() : "",
-                 (long long)(long(jobs) * cfg.engine.ranks * ranks.local_size), cores);
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  // within one friction, points in order of F_app, so each can start from those below it
-  std::stable_sort(todo.begin(), todo.end(), [](const SweepPoint& a, const SweepPoint& b) {
-    return a.force != b.force ? a.force < b.force : a.friction < b.friction;
-  });
+void print_dry_run(const Config& cfg, const SweepPlan& plan, std::size_t frictions, std::size_t forces, int jobs, bool fresh,
+                   const std::string& out_dir) {
+  const std::size_t to_run = plan.all.size() - plan.finished_before;
+  std::printf("greenpack sweep (dry run): nothing is computed or written\n  %zu points (%zu frictions x %zu forces): %zu finished, "
+              "%zu made with another configuration (%s), %zu to run, %d at a time\n%s"
+              "  disk for the points to run: about %.3g GB\n  sweep directory: %s\n",
+              plan.all.size(), frictions, forces, plan.finished_before, plan.stale.size(),
+              plan.stale.empty() ? "none" : fresh ? "set aside and rerun with --fresh" : "refused without --fresh", to_run, jobs,
+              point_plan(cfg, true).c_str(), double(to_run) * double(estimated_disk(cfg)) / 1e9, out_dir.c_str());
+  if (jobs > 1) std::printf("  peak memory of %d points side by side: about %.3g GB\n", jobs, double(jobs) * double(estimated_peak_memory(cfg, true)) / 1e9);
+}
+
+// The child command of each point: `greenpack run` with the sweep's configuration and the point's keys.
+std::vector<ChildTask> child_tasks(const std::vector<SweepPoint>& todo, const std::string& config, const std::vector<std::string>& overrides,
+                                   int threads, const fs::path& root) {
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<ChildTask> tasks;
   for (const SweepPoint& p : todo) {
     const fs::path dir = root / "points" / p.name;
@@ -181,6 +124,70 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
                              "--packing-cache", (root / "packings").string()});
     tasks.push_back({args, (root / "logs" / (p.name + ".log")).string()});
   }
+  return tasks;
+}
+
+// The rank that runs point i: all the points of one friction on one rank when there are at least
+// as many frictions as ranks (so each point's first guess comes from the points before it, whatever
+// the timing), else point i on rank i mod size.
+int point_owner(const Ranks& ranks, const std::vector<double>& mus, const std::vector<SweepPoint>& all, std::size_t i) {
+  if (ranks.size == 1) return 0;
+  if (mus.size() >= std::size_t(ranks.size)) {
+    const std::size_t j = std::size_t(std::find(mus.begin(), mus.end(), all[i].friction) - mus.begin());
+    return int(j % std::size_t(ranks.size));
+  }
+  return int(i % std::size_t(ranks.size));
+}
+
+// --fresh: a stale point's directory moved to SWEEP_DIR/stale/ (by the rank that will run it)
+void set_aside(const SweepPoint& p, const fs::path& root) {
+  const fs::path aside = root / "stale" / (p.name + "." + hash_hex(std::to_string(::time(nullptr)) + p.name));
+  fs::create_directories(aside.parent_path());
+  fs::rename(root / "points" / p.name, aside);
+  std::fprintf(stderr, "greenpack sweep: set aside %s (another configuration) in %s\n", p.name.c_str(), aside.string().c_str());
+}
+
+// sweep.json: the configuration and the grid, each point with its hash (what the summary reads back)
+void write_sweep_grid(const Config& cfg, const std::vector<SweepPoint>& all, const fs::path& root) {
+  nlohmann::json grid = {{"config", cfg.to_json()}, {"points", nlohmann::json::array()}};
+  for (const auto& p : all)
+    grid["points"].push_back({{"friction", p.friction}, {"force", p.force}, {"dir", "points/" + p.name}, {"point_hash", p.hash}});
+  write_json_file((root / "sweep.json").string(), grid);
+}
+
+// engine.name = lammps: each running point's relaxation is engine.ranks LAMMPS processes
+// (greenpack's own threads serve the field and analysis after it)
+void warn_if_lammps_oversubscribes(const Config& cfg, int jobs, int local_ranks, long cores) {
+  if (cfg.engine.name == "lammps" && long(jobs) * cfg.engine.ranks * local_ranks > cores)
+    std::fprintf(stderr, "greenpack sweep: warning: --jobs %d x engine.ranks %lld%s = %lld LAMMPS processes at once on %ld cores; "
+                 "the points will share the cores (use fewer --jobs or engine.ranks, or a launcher that places them elsewhere)\n",
+                 jobs, (long long)cfg.engine.ranks, local_ranks > 1 ? (" x " + std::to_string(local_ranks) + " local ranks").c_str() : "",
+                 (long long)(long(jobs) * cfg.engine.ranks * local_ranks), cores);
+}
+
+// A point's first swelling iterate (DESIGN.md section 12): from the finished, calibrated points
+// of its friction below it in F_app that USABLE allows; 0 when there are none.
+double first_swelling_guess(const SweepPoint& point, const std::vector<SweepPoint>& all, const std::vector<bool>& usable,
+                            const fs::path& root) {
+  std::vector<CalibratedPoint> known;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const SweepPoint& q = all[k];
+    if (q.friction != point.friction || !(q.force < point.force) || !usable[k]) continue;
+    RunRecord j;
+    if (point_state((root / "points" / q.name).string(), q.hash, &j) != PointState::finished) continue;
+    if (!j.calibrated || !j.converged) continue;
+    known.push_back({j.apparent_force, j.swelling});
+  }
+  return swelling_guess(known, point.force);
+}
+
+// Runs TODO (this rank's points, in order of F_app within a friction), JOBS at a time, with
+// progress lines on stderr; returns how many failed.
+std::size_t run_points(const std::vector<SweepPoint>& todo, const std::vector<ChildTask>& tasks, int jobs, const SweepPlan& plan,
+                       const std::vector<bool>& usable_for_guess, const fs::path& root) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const std::vector<SweepPoint>& all = plan.all;
   // a point's first swelling iterate, when it starts: from the finished points of its friction
   // below it in F_app (calibrated ones of this configuration: the point hash), DESIGN.md section 12.
   // A point starts only once every point below it of its friction that this rank runs has ended,
@@ -193,18 +200,7 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
     return true;
   };
   auto prepare = [&](std::size_t i, ChildTask& task) {
-    std::vector<CalibratedPoint> known;
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      const SweepPoint& q = all[k];
-      if (q.friction != todo[i].friction || !(q.force < todo[i].force) || !usable_for_guess[k]) continue;
-      nlohmann::json j;
-      if (point_state((root / "points" / q.name).string(), q.hash, &j) != PointState::finished) continue;
-      if (j.value("calibrated", false) != true || j.value("converged", false) != true) continue;
-      if (!j.contains("apparent_force") || !j["apparent_force"].is_number() || !j.contains("swelling") || !j["swelling"].is_number())
-        continue;
-      known.push_back({j["apparent_force"].get<double>(), j["swelling"].get<double>()});
-    }
-    const double g = swelling_guess(known, todo[i].force);
+    const double g = first_swelling_guess(todo[i], all, usable_for_guess, root);
     if (g > 0) task.argv.insert(task.argv.end(), {"--set", "perturbation.swelling_guess=" + shortest_decimal(g)});
   };
   std::size_t done = 0, failed = 0;
@@ -222,33 +218,103 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
     const double secs = std::chrono::duration<double>(clock::now() - t0).count();
     const double eta = secs / double(done) * double(todo.size() - done);
     std::fprintf(stderr, "greenpack sweep: %zu/%zu done (%zu failed), %zu running, %.0f s elapsed, ETA ~%.0f s\n",
-                 finished_before + done, all.size(), failed, still_running, secs, eta);
+                 plan.finished_before + done, all.size(), failed, still_running, secs, eta);
   }, prepare, ready);
-  if (ranks.size > 1) {
-    // each rank marks its share done; rank 0 waits for all, then summarises
-    fs::create_directories(root / "ranks");
-    write_json_file((root / "ranks" / (ranks.job + "." + std::to_string(ranks.rank) + ".json")).string(),
-                    {{"rank", ranks.rank}, {"points", todo.size()}, {"failed", failed}});
-    if (ranks.rank != 0) {
-      std::printf("greenpack sweep rank %d: %zu points run, %zu failed\n", ranks.rank, todo.size(), failed);
-      return failed ? 5 : 0;
-    }
-    for (int r = 1; r < ranks.size; ++r) {
-      const fs::path mark = root / "ranks" / (ranks.job + "." + std::to_string(r) + ".json");
-      while (!fs::exists(mark)) usleep(200000);
-      std::ifstream in(mark);
-      nlohmann::json m;
-      in >> m;
-      failed += m["failed"].get<std::size_t>();
-    }
-  }
-  const nlohmann::json s = summarize_sweep(out_dir);
+  return failed;
+}
+
+// the end of a sweep: the summary, the fits and the report
+void finish_sweep(const std::string& out_dir, std::size_t points, std::size_t failed) {
+  const fs::path root(out_dir);
+  const SweepSummary s = summarize_sweep(out_dir);
   std::printf("greenpack sweep: %zu of %zu points of this grid finished%s; %zu points in the summary\n  summary: %s\n",
-              all.size() - failed, all.size(), failed ? " (some failed: rerun to retry them)" : "", s["points"].size(),
+              points - failed, points, failed ? " (some failed: rerun to retry them)" : "", s.points.size(),
               fs::absolute(root / "summary.csv").string().c_str());
   print_fits(root);
   const ReportResult r = write_report(out_dir);
   std::printf("  report: %s (%d figures, %d not drawn for want of points)\n", r.index.c_str(), r.figures, r.missing);
+}
+
+// Under mpirun: each rank marks its share done; rank 0 waits for all and adds their failures.
+// Returns false on the other ranks (they stop there).
+bool gather_ranks(const Ranks& ranks, const fs::path& root, std::size_t points, std::size_t& failed) {
+  fs::create_directories(root / "ranks");
+  write_json_file((root / "ranks" / (ranks.job + "." + std::to_string(ranks.rank) + ".json")).string(),
+                  {{"rank", ranks.rank}, {"points", points}, {"failed", failed}});
+  if (ranks.rank != 0) {
+    std::printf("greenpack sweep rank %d: %zu points run, %zu failed\n", ranks.rank, points, failed);
+    return false;
+  }
+  for (int r = 1; r < ranks.size; ++r) {
+    const fs::path mark = root / "ranks" / (ranks.job + "." + std::to_string(r) + ".json");
+    while (!fs::exists(mark)) usleep(200000);
+    std::ifstream in(mark);
+    nlohmann::json m;
+    in >> m;
+    failed += m["failed"].get<std::size_t>();
+  }
+  return true;
+}
+
+}  // namespace
+
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs,
+                  bool fresh, bool dry_run) {
+  const Config cfg = Config::load(config, overrides);
+  cg_settings(cfg);  // every setting is checked before the first point starts
+  analysis_settings(cfg);
+  const auto mus = parse_number_list(cfg.sweep.friction, "sweep.friction", false);
+  const auto forces = parse_number_list(cfg.sweep.force, "sweep.force", true);
+  if (jobs < 1) throw Error("--jobs must be >= 1 (got " + std::to_string(jobs) + ")");  // before any work
+  const Ranks ranks = mpi_ranks();
+  if (!dry_run) check_memory(cfg, true, jobs * ranks.local_size);
+  const fs::path root(out_dir);
+  SweepPlan plan = plan_sweep(cfg, mus, forces, root);  // each point's configuration, identity and state, read once
+  std::vector<SweepPoint>& all = plan.all;
+  std::vector<PointState>& state = plan.state;
+  if (dry_run) {
+    print_dry_run(cfg, plan, mus.size(), forces.size(), jobs, fresh, out_dir);
+    return 0;
+  }
+  fs::create_directories(root / "points");
+  fs::create_directories(root / "logs");
+  if (ranks.size == 1) StagedDirectory::remove_leftovers((root / "points").string());  // of a killed sweep
+  if (!plan.stale.empty() && !fresh) {
+    std::string list;
+    for (const auto& x : plan.stale) list += "\n  points/" + x;
+    throw Error("sweep directory " + out_dir + " holds " + std::to_string(plan.stale.size()) +
+                " finished point(s) made with another configuration or an older greenpack:" + list +
+                "\nrerun with --fresh to set them aside in " + (root / "stale").string() +
+                " and run them again, or give another -o directory");
+  }
+  auto owner = [&](std::size_t i) { return point_owner(ranks, mus, all, i); };
+  for (std::size_t i = 0; i < all.size(); ++i)  // each rank sets aside the points it will run
+    if (owner(i) == ranks.rank && state[i] == PointState::stale) {
+      set_aside(all[i], root);
+      state[i] = PointState::missing;
+    }
+  if (ranks.rank == 0) write_sweep_grid(cfg, all, root);
+  std::vector<SweepPoint> todo;
+  std::vector<bool> usable_for_guess(all.size(), false);  // finished before this sweep, or run by this rank
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const bool f = state[i] == PointState::finished;
+    usable_for_guess[i] = f || owner(i) == ranks.rank;
+    if (!f && owner(i) == ranks.rank) todo.push_back(all[i]);
+  }
+
+  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  const int threads = int(std::max(1L, cores / (long(jobs) * ranks.local_size)));
+  std::fprintf(stderr, "greenpack sweep%s: %zu points, %zu finished, %zu to run, %d at a time x %d threads; about %.3g GB of disk for them\n",
+               ranks.size > 1 ? (" rank " + std::to_string(ranks.rank) + "/" + std::to_string(ranks.size)).c_str() : "",
+               all.size(), plan.finished_before, todo.size(), jobs, threads, double(todo.size()) * double(estimated_disk(cfg)) / 1e9);
+  warn_if_lammps_oversubscribes(cfg, jobs, ranks.local_size, cores);
+  // within one friction, points in order of F_app, so each can start from those below it
+  std::stable_sort(todo.begin(), todo.end(), [](const SweepPoint& a, const SweepPoint& b) {
+    return a.force != b.force ? a.force < b.force : a.friction < b.friction;
+  });
+  std::size_t failed = run_points(todo, child_tasks(todo, config, overrides, threads, root), jobs, plan, usable_for_guess, root);
+  if (ranks.size > 1 && !gather_ranks(ranks, root, todo.size(), failed)) return failed ? 5 : 0;
+  finish_sweep(out_dir, all.size(), failed);
   return failed ? 5 : 0;
 }
 

@@ -40,8 +40,7 @@ void Report::fig02_snapshots() {
         Box box;
         const auto a = positions(ci.string(), &box);
         const auto b = positions(cf.string(), nullptr);
-        const auto c0v = pick[k]->run["centre_position"];
-        const Vec3 c0{c0v[0], c0v[1], c0v[2]};
+        const Vec3 c0 = pick[k]->run.centre_position;
         double mean = 0;
         for (const auto& [id, x] : b) {
           const auto it = a.find(id);
@@ -62,7 +61,7 @@ void Report::fig02_snapshots() {
         for (const auto& [d, u] : slab) o << d.x << " " << d.z << " " << u << "\n";
       });
       files.push_back(name);
-      body += "set title " + gq(label(*pick[k]) + " (" + gnuplot_plain_text(pick[k]->run["analysis"]["response"].get<std::string>()) + ")") +
+      body += "set title " + gq(label(*pick[k]) + " (" + gnuplot_plain_text(pick[k]->analysis().response) + ")") +
               "\nplot " + gq(name) + " u 1:2:3 with points pt 7 ps 0.9 lc palette notitle\n";
     }
     f.caption = "Particles within 0.5 d of the xz plane through the source, shaded by |u|/<|u|> (the displacement from the "
@@ -85,7 +84,7 @@ void Report::fig03_xy_maps() {
     missing(f, "no point at the largest F_app");
   } else {
     std::vector<std::string> files;
-    const auto layers = rows[0]->run["analysis"]["layers"];
+    const auto& layers = rows[0]->analysis().layers;
     std::string body = "set multiplot layout " + std::to_string(rows.size()) + "," + std::to_string(layers.size()) +
                        "\nset size ratio -1\n" + diverging_palette +
                        "unset key\nset tics font ',8'\nset autoscale fix\nset xlabel 'x (d)' font ',8' offset 0,0.5\n"
@@ -93,7 +92,7 @@ void Report::fig03_xy_maps() {
     for (std::size_t r = 0; r < rows.size(); ++r)
       for (std::size_t li = 0; li < layers.size(); ++li) {
         const auto& l = layers[li];
-        const std::string lname = l["name"];
+        const std::string lname = l.name;
         const CsvTable t = read_csv((rows[r]->dir / "analysis" / ("layer_" + lname + "_map.csv")).string());
         // regular grid ordered y-major, x ascending, every other node at most 150 per side
         const auto& X = t["x"];
@@ -105,7 +104,7 @@ void Report::fig03_xy_maps() {
         for (std::size_t i = 0; i < n; ++i) order[i] = i;
         std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return X[a] < X[b]; });
         const std::string name = f.name + "_" + std::to_string(r) + "_" + std::to_string(li) + "_" + file_safe(lname) + ".dat";
-        dat(name, "x y sigma_zz at the " + lname + " layer (depth " + fmt(l["depth"].get<double>()) + " d); " + plain(*rows[r]),
+        dat(name, "x y sigma_zz at the " + lname + " layer (depth " + fmt(l.depth) + " d); " + plain(*rows[r]),
             [&](std::ostream& o) {
               std::vector<std::size_t> yorder(n);
               for (std::size_t i = 0; i < n; ++i) yorder[i] = i * n;
@@ -127,7 +126,7 @@ void Report::fig03_xy_maps() {
       }
     std::string planes;  // the layers' own names (analysis.layer_names) and depths, left to right
     for (std::size_t li = 0; li < layers.size(); ++li)
-      planes += (li ? ", " : "") + layers[li]["name"].get<std::string>() + " (" + fmt(layers[li]["depth"].get<double>()) + " d)";
+      planes += (li ? ", " : "") + layers[li].name + " (" + fmt(layers[li].depth) + " d)";
     const std::string fractions = config_text(*rows[0], "analysis", "layers");
     std::string frictions;  // the rows' own frictions (the sweep's nearest to 0, 0.05 and 10)
     for (std::size_t r = 0; r < rows.size(); ++r) frictions += (r ? ", " : "") + fmt(rows[r]->mu);
@@ -179,7 +178,7 @@ void Report::fig06_rho_z_maps() {
       });
       files.push_back(name);
       // colour range from beyond r_min, so the source's own peak does not hide the response
-      const double rmin = pick[k]->run["analysis"]["r_min"];
+      const double rmin = pick[k]->analysis().r_min;
       double lo = 1e300, hi = -1e300;
       for (const auto& [z, row] : grid)
         for (const auto& [rho, v] : row)
@@ -196,7 +195,7 @@ void Report::fig06_rho_z_maps() {
     f.caption = "Azimuthal average of sigma_zz - <sigma_zz> about the z axis through the source (rho mirrored, depth "
                 "downward, +z and -z folded), F_app = " + fmt(F) + "; the colour scale of each panel is symmetric about zero (white; red "
                 "above the box mean, blue below) and spans the largest |value| beyond r_min = R_c + " + fmt(setting(p0, "r_min_offset")) + " d = " +
-                fmt(p0.run["analysis"]["r_min"].get<double>()) + " d (" + plain(p0) + "; the source region saturates)." + profile_bin_text(p0);
+                fmt(p0.analysis().r_min) + " d (" + plain(p0) + "; the source region saturates)." + profile_bin_text(p0);
     render(f, 480 * cols, rows * (int(270 * aspect) + 110), body);
     use(f, files);
   }

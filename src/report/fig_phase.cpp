@@ -21,10 +21,8 @@ void Report::find_phase_boundary() {
   for (double F2 : forces_) {
     const auto s2 = at_force(F2);
     for (std::size_t k = 0; k + 1 < s2.size(); ++k) {
-      const auto& a = s2[k]->row;
-      const auto& b = s2[k + 1]->row;
-      const bool aniso_a = a["xi_mu"].is_number() && a["xi_mu"].get<double>() > 0;
-      const bool aniso_b = b["xi_mu"].is_number() && b["xi_mu"].get<double>() > 0;
+      const bool aniso_a = s2[k]->row.xi_mu > 0;  // false for NaN (no analysis)
+      const bool aniso_b = s2[k + 1]->row.xi_mu > 0;
       if (aniso_a && !aniso_b) {
         const double ma = s2[k]->mu > 0 ? s2[k]->mu : mu_floor_;
         boundary_.push_back({F2, std::sqrt(ma * s2[k + 1]->mu)});
@@ -68,9 +66,9 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
                                                     " twin_peak box_limited",
                                [&](std::ostream& o) {
                                  for (const auto& p : points_) {
-                                   const auto& v = p.row[column];
-                                   o << (p.mu > 0 ? p.mu : mu_floor_) << " " << p.force << " " << (v.is_number() ? fmt(v.get<double>(), 9) : "NaN")
-                                     << " " << (p.row["response"] == "twin-peak" ? 1 : 0) << " " << (row_flag(p, "box_limited") ? 1 : 0) << "\n";
+                                   const double v = row_num(p, column);
+                                   o << (p.mu > 0 ? p.mu : mu_floor_) << " " << p.force << " " << (std::isfinite(v) ? fmt(v, 9) : "NaN")
+                                     << " " << (p.row.twin_peak() ? 1 : 0) << " " << (row_flag(p, "box_limited") ? 1 : 0) << "\n";
                                  }
                                });
   // x tics: 0 at the mu = 0 column, the decades and their minor tics over mu > 0 only (nothing in the break)

@@ -12,7 +12,7 @@ namespace greenpack::report_detail {
 
 // Long because it is one figure: its data files, gnuplot script and caption together (the parts share their locals).
 void Report::fig12_power_laws() {
-  const json& fits = summary_["fits"];
+  const auto& fits = summary_.fits;
   Figure f{12, "fig12_power_laws", "xi and theta against friction: power-law fits per estimator", "", ""};
   struct Panel {
     std::string key, symbol, ylabel, exponent, greek, box;  // box: the row's box-limited flag of this estimator ("" for angles)
@@ -22,32 +22,36 @@ void Report::fig12_power_laws() {
                                      {"xi_cross", "xi_cross", "{/Symbol x}_{cross} (d)", "alpha", "{/Symbol a}", "xi_cross_box_limited"},
                                      {"theta_mu", "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "beta", "{/Symbol b}", ""},
                                      {"theta_first", "theta_first", "{/Symbol q}_{first} (degrees)", "beta", "{/Symbol b}", ""}};
-  const json per = fits.value("per_force", json::array()), rules = fits.value("rules", json::object());
-  auto valid = [](const json& j) { return j.is_object() && j.value("valid", false); };
-  auto value_of = [](const json& row, const std::string& k) {  // a positive value of the row, or 0
-    return row.contains(k) && row[k].is_number() && row[k].get<double>() > 0 ? row[k].get<double>() : 0.0;
+  const auto& per = summary_.per_force;
+  const auto& rules = summary_.rules;
+  // the fit KEY of a set of fits (none: not valid)
+  auto fit_of = [](const std::map<std::string, FitRecord>& m, const std::string& key) {
+    const auto it = m.find(key);
+    return it == m.end() ? FitRecord{} : it->second;
+  };
+  auto value_of = [](const SummaryPoint& row, const std::string& k) {  // a positive value of the row, or 0
+    const double v = row.column(k);
+    return v > 0 ? v : 0.0;
   };
   bool any = false;
   for (const auto& s : per)
-    for (const auto& pn : panels) any = any || (s.contains(pn.key) && valid(s[pn.key]));
+    for (const auto& pn : panels) any = any || fit_of(s.fits, pn.key).valid;
   if (!any) {
     std::string why;
     for (const auto& s : per)
-      if (s.contains("xi_mu") && s["xi_mu"].contains("reason"))
-        why += std::string(why.empty() ? "" : "; ") + "F_app = " + fmt(s["force"].get<double>()) + ": " + s["xi_mu"]["reason"].get<std::string>();
-    return missing(f, "no power-law fit qualifies (a fit needs at least " + fmt(rules.value("min_points", 4.0)) +
+      if (s.fits.count("xi_mu") && !s.fits.at("xi_mu").valid)
+        why += std::string(why.empty() ? "" : "; ") + "F_app = " + fmt(s.force) + ": " + s.fits.at("xi_mu").reason;
+    return missing(f, "no power-law fit qualifies (a fit needs at least " + fmt(rules.min_points) +
                           " converged points with mu > 0, a finite value > 0 and not box-limited, over a friction ratio of at least " +
-                          fmt(rules.value("min_mu_ratio", 3.0)) + ")" + (why.empty() ? "" : "; xi_mu: " + why));
+                          fmt(rules.min_mu_ratio) + ")" + (why.empty() ? "" : "; xi_mu: " + why));
   }
-  auto fit_text = [](const json& j, const std::string& sym) {
-    return sym + " = " + fmt(j["exponent"].get<double>()) + " +- " + fmt(j["exponent_error"].get<double>(), 2) + " (bootstrap +- " +
-           fmt(j["bootstrap_error"].get<double>(), 2) + "), " + std::to_string(j["points"].get<int>()) + " points, mu in [" +
-           fmt(j["mu_lo"].get<double>()) + ", " + fmt(j["mu_hi"].get<double>()) + "]";
+  auto fit_text = [](const FitRecord& j, const std::string& sym) {
+    return sym + " = " + fmt(j.exponent) + " +- " + fmt(j.exponent_error, 2) + " (bootstrap +- " + fmt(j.bootstrap_error, 2) + "), " +
+           std::to_string(j.points) + " points, mu in [" + fmt(j.mu_lo) + ", " + fmt(j.mu_hi) + "]";
   };
   // the key's text of a fit: the exponent with its standard error, and the window
-  auto fit_key = [](const json& j, const std::string& greek) {
-    return greek + " = " + fmt(j["exponent"].get<double>()) + " ± " + fmt(j["exponent_error"].get<double>(), 2) + ", {/Symbol m} ∈ [" +
-           fmt(j["mu_lo"].get<double>()) + ", " + fmt(j["mu_hi"].get<double>()) + "]";
+  auto fit_key = [](const FitRecord& j, const std::string& greek) {
+    return greek + " = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2) + ", {/Symbol m} ∈ [" + fmt(j.mu_lo) + ", " + fmt(j.mu_hi) + "]";
   };
   // the frictions drawn (mu > 0 and some panel's value > 0), for an x range about the data
   double mlo = 1e300, mhi = 0;
@@ -59,8 +63,8 @@ void Report::fig12_power_laws() {
   const std::string xrange = mhi > 0 ? "set xrange [" + fmt(mlo / 1.4, 6) + ":" + fmt(mhi * 1.4, 6) + "]\n" : "";
   std::vector<std::string> files;
   // a fit's line C mu^-exponent over its window, as a data file (listed in files); returns its name
-  auto fit_line = [&](const std::string& file, const std::string& comment, const json& j) {
-    const double lo = j["mu_lo"], hi = j["mu_hi"], C = j["prefactor"], e = j["exponent"];
+  auto fit_line = [&](const std::string& file, const std::string& comment, const FitRecord& j) {
+    const double lo = j.mu_lo, hi = j.mu_hi, C = j.prefactor, e = j.exponent;
     const std::string lname = dat(file, comment, [&](std::ostream& o) {
       for (int q = 0; q <= 20; ++q) {
         const double m = lo * std::pow(hi / lo, q / 20.0);
@@ -86,8 +90,8 @@ void Report::fig12_power_laws() {
                                         const auto& r = p->row;
                                         if (p->mu <= 0 || value_of(r, pn.key) == 0) continue;
                                         // an angle's points count as used in its series' fit or in the fit over all F_app
-                                        const bool used = r.contains("in_fit") && (r["in_fit"].value(pn.key, false) ||
-                                                          (pn.exponent == "beta" && r["in_fit"].value(pn.key + "_all", false)));
+                                        auto in = [&](const std::string& k) { return r.in_fit.count(k) && r.in_fit.at(k); };
+                                        const bool used = in(pn.key) || (pn.exponent == "beta" && in(pn.key + "_all"));
                                         o << p->mu << " " << fmt(value_of(r, pn.key), 9) << " " << (used ? 1 : 0) << " "
                                           << (!pn.box.empty() && row_flag(*p, pn.box) ? 1 : 0) << "\n";
                                       }
@@ -100,8 +104,8 @@ void Report::fig12_power_laws() {
     bool boxed = false;
     for (std::size_t k = 0; k < forces_.size() && k < per.size(); ++k) {
       const std::string lc = series_colour(k), idx = " index " + std::to_string(k);
-      const json j = per[k].value(pn.key, json::object());
-      if (!valid(j)) ftext += pn.symbol + ", F_app = " + fmt(forces_[k]) + ": no fit (" + j.value("reason", std::string("?")) + "); ";
+      const FitRecord j = fit_of(per[k].fits, pn.key);
+      if (!j.valid) ftext += pn.symbol + ", F_app = " + fmt(forces_[k]) + ": no fit (" + (j.reason.empty() ? std::string("?") : j.reason) + "); ";
       bool has_points = false;
       for (const Point* p : at_force(forces_[k]))
         if (p->mu > 0 && value_of(p->row, pn.key) > 0) {
@@ -113,15 +117,14 @@ void Report::fig12_power_laws() {
                gq("F_{app} = " + fmt(forces_[k])) + ", " + gq(pname) + idx + " u 1:($3 > 0 ? 1/0 : $2) w p pt 6 ps 1.2" + lc + " notitle, " +
                gq(pname) + idx + " u 1:($4 > 0 ? $2 : 1/0) w p pt 2 ps 1.6" + lc + " notitle";
       ++drawn;
-      if (!valid(j)) continue;
+      if (!j.valid) continue;
       const std::string lname = fit_line(f.name + "_" + pn.key + "_fit_" + std::to_string(k) + ".dat",
                                          "mu C mu^-" + pn.exponent + " over the fitted window; F_app = " + fmt(forces_[k]), j);
       items += ", " + gq(lname) + " u 1:2 w l lw 2" + lc + " t " + gq("fit: " + fit_key(j, pn.greek));
       ftext += pn.symbol + ", F_app = " + fmt(forces_[k]) + ": " + fit_text(j, pn.exponent) + "; ";
     }
     // an angle's fit over all F_app together (the caption's), drawn over its window
-    if (const std::string all = pn.key + "_all"; pn.exponent == "beta" && drawn && fits.contains(all) && valid(fits[all])) {
-      const json& j = fits[all];
+    if (const FitRecord j = fit_of(fits, pn.key + "_all"); pn.exponent == "beta" && drawn && j.valid) {
       const std::string lname = fit_line(f.name + "_" + pn.key + "_fit_all.dat", "mu C mu^-beta over the fitted window; every F_app together", j);
       items += ", " + gq(lname) + " u 1:2 w l lw 2 dt 2 lc rgb 'black' t " + gq("fit, all F_{app}: " + fit_key(j, pn.greek));
     }
@@ -136,15 +139,15 @@ void Report::fig12_power_laws() {
   }
   body += fig12_collapse(files, ftext);
   for (const char* k : {"xi_half_joint", "xi_cross_joint"})
-    if (fits.contains(k) && valid(fits[k])) ftext += std::string("joint fit of ") + std::string(k).substr(0, std::string(k).size() - 6) + ": " + fit_text(fits[k], "alpha") + "; ";
+    if (fit_of(fits, k).valid) ftext += std::string("joint fit of ") + std::string(k).substr(0, std::string(k).size() - 6) + ": " + fit_text(fit_of(fits, k), "alpha") + "; ";
   for (const char* k : {"theta_mu_all", "theta_first_all"})
-    if (fits.contains(k) && valid(fits[k])) ftext += std::string(k).substr(0, std::string(k).size() - 4) + " over all F_app: " + fit_text(fits[k], "beta") + "; ";
+    if (fit_of(fits, k).valid) ftext += std::string(k).substr(0, std::string(k).size() - 4) + " over all F_app: " + fit_text(fit_of(fits, k), "beta") + "; ";
   f.caption = "Power laws xi ~ mu^-alpha and theta ~ mu^-beta for each estimator (least squares in log-log, standard errors from the fit "
-              "and from " + std::to_string(rules.value("bootstrap_resamples", 0)) + " bootstrap resamples). Filled symbols: the points a fit "
+              "and from " + std::to_string(rules.bootstrap_resamples) + " bootstrap resamples). Filled symbols: the points a fit "
               "used (converged, mu > 0, finite, not box-limited); open: left out; crosses: box-limited (xi at least " + box_limit_text(points_) +
               ", a lower bound). Each line spans only the friction window its fit used; the key gives its exponent "
-              "with the standard error. A fit needs at least " + fmt(rules.value("min_points", 4.0)) + " points over a friction ratio of at least " +
-              fmt(rules.value("min_mu_ratio", 3.0)) + ". " + collapse_caption_ + " " + ftext + "The paper: alpha = 0.5 +- 0.06, beta = 0.37 +- 0.07.";
+              "with the standard error. A fit needs at least " + fmt(rules.min_points) + " points over a friction ratio of at least " +
+              fmt(rules.min_mu_ratio) + ". " + collapse_caption_ + " " + ftext + "The paper: alpha = 0.5 +- 0.06, beta = 0.37 +- 0.07.";
   render(f, 1500, 1150, body);
   use(f, files);
 }
@@ -153,20 +156,19 @@ void Report::fig12_power_laws() {
 // gamma from the joint fit xi_mu = C F^gamma mu^-alpha where it is valid; else from the per-F_app fits'
 // prefactors (ln C_k against ln F_k, least squares) where two or more are valid; else no collapse.
 std::string Report::fig12_collapse(std::vector<std::string>& files, std::string& ftext) {
-  const json& fits = summary_["fits"];
-  const json j = fits.value("xi_mu_joint", json::object());
-  const json per = fits.value("per_force", json::array());
+  const auto found = summary_.fits.find("xi_mu_joint");
+  const FitRecord j = found == summary_.fits.end() ? FitRecord{} : found->second;
   double g = std::nan(""), ge = std::nan("");
   std::string source;
   std::vector<std::pair<double, double>> lnfc;
-  for (const auto& s : per)
-    if (s.contains("xi_mu") && s["xi_mu"].value("valid", false) && is_number(s, "force") && s["xi_mu"]["prefactor"].get<double>() > 0)
-      lnfc.push_back({std::log(s["force"].get<double>()), std::log(s["xi_mu"]["prefactor"].get<double>())});
-  if (j.is_object() && j.value("valid", false)) {
-    g = j["force_exponent"], ge = j.value("force_exponent_error", std::nan(""));
+  for (const auto& s : summary_.per_force)
+    if (const auto it = s.fits.find("xi_mu"); it != s.fits.end() && it->second.valid && it->second.prefactor > 0)
+      lnfc.push_back({std::log(s.force), std::log(it->second.prefactor)});
+  if (j.valid) {
+    g = j.force_exponent, ge = j.force_exponent_error;
     source = "the joint fit xi_mu = C F_app^gamma mu^-alpha (summary.json fits.xi_mu_joint)";
-    ftext += "joint fit of xi_mu = C F^gamma mu^-alpha: alpha = " + fmt(j["exponent"].get<double>()) + " +- " +
-             fmt(j["exponent_error"].get<double>(), 2) + ", gamma = " + fmt(g) + " +- " + fmt(ge, 2) + "; ";
+    ftext += "joint fit of xi_mu = C F^gamma mu^-alpha: alpha = " + fmt(j.exponent) + " +- " +
+             fmt(j.exponent_error, 2) + ", gamma = " + fmt(g) + " +- " + fmt(ge, 2) + "; ";
   } else if (lnfc.size() >= 2) {
     double mx = 0, my = 0, sxx = 0, sxy = 0;
     for (const auto& [x, y] : lnfc) mx += x / double(lnfc.size()), my += y / double(lnfc.size());
@@ -200,11 +202,10 @@ std::string Report::fig12_collapse(std::vector<std::string>& files, std::string&
              " t " + gq("F_{app} = " + fmt(forces_[k])) + ", " + gq(cname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 2 ps 1.6" +
              series_colour(k) + " notitle";
   }
-  if (j.is_object() && j.value("valid", false)) {
-    const double lo = j["mu_lo"], hi = j["mu_hi"];
-    items += ", (x >= " + fmt(lo, 9) + " && x <= " + fmt(hi, 9) + " ? " + fmt(j["prefactor"].get<double>(), 9) + "*x**(-" +
-             fmt(j["exponent"].get<double>(), 9) + ") : 1/0) w l lw 2 lc rgb 'black' t " +
-             gq("joint fit: {/Symbol a} = " + fmt(j["exponent"].get<double>()) + " ± " + fmt(j["exponent_error"].get<double>(), 2));
+  if (j.valid) {
+    const double lo = j.mu_lo, hi = j.mu_hi;
+    items += ", (x >= " + fmt(lo, 9) + " && x <= " + fmt(hi, 9) + " ? " + fmt(j.prefactor, 9) + "*x**(-" + fmt(j.exponent, 9) +
+             ") : 1/0) w l lw 2 lc rgb 'black' t " + gq("joint fit: {/Symbol a} = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2));
   }
   items += ", keyentry w p pt 2 ps 1.6 lc rgb 'black' t '×: box-limited (a lower bound)'";
   const std::string gs = fmt(g, 3);

@@ -59,15 +59,15 @@ void Report::fig08_fwhm() {
   Figure f{8, "fig08_fwhm", "full width at half height over the Boussinesq width", "", ""};
   std::map<double, std::vector<const Point*>> by_mu;
   for (const auto& p : points_)
-    if (p.row["fwhm_ratio"].is_number()) by_mu[p.mu].push_back(&p);
+    if (std::isfinite(p.row.fwhm_ratio)) by_mu[p.mu].push_back(&p);
   if (by_mu.empty()) {
     missing(f, "no single-peak point in the sweep");
   } else {
     const std::string name = dat(f.name + ".dat", "mu F_app Delta/Delta_B shifted (index of mu) Delta/Delta_B", [&](std::ostream& o) {
       int shift = 0;
       for (const auto& [mu, pts] : by_mu) {
-        for (const Point* p : pts) o << mu << " " << p->force << " " << p->row["fwhm_ratio"].get<double>() + shift << " "
-                                     << p->row["fwhm_ratio"].get<double>() << "\n";
+        for (const Point* p : pts) o << mu << " " << p->force << " " << p->row.fwhm_ratio + shift << " "
+                                     << p->row.fwhm_ratio << "\n";
         o << "\n\n";
         ++shift;
       }
@@ -78,7 +78,7 @@ void Report::fig08_fwhm() {
     for (const auto& [mu, pts] : by_mu) {
       for (const Point* p : pts) {
         flo = std::min(flo, p->force), fhi = std::max(fhi, p->force);
-        const double y = p->row["fwhm_ratio"].get<double>() + shift;
+        const double y = p->row.fwhm_ratio + shift;
         ylo = std::min({ylo, y, 1.0 + shift}), yhi = std::max({yhi, y, 1.0 + shift});
       }
       ++shift;

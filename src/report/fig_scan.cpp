@@ -18,7 +18,7 @@ void Report::fig09_angular_scan() {
     missing(f, "no point at the largest F_app");
   } else {
     const CsvTable t = read_csv((scan->dir / "analysis" / "angular_scan.csv").string());
-    const double limit = scan->run["analysis"]["scan_limit"];
+    const double limit = scan->analysis().scan_limit;
     double amax = 0;  // the symmetric colour range
     const std::string name = dat(f.name + ".dat", "theta r r^2 sigma_zz; " + plain(*scan), [&](std::ostream& o) {
       double last = -1;
@@ -50,23 +50,23 @@ void Report::fig10_theta_profile() {
   Figure f{10, "fig10_theta_profile", "angular profile and the two peaks", "", ""};
   if (!scan) {
     missing(f, "no point at the largest F_app");
-  } else if (scan->run["analysis"]["isotropic"].get<bool>()) {
+  } else if (scan->analysis().isotropic) {
     missing(f, "the point " + plain(*scan) + " is isotropic (no anisotropic layers to average)");
   } else {
     const CsvTable t = read_csv((scan->dir / "analysis" / "angular_profile_mean.csv").string());
     const std::string name = dat(f.name + ".dat", "theta sigma_zz averaged over the anisotropic layers; " + plain(*scan), [&](std::ostream& o) {
       for (std::size_t i = 0; i < t.rows(); ++i) o << t["theta"][i] << " " << t["sigma_zz"][i] << "\n";
     });
-    const double tl = scan->run["analysis"]["theta_mu_left"], tr = scan->run["analysis"]["theta_mu_right"];
+    const double tl = scan->analysis().theta_mu_left, tr = scan->analysis().theta_mu_right;
     const std::string body = "set xlabel '{/Symbol q} (degrees)'\nset ylabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)'\nset title " + gq(label(*scan)) + "\n"
                              "set arrow from " + fmt(tl, 6) + ",graph 0 to " + fmt(tl, 6) + ",graph 1 nohead lc rgb 'red'\n"
                              "set arrow from " + fmt(tr, 6) + ",graph 0 to " + fmt(tr, 6) + ",graph 1 nohead lc rgb 'red'\n"
                              "set autoscale xfix\nset offsets 2, 2, graph 0.05, graph 0.05\n"
                              "plot " + gq(name) + " u 1:2 w lp pt 7" + series_colour(0) + " notitle";
-    const auto& an = scan->run["analysis"];
+    const auto& an = scan->analysis().detail;
     f.caption = "The angular profile averaged over the anisotropic zone (the layers " + fmt(an.value("zone_start", 0.0)) + " to " +
                 fmt(an.value("zone_end", 0.0)) + " d, in bins of " + fmt(setting(*scan, "angle_bin")) + " degrees); the peaks (red) at " + fmt(tl) + " and " +
-                fmt(tr) + " degrees give theta_mu = " + fmt(scan->run["analysis"]["theta_mu"].get<double>()) + " degrees. " + plain(*scan) + ".";
+                fmt(tr) + " degrees give theta_mu = " + fmt(scan->analysis().theta_mu) + " degrees. " + plain(*scan) + ".";
     render(f, 760, 520, body);
     use(f, {name});
   }
@@ -81,12 +81,12 @@ void Report::fig11_xi() {
   // failing that an isotropic one
   const Point* xp = nullptr;
   auto kind = [](const Point& p) {  // 0 finite, 1 spans the domain, 2 isotropic
-    const auto& a = p.run["analysis"];
-    return !(a["xi_mu"].is_number() && a["xi_mu"].get<double>() > 0) ? 2 : a.value("spans_domain", false) ? 1 : 0;
+    const AnalysisRecord& a = p.analysis();
+    return !(a.xi_mu > 0) ? 2 : a.spans_domain ? 1 : 0;
   };
   auto rank = [&](const Point& p) {
     const double dmu = p.mu > 0 ? std::fabs(std::log(p.mu / 0.05)) : 1e100;
-    return std::make_tuple(kind(p), p.run["analysis"].value("box_limited", false) ? 1 : 0, dmu,
+    return std::make_tuple(kind(p), p.analysis().box_limited ? 1 : 0, dmu,
                            F > 0 ? std::fabs(std::log(p.force / F)) : 0.0);
   };
   for (const auto& p : points_)
@@ -104,16 +104,15 @@ void Report::fig11_xi() {
                                      o << t["r"][i] << " " << t["sigma_theta_mu"][i] << " " << t["sigma_axis"][i] << " "
                                        << t["sigma_peak"][i] << " " << t["anisotropic"][i] << " " << t["in_zone"][i] << "\n";
                                  });
-    const auto& a = xp->run["analysis"];
-    const double xi = a["xi_mu"], th = a["theta_mu"];
-    const double xh = a.value("xi_half", 0.0), xc = a.value("xi_cross", 0.0);
+    const AnalysisRecord& a = xp->analysis();
+    const double xi = a.xi_mu, th = a.theta_mu, xh = a.xi_half, xc = a.xi_cross;
     // a log scale when both curves are positive throughout, else r^2 sigma on a linear scale
     bool logy = true;
     for (std::size_t i = 0; i < t.rows(); ++i) logy = logy && t["sigma_theta_mu"][i] > 0 && t["sigma_axis"][i] > 0;
     const std::string yv = logy ? "" : "$1*$1*";
     // the estimators' labels on an opaque ground: their lines may lie a fraction of a d apart
     std::string body = "set style textbox opaque noborder\nset xlabel 'r (d)'\nset key outside right top box\nset title " + gq(label(*xp)) + "\nset xrange [" +
-                       fmt(a["r_min"].get<double>(), 6) + ":" + fmt(a["scan_limit"].get<double>(), 6) + "]\n" +
+                       fmt(a.r_min, 6) + ":" + fmt(a.scan_limit, 6) + "]\n" +
                        (logy ? "set logscale y\nset format y '10^{%T}'\nset ylabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)'\n"
                              : "set ylabel 'r^2 ({/Symbol s}_{zz} - <{/Symbol s}_{zz}>) (k d)'\nset xzeroaxis\n");
     auto vline = [&](double x, const std::string& style, const std::string& text, double at) {
@@ -122,10 +121,10 @@ void Report::fig11_xi() {
               "set label " + gq(text) + " at " + fmt(x, 6) + ",graph " + fmt(at) + " right offset -0.5,0 font ',9' boxed front\n";
     };
     // a box-limited estimator is marked in its label (its value is a lower bound)
-    auto boxed = [&](const char* k) { return a.value(k, false) ? std::string(" (box-limited)") : std::string(""); };
-    vline(xi, "lw 2 lc rgb 'black'", "{/Symbol x}_{/Symbol m}" + boxed("box_limited"), 0.95);
-    vline(xh, "dt 2 lc rgb 'blue'", "{/Symbol x}_{half}" + boxed("xi_half_box_limited"), 0.88);
-    vline(xc, "dt 4 lc rgb '#009e73'", "{/Symbol x}_{cross}" + boxed("xi_cross_box_limited"), 0.81);
+    auto boxed = [&](bool limited) { return limited ? std::string(" (box-limited)") : std::string(""); };
+    vline(xi, "lw 2 lc rgb 'black'", "{/Symbol x}_{/Symbol m}" + boxed(a.box_limited), 0.95);
+    vline(xh, "dt 2 lc rgb 'blue'", "{/Symbol x}_{half}" + boxed(a.xi_half_box_limited), 0.88);
+    vline(xc, "dt 4 lc rgb '#009e73'", "{/Symbol x}_{cross}" + boxed(a.xi_cross_box_limited), 0.81);
     auto col = [&](int c, const std::string& cond) {
       return "1:(" + cond + (logy ? "$" + std::to_string(c) + " > 0" : "1") + " ? " + yv + "$" + std::to_string(c) + " : 1/0)";
     };
@@ -135,16 +134,16 @@ void Report::fig11_xi() {
             "'' u " + col(4, "$6 > 0 && ") + " w p pt 5 ps 0.7 lc rgb '#e69f00' t 'anisotropic zone'";
     const std::string te = fmt(setting(*xp, "tolerance_errors")), tf = fmt(setting(*xp, "tolerance_fraction"));
     std::string notes;
-    if (a.value("box_limited", false))
+    if (a.box_limited)
       notes += " xi_mu is box-limited (at least " + fmt(setting(*xp, "box_limited_fraction")) + " of the scan limit): fits leave it out.";
-    if (a.value("xi_half_disagrees", false) || a.value("xi_cross_disagrees", false))
+    if (a.xi_estimators_disagree)
       notes += " The estimators disagree by more than " + fmt(setting(*xp, "estimator_agreement")) + " d.";
     f.caption = "sigma_zz - <sigma_zz> along the fixed direction theta_mu = " + fmt(th) + " degrees (red; the mean of the left and "
                 "right peaks of the angular profile averaged over the anisotropic zone), along the axis theta = 0 (black) and along "
                 "the peak direction theta_max(r) of each layer (dotted; squares: the anisotropic zone), in radial layers of " +
                 fmt(setting(*xp, "shell_width")) + " d and angle bins of " + fmt(setting(*xp, "angle_bin")) + " degrees from r_min = R_c + " +
-                fmt(setting(*xp, "r_min_offset")) + " d = " + fmt(a["r_min"].get<double>()) + " d to the scan limit " +
-                fmt(a["scan_limit"].get<double>()) + " d. A layer is anisotropic when theta_max exceeds one bin and D = sigma(r, theta_max) - "
+                fmt(setting(*xp, "r_min_offset")) + " d = " + fmt(a.r_min) + " d to the scan limit " +
+                fmt(a.scan_limit) + " d. A layer is anisotropic when theta_max exceeds one bin and D = sigma(r, theta_max) - "
                 "sigma(r, 0) exceeds the tolerance max(" + te + " combined standard errors, " + tf + " sigma(r, theta_max)); the zone is the run "
                 "of anisotropic layers around the one with the largest D/tolerance. xi_mu = " + fmt(xi) + " d (solid), where D falls within "
                 "the tolerance at the zone's outer end; xi_half = " + fmt(xh) + " d (dashed), where D/sigma(r, theta_max) falls to half its "

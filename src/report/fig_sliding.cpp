@@ -14,21 +14,14 @@ namespace greenpack::report_detail {
 // Long because it is one figure: its data files, gnuplot script and caption together (the parts share their locals).
 void Report::fig15_xi_vs_sliding_radius() {
   Figure f{15, "fig15_xi_vs_sliding_radius", "xi_mu, xi_half and xi_cross against the sliding radius R_s (not in the paper)", "", ""};
-  std::vector<const Point*> drawn, no_record, none_slid;
-  for (const auto& p : points_)
-    (!has_sliding(p) ? no_record : !std::isfinite(run_num(p, "R_s")) ? none_slid : drawn).push_back(&p);
+  std::vector<const Point*> drawn, none_slid;
+  for (const auto& p : points_) (p.run.R_s ? drawn : none_slid).push_back(&p);
   std::string left_out;
   if (!none_slid.empty()) left_out += " Not drawn, nothing slid (R_s undefined): " + point_list(none_slid) + ".";
-  if (!no_record.empty())
-    left_out += " Not drawn, no sliding record in run.json (run before greenpack recorded sliding; rerun the point): " + point_list(no_record) + ".";
   if (points_.empty()) {
     missing(f, "no point in the sweep");
   } else if (drawn.empty()) {
-    missing(f, no_record.size() == points_.size()
-                   ? "no point of the sweep has a sliding record (no slid_contacts or R_s in run.json: the points were run before "
-                     "greenpack recorded sliding; rerun them)"
-                   : "no point with a sliding record has slid contacts, so R_s is undefined throughout (" + point_list(none_slid) + ")" +
-                         (no_record.empty() ? "" : "; without a sliding record: " + point_list(no_record)));
+    missing(f, "no point has slid contacts, so R_s is undefined throughout (" + point_list(none_slid) + ")");
   } else {
     struct Est {
       std::string key, box, ylabel;
@@ -40,10 +33,10 @@ void Report::fig15_xi_vs_sliding_radius() {
     double top = 0, limit = std::nan("");
     bool one_limit = true;
     for (const Point* p : drawn) {
-      top = std::max(top, run_num(*p, "R_s"));
+      top = std::max(top, p->run.R_s.value_or(std::nan("")));
       for (const auto& e : ests)
         if (std::isfinite(row_num(*p, e.key))) top = std::max(top, row_num(*p, e.key));
-      const double s = p->run["analysis"]["scan_limit"];
+      const double s = p->analysis().scan_limit;
       if (std::isnan(limit)) limit = s;
       one_limit = one_limit && s == limit;
     }
@@ -58,7 +51,7 @@ void Report::fig15_xi_vs_sliding_radius() {
       for (double F2 : forces_)
         for (const Point* p : drawn) {
           if (p->force != F2) continue;
-          const double x = run_num(*p, "R_s"), y = row_num(*p, ests[e].key);
+          const double x = p->run.R_s.value_or(std::nan("")), y = row_num(*p, ests[e].key);
           label[p][e] = "-";
           if (!std::isfinite(x) || !std::isfinite(y) || (one_limit && y >= 0.999 * limit)) continue;
           bool merged = false;
@@ -83,7 +76,7 @@ void Report::fig15_xi_vs_sliding_radius() {
                                      o << "NaN NaN NaN 0 NaN 0 NaN 0 NaN - - -\n";  // no block is empty: index k is forces_[k]
                                      for (const Point* p : drawn) {
                                        if (p->force != F2) continue;
-                                       o << nan_or(run_num(*p, "R_s")) << " " << nan_or(run_num(*p, "R_s50"));
+                                       o << nan_or(p->run.R_s.value_or(std::nan(""))) << " " << nan_or(p->run.R_s50.value_or(std::nan("")));
                                        for (const auto& e : ests) o << " " << nan_or(row_num(*p, e.key)) << " " << (row_flag(*p, e.box) ? 1 : 0);
                                        o << " " << p->mu;
                                        for (const std::string& t : label[p]) o << " " << t;
@@ -135,7 +128,7 @@ void Report::fig15_xi_vs_sliding_radius() {
         ++boxed;
         continue;
       }
-      const double q = xi / run_num(*p, "R_s");
+      const double q = xi / p->run.R_s.value_or(std::nan(""));
       rlo = std::min(rlo, q), rhi = std::max(rhi, q), ++n;
     }
     const std::string ratio = n ? "Over the " + std::to_string(n) + " point(s) with xi_mu > 0 not box-limited, xi_mu / R_s = " +
@@ -233,11 +226,11 @@ void Report::fig16_slid_fraction() {
       } else {
         xtext = !std::isfinite(xi) ? "no xi_mu" : xi > 0 ? "spans the domain (xi_mu >= the scan limit " + fmt(xi) + " d)" : "isotropic (xi_mu = 0)";
       }
-      const double rs = run_num(p, "R_s");
+      const double rs = p.run.R_s.value_or(std::nan(""));
       if (std::isfinite(rs)) rs_marks += nan_or(rs) + " " + series_colour_number(k) + "\n";
       per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + xtext + ", R_s " +
              (std::isfinite(rs) ? "= " + fmt(rs) + " d" : std::string("undefined (nothing slid)")) +
-             (has_sliding(p) ? ", " + fmt(run_num(p, "slid_contacts"), 9) + " slid contacts" : std::string(""));
+             ", " + fmt(double(p.run.slid_contacts), 9) + " slid contacts";
     }
     if (!marks.empty()) {
       dat(mname, "xi_mu, slid fraction there, box_limited, curve colour 0xRRGGBB (points with xi_mu > 0)", [&](std::ostream& o) { o << marks; });

@@ -25,41 +25,23 @@ namespace greenpack {
 
 namespace report_detail {
 
-Report::Report(const fs::path& root) : root_(root), out_(root / "report") {
-  const fs::path sfile = root / "summary.json";
-  std::ifstream in(sfile);
-  if (!in) throw Error("sweep directory " + root.string() + " has no summary.json (run greenpack sweep on it first)");
-  try {
-    in >> summary_;
-  } catch (const std::exception& e) {
-    throw Error(sfile.string() + " is not valid JSON: " + e.what());
-  }
-  if (!summary_.is_object() || !summary_.contains("points") || !summary_["points"].is_array() || !summary_.contains("fits"))
-    throw Error(sfile.string() + " is not a greenpack sweep summary (no \"points\" list or \"fits\")");
-  for (const auto& r : summary_["points"]) {
-    if (!is_number(r, "friction") || !is_number(r, "force_target") || !r.contains("dir") || !r["dir"].is_string() ||
-        r["dir"].get<std::string>().find('/') != std::string::npos || r["dir"].get<std::string>().rfind('.', 0) == 0)
-      throw Error(sfile.string() + ": a point without a number friction, a number force_target or a plain directory name dir");
+Report::Report(const fs::path& root) : root_(root), out_(root / "report"), summary_(read_sweep_summary(root.string())) {
+  for (const SummaryPoint& r : summary_.points) {
+    if (r.dir.empty() || r.dir.find('/') != std::string::npos || r.dir.rfind('.', 0) == 0)
+      throw Error((root / "summary.json").string() + ": a point whose dir is not a plain directory name");
     Point p;
-    p.mu = r["friction"];
-    p.force = r["force_target"];
-    p.dir = root / "points" / r["dir"].get<std::string>();
+    p.mu = r.friction;
+    p.force = r.force_target;
+    p.dir = root / "points" / r.dir;
     p.row = r;
-    const fs::path rfile = p.dir / "run.json";
-    std::ifstream rj(rfile);
-    if (!rj) continue;
-    std::string why;
+    if (!fs::exists(p.dir / "run.json")) continue;
     try {
-      rj >> p.run;
+      p.run = read_run_record(p.dir.string());
     } catch (const std::exception& e) {
-      why = std::string("not valid JSON (") + e.what() + ")";
-    }
-    if (why.empty() && !(p.run.is_object() && p.run.contains("analysis") && p.run["analysis"].is_object())) continue;  // not analysed
-    if (why.empty()) why = run_problem(p.run);
-    if (!why.empty()) {
-      std::fprintf(stderr, "greenpack: warning: %s: %s; the point is left out of the report\n", rfile.string().c_str(), why.c_str());
+      std::fprintf(stderr, "greenpack: warning: %s; the point is left out of the report\n", e.what());
       continue;
     }
+    if (!p.run.analysis) continue;  // not analysed
     points_.push_back(std::move(p));
   }
   fs::create_directories(out_);
@@ -119,9 +101,9 @@ std::string Report::sweep_name() const {
 void Report::write_header(std::ostream& h) const {
   std::set<std::string> n, versions, box;
   for (const auto& p : points_) {
-    if (is_number(p.run, "particles")) n.insert(fmt(p.run["particles"].get<double>(), 12));
-    if (is_number(p.run, "box_length")) box.insert(fmt(p.run["box_length"].get<double>(), 4) + " d");
-    if (p.run.contains("version") && p.run["version"].is_string()) versions.insert(p.run["version"].get<std::string>());
+    n.insert(fmt(double(p.run.particles), 12));
+    box.insert(fmt(p.run.box_length, 4) + " d");
+    versions.insert(p.run.version);
   }
   auto join = [](const std::set<std::string>& v) {
     std::string o;
@@ -145,7 +127,7 @@ void Report::write_header(std::ostream& h) const {
     if (sj.is_object() && sj.contains("config") && sj["config"].is_object()) cfg = sj["config"];
   } catch (const std::exception&) {
   }
-  if (cfg.is_null() && !points_.empty() && points_.front().run.contains("config")) cfg = points_.front().run["config"];
+  if (cfg.is_null() && !points_.empty()) cfg = points_.front().run.config;
   if (!cfg.is_object()) return;
   h << "<p>The points come from <code>greenpack sweep CONFIG.toml -o " << html_escape(sweep_name())
     << "</code> with this configuration (each point's friction and F_app from sweep.friction and sweep.force):</p>\n"
@@ -173,10 +155,10 @@ ReportResult Report::write_index() {
   write_header(h);
   h << "<table><tr><th>mu</th><th>F_app target</th><th>F_app</th><th>response</th><th>xi_mu (d)</th><th>theta_mu (deg)</th><th>Delta/Delta_B</th></tr>\n";
   for (const auto& p : points_) {
-    auto cell = [](const json& v) { return v.is_number() ? fmt(v.get<double>(), 4) : std::string("&ndash;"); };
-    h << "<tr><td>" << fmt(p.mu) << "</td><td>" << fmt(p.force) << "</td><td>" << cell(p.row["apparent_force"]) << "</td><td>"
-      << (p.row["response"].is_string() ? html_escape(p.row["response"].get<std::string>()) : "") << (p.row["spans_domain"] == true ? " (spans the domain)" : "")
-      << "</td><td>" << cell(p.row["xi_mu"]) << "</td><td>" << cell(p.row["theta_mu"]) << "</td><td>" << cell(p.row["fwhm_ratio"]) << "</td></tr>\n";
+    auto cell = [](double v) { return std::isfinite(v) ? fmt(v, 4) : std::string("&ndash;"); };
+    h << "<tr><td>" << fmt(p.mu) << "</td><td>" << fmt(p.force) << "</td><td>" << cell(p.row.apparent_force) << "</td><td>"
+      << (p.row.response ? html_escape(*p.row.response) : "") << (p.row.spans_domain.value_or(false) ? " (spans the domain)" : "")
+      << "</td><td>" << cell(p.row.xi_mu) << "</td><td>" << cell(p.row.theta_mu) << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
   }
   h << "</table>\n";
   ReportResult res;

@@ -18,6 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/box.hpp"
+#include "io/run_record.hpp"
+#include "io/summary_record.hpp"
 #include "report/escape.hpp"
 #include "report/report.hpp"
 
@@ -29,8 +31,9 @@ using nlohmann::json;
 struct Point {
   double mu = 0, force = 0;
   fs::path dir;
-  json row;    // the summary row
-  json run;    // run.json
+  SummaryPoint row;  // the summary row
+  RunRecord run;     // run.json (the report keeps only analysed points)
+  const AnalysisRecord& analysis() const { return *run.analysis; }
 };
 
 struct Figure {
@@ -72,9 +75,6 @@ inline std::string series_colour_number(std::size_t k) { return std::to_string(s
 
 inline bool is_number(const json& o, const char* k) { return o.is_object() && o.contains(k) && o[k].is_number(); }
 
-// Why an analysed point's run.json cannot be drawn (empty if it can): every key the figures read, with its type.
-std::string run_problem(const json& run);
-
 // particle positions by id from a contact list (every particle of a dense packing has contacts)
 std::map<std::int64_t, Vec3> positions(const std::string& path, Box* box);
 // an analysis setting a point was analysed with, as recorded in its run.json (NaN if not recorded)
@@ -86,11 +86,8 @@ std::string config_text(const Point& p, const char* sect, const char* k);
 // the radial bin of the circular profiles and (rho, z) maps, for a caption (analysis.profile_bin; 0: the grid spacing)
 std::string profile_bin_text(const Point& p);
 
-// the sliding record of a point (run.json, top level): recorded at all (slid_contacts), and its radii (NaN when nothing slid)
-inline bool has_sliding(const Point& p) { return is_number(p.run, "slid_contacts"); }
-inline double run_num(const Point& p, const char* k) { return is_number(p.run, k) ? p.run[k].get<double>() : std::nan(""); }
-inline double row_num(const Point& p, const std::string& k) { return p.row.contains(k) && p.row[k].is_number() ? p.row[k].get<double>() : std::nan(""); }
-inline bool row_flag(const Point& p, const std::string& k) { return p.row.contains(k) && p.row[k] == true; }
+inline double row_num(const Point& p, const std::string& k) { return p.row.column(k); }
+inline bool row_flag(const Point& p, const std::string& k) { return p.row.column(k) == 1; }
 // Tics for a log axis over [lo, hi]: the decades, 2 and 5 times them when the axis spans less
 // than two decades, finer steps below a factor of 4 (a log axis inside one decade would
 // otherwise carry no number at all).
@@ -189,7 +186,7 @@ class Report {
   void render(Figure& f, int width, int height, const std::string& body);
 
   fs::path root_, out_;
-  json summary_;
+  SweepSummary summary_;
   std::vector<Point> points_;
   std::vector<double> forces_;
   std::vector<Figure> figures_;

@@ -24,22 +24,6 @@ std::string symmetric_cbrange(double a) {
   return b;
 }
 
-std::string run_problem(const json& run) {
-  if (!run.contains("centre_position") || !run["centre_position"].is_array() || run["centre_position"].size() != 3 ||
-      !std::all_of(run["centre_position"].begin(), run["centre_position"].end(), [](const json& v) { return v.is_number(); }))
-    return "no \"centre_position\" of three numbers";
-  const json& a = run["analysis"];
-  for (const char* k : {"r_min", "scan_limit", "theta_mu", "theta_mu_left", "theta_mu_right", "xi_mu"})
-    if (!is_number(a, k)) return std::string("no number \"analysis.") + k + "\"";
-  for (const char* k : {"isotropic", "spans_domain"})
-    if (!a.contains(k) || !a[k].is_boolean()) return std::string("no true/false \"analysis.") + k + "\"";
-  if (!a.contains("response") || !a["response"].is_string()) return "no text \"analysis.response\"";
-  if (!a.contains("layers") || !a["layers"].is_array()) return "no list \"analysis.layers\"";
-  for (const auto& l : a["layers"])
-    if (!is_number(l, "depth") || !l.contains("name") || !l["name"].is_string()) return "a layer in \"analysis.layers\" without a name or a depth";
-  return "";
-}
-
 std::map<std::int64_t, Vec3> positions(const std::string& path, Box* box) {
   std::map<std::int64_t, Vec3> m;
   for (const auto& c : read_contacts(path, box)) {
@@ -50,12 +34,11 @@ std::map<std::int64_t, Vec3> positions(const std::string& path, Box* box) {
 }
 
 double setting(const Point& p, const char* k) {
-  for (const json* o : {&p.run["analysis"], &p.run})
-    for (const char* sect : {"settings", "analysis_config"})
-      if (o->contains(sect) && (*o)[sect].contains(k) && (*o)[sect][k].is_number()) return (*o)[sect][k].get<double>();
-  if (p.run.contains("config") && p.run["config"].contains("analysis") && p.run["config"]["analysis"].contains(k) &&
-      p.run["config"]["analysis"][k].is_number())
-    return p.run["config"]["analysis"][k].get<double>();
+  // the settings the analysis recorded, then those of the last greenpack analyze, then the run's configuration
+  const json& settings = p.analysis().detail.contains("settings") ? p.analysis().detail["settings"] : json();
+  const json& analysis = p.run.config.contains("analysis") ? p.run.config["analysis"] : json();
+  for (const json* o : {&settings, &p.run.analysis_config, &analysis})
+    if (o->is_object() && o->contains(k) && (*o)[k].is_number()) return (*o)[k].get<double>();
   return std::nan("");
 }
 
@@ -67,8 +50,7 @@ std::string box_limit_text(const std::vector<Point>& points) {
 }
 
 std::string config_text(const Point& p, const char* sect, const char* k) {
-  if (!p.run.contains("config") || !p.run["config"].is_object()) return "";
-  const json& c = p.run["config"];
+  const json& c = p.run.config;
   if (!c.contains(sect) || !c[sect].is_object() || !c[sect].contains(k)) return "";
   const json& v = c[sect][k];
   return v.is_string() ? v.get<std::string>() : v.is_number() ? fmt(v.get<double>(), 6) : v.dump();

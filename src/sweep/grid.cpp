@@ -35,18 +35,34 @@ std::vector<SweepPoint> sweep_grid(const std::vector<double>& frictions, const s
   return all;
 }
 
-PointState point_state(const std::string& dir_name, const std::string& hash, nlohmann::json* run) {
-  std::ifstream in(fs::path(dir_name) / "run.json");
+PointState point_state(const std::string& dir_name, const std::string& hash, RunRecord* run, std::string* why) {
+  const fs::path file = fs::path(dir_name) / "run.json";
+  std::ifstream in(file);
   if (!in) return PointState::missing;
   nlohmann::json j;
   try {
     in >> j;
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    if (why) *why = std::string("not valid JSON (") + e.what() + ")";
     return PointState::failed;  // not written by a finished run (run.json is written whole)
   }
-  if (!j.is_object() || !j.contains("converged") || j.contains("error")) return PointState::failed;
-  const bool same = hash.empty() || (j.contains("point_hash") && j["point_hash"] == hash);
-  if (run) *run = std::move(j);
+  RunRecord r;
+  try {
+    r = RunRecord::from_json(j, file.string());
+  } catch (const RunRecordSchemaError& e) {
+    if (why) *why = e.what();
+    return PointState::stale;
+  } catch (const Error& e) {
+    if (why) *why = e.what();
+    return PointState::failed;
+  }
+  if (r.error) {
+    if (why) *why = "a failed run (" + r.error->kind + ")";
+    return PointState::failed;
+  }
+  const bool same = hash.empty() || r.point_hash == hash;
+  if (!same && why) *why = "made with another configuration";
+  if (run) *run = std::move(r);
   return same ? PointState::finished : PointState::stale;
 }
 

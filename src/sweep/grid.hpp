@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/run_record.hpp"
+
 namespace greenpack {
 
 struct SweepPoint {
@@ -27,11 +29,13 @@ std::vector<SweepPoint> sweep_grid(const std::vector<double>& frictions, const s
 enum class PointState {
   missing,   // no run.json (never run, or killed: a run writes its directory whole at the end)
   failed,    // run.json records an error (e.g. a diverged simulation): run it again
-  stale,     // finished with another configuration (point_hash differs or is absent)
+  stale,     // finished with another configuration (point_hash differs), or by an older greenpack (another run-record schema)
   finished,  // finished with this configuration
 };
-// `hash` empty: any finished run counts as finished.
-PointState point_state(const std::string& dir, const std::string& hash, nlohmann::json* run = nullptr);
+// `hash` empty: any finished run counts as finished. RUN receives the record of a finished or
+// stale point (for a stale one of an older schema: nothing); WHY, for a stale point, says what
+// makes it stale or failed.
+PointState point_state(const std::string& dir, const std::string& hash, RunRecord* run = nullptr, std::string* why = nullptr);
 
 // The points of the sweep in SWEEP_DIR as its sweep.json lists them (with
 // their hashes); without sweep.json, every directory under points/.

@@ -10,6 +10,8 @@
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/json_file.hpp"
+#include "io/run_record.hpp"
+#include "io/summary_record.hpp"
 #include "sweep/grid.hpp"
 #include "sweep/power_law.hpp"
 
@@ -25,24 +27,60 @@ std::string fmt_number(double v) {
   return b;
 }
 
-nlohmann::json fit_json(const PowerLaw& f) {
-  nlohmann::json j = {{"valid", f.valid}, {"points", f.points}};
-  if (f.points > 0) j["mu_lo"] = f.mu_lo, j["mu_hi"] = f.mu_hi;
-  if (!f.valid) {
-    j["reason"] = f.reason;
-    return j;
-  }
-  j.update({{"exponent", f.exponent}, {"exponent_error", f.exponent_error}, {"bootstrap_error", f.bootstrap_error},
-            {"bootstrap_resamples", f.bootstrap_resamples}, {"prefactor", f.prefactor}, {"r_squared", f.r_squared}});
-  return j;
+FitRecord fit_record(const PowerLaw& f, bool joint = false) {
+  FitRecord r;
+  r.valid = f.valid;
+  r.joint = joint;
+  r.points = f.points;
+  r.mu_lo = f.mu_lo;
+  r.mu_hi = f.mu_hi;
+  r.reason = f.reason;
+  r.exponent = f.exponent;
+  r.exponent_error = f.exponent_error;
+  r.bootstrap_error = f.bootstrap_error;
+  r.bootstrap_resamples = f.bootstrap_resamples;
+  r.prefactor = f.prefactor;
+  r.r_squared = f.r_squared;
+  r.force_exponent = f.force_exponent;
+  r.force_exponent_error = f.force_exponent_error;
+  r.force_exponent_bootstrap_error = f.bootstrap_force_error;
+  return r;
 }
 
-nlohmann::json joint_json(const PowerLaw& f) {
-  nlohmann::json j = fit_json(f);
-  if (f.valid)
-    j.update({{"force_exponent", f.force_exponent}, {"force_exponent_error", f.force_exponent_error},
-              {"force_exponent_bootstrap_error", f.bootstrap_force_error}});
-  return j;
+// a point's row: its record's values (NaN where it has none)
+SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
+  SummaryPoint v;
+  v.dir = dir;
+  v.friction = j.friction;
+  v.force_target = j.force_setting();
+  v.apparent_force = j.apparent_force;
+  v.swelling = j.swelling;
+  v.converged = j.converged;
+  v.calibrated = j.calibrated;
+  const double nan = std::nan("");
+  const AnalysisRecord* a = j.analysis ? &*j.analysis : nullptr;
+  if (a) {
+    v.response = a->response;
+    v.xi_mu = a->xi_mu, v.xi_mu_over_L = a->xi_mu / j.box_length, v.xi_half = a->xi_half, v.xi_cross = a->xi_cross;
+    v.theta_mu = a->theta_mu, v.theta_first = a->theta_first, v.ell_mu = a->ell_mu, v.fwhm_ratio = a->fwhm_ratio.value_or(nan);
+    v.spans_domain = a->spans_domain, v.box_limited = a->box_limited, v.xi_half_box_limited = a->xi_half_box_limited;
+    v.xi_cross_box_limited = a->xi_cross_box_limited, v.xi_estimators_disagree = a->xi_estimators_disagree;
+    // the parameter-free reference: relative L2 of the measured field beyond R_c + 2 d
+    v.dilatation_l2 = a->dilatation_l2.value_or(nan);
+  } else {
+    v.xi_mu = v.xi_mu_over_L = v.xi_half = v.xi_cross = v.theta_mu = v.theta_first = v.ell_mu = v.fwhm_ratio = v.dilatation_l2 = nan;
+  }
+  // the sliding record (R_s NaN when nothing slid)
+  v.slid_contacts = double(j.slid_contacts);
+  v.opened_contacts = double(j.opened_contacts);
+  v.closed_contacts = double(j.closed_contacts);
+  v.R_s = j.R_s.value_or(nan);
+  v.R_s50 = j.R_s50.value_or(nan);
+  v.full_shell_radial_force = j.full_shell_radial_force;
+  v.particles = double(j.particles);
+  v.relaxations = j.relaxations;  // full relaxations the calibration used
+  v.wall_s = j.timings.at("total_s");
+  return v;
 }
 
 // one line of fits.txt
@@ -63,203 +101,117 @@ std::string fit_line(const std::string& what, const std::string& symbol, const P
   return line + "\n";
 }
 
-// Why a point's run.json cannot be a summary row (empty if it can): every key the
-// row is made of, with its type.
-std::string row_problem(const nlohmann::json& j) {
-  if (!j.is_object()) return "not a JSON object";
-  auto number = [](const nlohmann::json& o, const char* k) { return o.is_object() && o.contains(k) && o[k].is_number(); };
-  for (const char* k : {"friction", "apparent_force", "swelling", "box_length"})
-    if (!number(j, k)) return std::string("no number \"") + k + "\"";
-  for (const char* k : {"converged", "calibrated"})
-    if (!j.contains(k) || !j[k].is_boolean()) return std::string("no true/false \"") + k + "\"";
-  if (!j.contains("particles") || !j["particles"].is_number_unsigned()) return "no particle count \"particles\"";
-  if (!j.contains("config") || !j["config"].is_object() || !j["config"].contains("perturbation") ||
-      !number(j["config"]["perturbation"], "force"))
-    return "no number \"config.perturbation.force\"";
-  if (!j.contains("timings") || !j["timings"].is_object() || !j["timings"].contains("total_s")) return "no \"timings.total_s\"";
-  if (j.contains("analysis") && j["analysis"].is_object()) {
-    const auto& a = j["analysis"];
-    for (const char* k : {"response", "xi_mu", "theta_mu", "ell_mu", "fwhm_ratio"})
-      if (!a.contains(k)) return std::string("no \"analysis.") + k + "\"";
-    if (!a.contains("spans_domain") || !a["spans_domain"].is_boolean()) return "no true/false \"analysis.spans_domain\"";
-  }
-  return "";
-}
-
-}  // namespace
-
-nlohmann::json summarize_sweep(const std::string& sweep_dir) {
+// Every finished point of the current grid, each made with the grid's configuration; a point
+// whose run.json cannot be read as a row is left out, with a warning naming the file.
+std::vector<SummaryPoint> collect_points(const std::string& sweep_dir) {
   const fs::path root(sweep_dir);
-  std::vector<nlohmann::json> rows;
-  // only the points of the current grid, each made with the grid's configuration; a point whose
-  // run.json cannot be read as a row is left out, with a warning naming the file
+  std::vector<SummaryPoint> rows;
   for (const SweepPoint& p : recorded_grid(sweep_dir)) {
     const fs::path file = root / "points" / p.name / "run.json";
-    nlohmann::json j;
-    const PointState state = point_state((root / "points" / p.name).string(), p.hash, &j);
+    RunRecord j;
+    std::string why;
+    const PointState state = point_state((root / "points" / p.name).string(), p.hash, &j, &why);
     if (state == PointState::missing) continue;
     if (state == PointState::failed) {
-      std::fprintf(stderr, "greenpack: warning: %s: not valid JSON, no \"converged\", or a failed run; the point is left out of the summary\n",
-                   file.string().c_str());
+      // the reader's messages name the file already
+      const bool named = why.rfind(file.string(), 0) == 0;
+      std::fprintf(stderr, "greenpack: warning: %s%s%s; the point is left out of the summary\n", named ? "" : file.string().c_str(),
+                   named ? "" : ": ", why.c_str());
       continue;
     }
     if (state == PointState::stale) {
-      std::fprintf(stderr, "greenpack: warning: %s: made with another configuration than the sweep's (point_hash); the point is left out of the summary\n",
-                   file.string().c_str());
+      if (j.point_hash.empty())  // an older schema: the message names the file
+        std::fprintf(stderr, "greenpack: warning: %s; the point is left out of the summary\n", why.c_str());
+      else
+        std::fprintf(stderr, "greenpack: warning: %s: made with another configuration than the sweep's (point_hash); the point is left out of the summary\n",
+                     file.string().c_str());
       continue;
     }
-    std::string why;
     try {
-      why = row_problem(j);
+      rows.push_back(summary_point(j, p.name));
     } catch (const std::exception& x) {
-      why = std::string("unreadable (") + x.what() + ")";
+      std::fprintf(stderr, "greenpack: warning: %s: %s; the point is left out of the summary\n", file.string().c_str(), x.what());
     }
-    if (!why.empty()) {
-      std::fprintf(stderr, "greenpack: warning: %s: %s; the point is left out of the summary\n", file.string().c_str(), why.c_str());
-      continue;
-    }
-    j["_dir"] = p.name;
-    rows.push_back(std::move(j));
   }
-  std::sort(rows.begin(), rows.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    const double fa = a["config"]["perturbation"]["force"], fb = b["config"]["perturbation"]["force"];
-    return fa != fb ? fa < fb : a["friction"].get<double>() < b["friction"].get<double>();
-  });
-  // summary.csv's columns in order (wall_s last); one value per row in each
-  const std::vector<std::string> names = {"friction", "force_target", "apparent_force", "swelling", "converged", "calibrated",
-                                          "twin_peak", "xi_mu", "xi_mu_over_L", "spans_domain", "box_limited", "xi_half",
-                                          "xi_half_box_limited", "xi_cross", "xi_cross_box_limited", "xi_estimators_disagree",
-                                          "theta_mu", "theta_first", "ell_mu", "fwhm_ratio", "slid_contacts", "opened_contacts",
-                                          "closed_contacts", "R_s", "R_s50", "dilatation_l2", "full_shell_radial_force", "particles",
-                                          "relaxations", "wall_s"};
-  std::map<std::string, std::vector<double>> col;
-  nlohmann::json points = nlohmann::json::array();
-  const double nan = std::nan("");
-  auto num = [&](const nlohmann::json& o, const char* k) {
-    return o.is_object() && o.contains(k) && o[k].is_number() ? o[k].get<double>() : nan;
-  };
-  auto flag = [&](const nlohmann::json& o, const char* k) {
-    return o.is_object() && o.contains(k) && o[k].is_boolean() ? (o[k].get<bool>() ? 1.0 : 0.0) : nan;
-  };
-  auto or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return rows;
+}
+
+// The power laws of every estimator, per F_app series and over all of them, into SUM; each
+// point's in_fit flags set; returns the lines of fits.txt.
+std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
+  auto& rows = sum.points;
   std::map<double, std::vector<std::size_t>> series;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& j = rows[i];
-    const auto& a = j.contains("analysis") ? j["analysis"] : nlohmann::json();
-    const bool has = a.is_object();
-    const double L = j["box_length"].get<double>();
-    std::map<std::string, double> v = {
-        {"friction", j["friction"].get<double>()},
-        {"force_target", j["config"]["perturbation"]["force"].get<double>()},
-        {"apparent_force", j["apparent_force"].get<double>()},
-        {"swelling", j["swelling"].get<double>()},
-        {"converged", j["converged"].get<bool>() ? 1.0 : 0.0},
-        {"calibrated", j["calibrated"].get<bool>() ? 1.0 : 0.0},
-        {"twin_peak", has ? (a["response"] == "twin-peak" ? 1.0 : 0.0) : nan},
-        {"xi_mu", num(a, "xi_mu")},
-        {"xi_mu_over_L", num(a, "xi_mu") / L},
-        {"spans_domain", flag(a, "spans_domain")},
-        {"box_limited", flag(a, "box_limited")},
-        {"xi_half", num(a, "xi_half")},
-        {"xi_half_box_limited", flag(a, "xi_half_box_limited")},
-        {"xi_cross", num(a, "xi_cross")},
-        {"xi_cross_box_limited", flag(a, "xi_cross_box_limited")},
-        {"xi_estimators_disagree", flag(a, "xi_estimators_disagree")},
-        {"theta_mu", num(a, "theta_mu")},
-        {"theta_first", num(a, "theta_first")},
-        {"ell_mu", num(a, "ell_mu")},
-        {"fwhm_ratio", num(a, "fwhm_ratio")},
-        // the sliding record (run.json top level; NaN for a point from before it, or R_s when nothing slid)
-        {"slid_contacts", num(j, "slid_contacts")},
-        {"opened_contacts", num(j, "opened_contacts")},
-        {"closed_contacts", num(j, "closed_contacts")},
-        {"R_s", num(j, "R_s")},
-        {"R_s50", num(j, "R_s50")},
-        // the parameter-free reference: relative L2 of the measured field beyond R_c + 2 d, and F_rad beside F_app
-        {"dilatation_l2", has && a.contains("dilatation_reference") ? num(a["dilatation_reference"], "l2_error") : nan},
-        {"full_shell_radial_force", num(j, "full_shell_radial_force")},
-        {"particles", double(j["particles"].get<std::size_t>())},
-        // full relaxations the calibration used (NaN for a point from before it was recorded)
-        {"relaxations", num(j, "relaxations")},
-        {"wall_s", num(j["timings"], "total_s")}};
-    for (const auto& n : names) col[n].push_back(v.at(n));
-    series[v["force_target"]].push_back(i);
-    auto text = [&](const char* k) { return has && a.contains(k) ? a[k] : nlohmann::json(nullptr); };
-    auto top = [&](const char* k) { return j.contains(k) && j[k].is_number() ? j[k] : nlohmann::json(nullptr); };
-    points.push_back({{"dir", j["_dir"]}, {"friction", v["friction"]}, {"force_target", v["force_target"]},
-                      {"apparent_force", v["apparent_force"]}, {"swelling", v["swelling"]}, {"converged", v["converged"] == 1},
-                      {"calibrated", v["calibrated"] == 1}, {"response", text("response")}, {"xi_mu", text("xi_mu")},
-                      {"xi_mu_over_L", or_null(v["xi_mu_over_L"])}, {"spans_domain", text("spans_domain")},
-                      {"box_limited", text("box_limited")}, {"xi_half", text("xi_half")},
-                      {"xi_half_box_limited", text("xi_half_box_limited")}, {"xi_cross", text("xi_cross")},
-                      {"xi_cross_box_limited", text("xi_cross_box_limited")},
-                      {"xi_estimators_disagree", text("xi_estimators_disagree")}, {"theta_mu", text("theta_mu")},
-                      {"theta_first", text("theta_first")}, {"ell_mu", text("ell_mu")}, {"fwhm_ratio", text("fwhm_ratio")},
-                      {"slid_contacts", top("slid_contacts")}, {"opened_contacts", top("opened_contacts")},
-                      {"closed_contacts", top("closed_contacts")}, {"R_s", top("R_s")}, {"R_s50", top("R_s50")},
-                      {"dilatation_l2", or_null(v["dilatation_l2"])}, {"full_shell_radial_force", or_null(v["full_shell_radial_force"])},
-                      {"particles", v["particles"]}, {"relaxations", top("relaxations")}, {"wall_s", v["wall_s"]}});
-  }
+  for (std::size_t i = 0; i < rows.size(); ++i) series[rows[i].force_target].push_back(i);
   // fits, one per estimator: mu > 0, converged, the value finite and > 0, not box-limited (the xi
   // estimators by their own flag, the angles by xi_mu's: their zone ends at the box as well);
   // a point without the flag (an old run.json) is left out
   struct Estimator {
-    std::string name, box, symbol;
+    std::string name, symbol;
+    double SummaryPoint::*value;
+    std::optional<bool> SummaryPoint::*box;
     bool length;  // a xi (joint fit over F_app) or an angle (one fit over all points)
   };
-  const std::vector<Estimator> estimators = {{"xi_mu", "box_limited", "alpha", true},
-                                             {"xi_half", "xi_half_box_limited", "alpha", true},
-                                             {"xi_cross", "xi_cross_box_limited", "alpha", true},
-                                             {"theta_mu", "box_limited", "beta", false},
-                                             {"theta_first", "box_limited", "beta", false}};
+  using P = SummaryPoint;
+  const std::vector<Estimator> estimators = {{"xi_mu", "alpha", &P::xi_mu, &P::box_limited, true},
+                                             {"xi_half", "alpha", &P::xi_half, &P::xi_half_box_limited, true},
+                                             {"xi_cross", "alpha", &P::xi_cross, &P::xi_cross_box_limited, true},
+                                             {"theta_mu", "beta", &P::theta_mu, &P::box_limited, false},
+                                             {"theta_first", "beta", &P::theta_first, &P::box_limited, false}};
   auto usable = [&](std::size_t i, const Estimator& e) {
-    const double y = col[e.name][i];
-    return col["friction"][i] > 0 && col["converged"][i] == 1 && std::isfinite(y) && y > 0 && col[e.box][i] == 0;
+    const SummaryPoint& p = rows[i];
+    const double y = p.*e.value;
+    return p.friction > 0 && p.converged && std::isfinite(y) && y > 0 && (p.*e.box).has_value() && !*(p.*e.box);
   };
-  const FitRules rules;
-  nlohmann::json per = nlohmann::json::array(), fits, in_fit = nlohmann::json::array();
-  for (std::size_t i = 0; i < rows.size(); ++i) in_fit.push_back(nlohmann::json::object());
   std::string lines;
   for (const auto& [force, idx] : series) {
-    nlohmann::json s = {{"force", force}};
+    SweepSummary::Series s{force, {}};
     for (const auto& e : estimators) {
       std::vector<double> m, y;
       for (std::size_t i : idx)
-        if (usable(i, e)) m.push_back(col["friction"][i]), y.push_back(col[e.name][i]);
+        if (usable(i, e)) m.push_back(rows[i].friction), y.push_back(rows[i].*e.value);
       const PowerLaw f = fit_mu_series(m, y, rules);
-      s[e.name] = fit_json(f);
-      for (std::size_t i : idx) in_fit[i][e.name] = f.valid && usable(i, e);
+      s.fits[e.name] = fit_record(f);
+      for (std::size_t i : idx) rows[i].in_fit[e.name] = f.valid && usable(i, e);
       char what[96];
       std::snprintf(what, sizeof what, "%s, F_app = %g:", e.name.c_str(), force);
       lines += fit_line(what, e.symbol, f);
     }
-    per.push_back(s);
+    sum.per_force.push_back(std::move(s));
   }
   for (const auto& e : estimators) {
     std::vector<double> m, F, y;
     for (std::size_t i = 0; i < rows.size(); ++i)
-      if (usable(i, e)) m.push_back(col["friction"][i]), F.push_back(col["force_target"][i]), y.push_back(col[e.name][i]);
+      if (usable(i, e)) m.push_back(rows[i].friction), F.push_back(rows[i].force_target), y.push_back(rows[i].*e.value);
     const std::string key = e.name + (e.length ? "_joint" : "_all");
     const PowerLaw f = e.length ? fit_mu_joint(m, F, y, rules) : fit_mu_series(m, y, rules);
-    fits[key] = e.length ? joint_json(f) : fit_json(f);
+    sum.fits[key] = fit_record(f, e.length);
     lines += fit_line(e.name + (e.length ? ", joint C F^gamma mu^-alpha:" : ", all F_app together:"), e.symbol, f, e.length);
-    for (std::size_t i = 0; i < rows.size(); ++i) in_fit[i][key] = f.valid && usable(i, e);
+    for (std::size_t i = 0; i < rows.size(); ++i) rows[i].in_fit[key] = f.valid && usable(i, e);
   }
-  fits["per_force"] = per;
-  fits["rules"] = {{"min_points", rules.min_points}, {"min_mu_ratio", rules.min_mu_ratio},
-                   {"bootstrap_resamples", rules.resamples}, {"bootstrap_seed", rules.seed}};
-  for (std::size_t i = 0; i < rows.size(); ++i) points[i]["in_fit"] = in_fit[i];
-  nlohmann::json summary = {{"points", points},
-                            {"fits", fits},
-                            {"paper", {{"alpha", "0.5 +- 0.06"}, {"beta", "0.37 +- 0.07"}}},
-                            {"notes", "power laws by least squares in log-log, one per estimator, with bootstrap standard errors "
-                                      "beside the least-squares ones; a fit uses the points with mu > 0 that converged, whose value "
-                                      "is finite and > 0 and that are not box_limited (xi_half and xi_cross by their own flags, "
-                                      "the angles by xi_mu's), and is valid only with at least " +
-                                          std::to_string(rules.min_points) + " such points spanning a friction ratio of at least " +
-                                          fmt_number(rules.min_mu_ratio) + "; mu_lo, mu_hi give the window each fit used"}};
+  sum.rules = {rules.min_points, rules.resamples, rules.min_mu_ratio, (unsigned long long)rules.seed};
+  return lines;
+}
+
+}  // namespace
+
+SweepSummary summarize_sweep(const std::string& sweep_dir) {
+  const fs::path root(sweep_dir);
+  SweepSummary sum;
+  sum.points = collect_points(sweep_dir);
+  std::sort(sum.points.begin(), sum.points.end(), [](const SummaryPoint& a, const SummaryPoint& b) {
+    return a.force_target != b.force_target ? a.force_target < b.force_target : a.friction < b.friction;
+  });
+  const FitRules rules;
+  const std::string lines = fit_estimators(sum, rules);
+  sum.notes = "power laws by least squares in log-log, one per estimator, with bootstrap standard errors "
+              "beside the least-squares ones; a fit uses the points with mu > 0 that converged, whose value "
+              "is finite and > 0 and that are not box_limited (xi_half and xi_cross by their own flags, "
+              "the angles by xi_mu's), and is valid only with at least " +
+              std::to_string(rules.min_points) + " such points spanning a friction ratio of at least " +
+              fmt_number(rules.min_mu_ratio) + "; mu_lo, mu_hi give the window each fit used";
+  const std::vector<std::vector<double>> values = sum.csv_values();
   std::vector<CsvColumn> csv_columns;
-  for (const auto& n : names) csv_columns.push_back({n, &col[n]});
+  for (std::size_t k = 0; k < values.size(); ++k) csv_columns.push_back({SweepSummary::csv_names()[k], &values[k]});
   write_csv((root / "summary.csv").string(),
             "greenpack sweep summary: one row per finished point; lengths in d, forces in k d, angles in degrees; response 1 = twin-peak; "
             "flags 1/0; slid/opened/closed_contacts, R_s, R_s50: the sliding record (R_s NaN when nothing slid, all NaN for a point "
@@ -270,8 +222,8 @@ nlohmann::json summarize_sweep(const std::string& sweep_dir) {
     o << "# greenpack sweep fits: xi ~ mu^-alpha, theta ~ mu^-beta (least-squares error, bootstrap error, window of mu used)\n"
       << lines;
   });
-  write_json_file((root / "summary.json").string(), summary);
-  return summary;
+  write_json_file((root / "summary.json").string(), sum.to_json());
+  return sum;
 }
 
 }  // namespace greenpack

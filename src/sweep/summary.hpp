@@ -4,10 +4,10 @@
 // theta_mu ~ mu^-beta per F_app series and jointly (DESIGN.md section 7).
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "io/summary_record.hpp"
 
 namespace greenpack {
 
-nlohmann::json summarize_sweep(const std::string& sweep_dir);
+SweepSummary summarize_sweep(const std::string& sweep_dir);
 
 }  // namespace greenpack

@@ -1,0 +1,76 @@
+#pragma once
+// summary.json and summary.csv, the record of a sweep, as a type: written by the sweep's
+// summary (sweep/summary.cpp), read by the report. One table of columns makes both files, so
+// the CSV and the JSON cannot drift apart. Schema 1 is the first versioned summary; an older
+// summary.json (no "schema") is refused with a message saying to run `greenpack sweep` again,
+// which remakes it from the points.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace greenpack {
+
+inline constexpr int sweep_summary_schema = 1;
+
+// One power law y = C mu^-exponent (for a joint fit, C F^force_exponent mu^-exponent).
+struct FitRecord {
+  bool valid = false, joint = false;
+  int points = 0, bootstrap_resamples = 0;
+  double mu_lo = 0, mu_hi = 0;  // the window used (recorded when points > 0)
+  std::string reason;           // why there is no fit (when !valid)
+  double exponent = 0, exponent_error = 0, bootstrap_error = 0, prefactor = 0, r_squared = 0;
+  double force_exponent = 0, force_exponent_error = 0, force_exponent_bootstrap_error = 0;  // joint fits
+
+  static FitRecord from_json(const nlohmann::json& j, const std::string& where);
+  nlohmann::json to_json() const;
+};
+
+// One finished point: NaN where the file has null (no value: no analysis, no sliding record).
+struct SummaryPoint {
+  std::string dir;  // its directory under points/
+  double friction = 0, force_target = 0, apparent_force = 0, swelling = 0;
+  bool converged = false, calibrated = false;
+  std::optional<std::string> response;  // "twin-peak" or "single-peak"; none without an analysis
+  double xi_mu = 0, xi_mu_over_L = 0, xi_half = 0, xi_cross = 0, theta_mu = 0, theta_first = 0, ell_mu = 0, fwhm_ratio = 0;
+  std::optional<bool> spans_domain, box_limited, xi_half_box_limited, xi_cross_box_limited, xi_estimators_disagree;
+  double slid_contacts = 0, opened_contacts = 0, closed_contacts = 0, R_s = 0, R_s50 = 0, dilatation_l2 = 0;
+  double full_shell_radial_force = 0, particles = 0, relaxations = 0, wall_s = 0;
+  std::map<std::string, bool> in_fit;  // per fit key (xi_mu, xi_mu_joint, theta_mu_all, ...): the point is in that fit
+
+  bool twin_peak() const { return response && *response == "twin-peak"; }
+  // a value by its summary.csv column name (figures drawn from a table of columns); flags 1/0,
+  // NaN for no value; Error for a name that is no column
+  double column(const std::string& name) const;
+};
+
+struct SweepSummary {
+  struct Series {
+    double force = 0;
+    std::map<std::string, FitRecord> fits;  // per estimator: xi_mu, xi_half, xi_cross, theta_mu, theta_first
+  };
+  struct Rules {
+    int min_points = 0, bootstrap_resamples = 0;
+    double min_mu_ratio = 0;
+    unsigned long long bootstrap_seed = 0;
+  };
+  int schema = sweep_summary_schema;
+  std::vector<SummaryPoint> points;  // by F_app, then friction
+  std::vector<Series> per_force;
+  std::map<std::string, FitRecord> fits;  // over all F_app: xi_*_joint, theta_*_all
+  Rules rules;
+  std::string notes;
+
+  static SweepSummary from_json(const nlohmann::json& j, const std::string& where);
+  nlohmann::json to_json() const;
+  // summary.csv's columns, in order, one value per point (flags 1/0, NaN for no value)
+  static const std::vector<std::string>& csv_names();
+  std::vector<std::vector<double>> csv_values() const;
+};
+
+// summary.json of a sweep directory, read and checked (Error naming the file when absent or invalid)
+SweepSummary read_sweep_summary(const std::string& sweep_dir);
+
+}  // namespace greenpack
