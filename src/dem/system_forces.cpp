@@ -66,9 +66,12 @@ __attribute__((optimize("no-tree-slp-vectorize"), noinline)) void accumulate(
 
 // One block: evaluate its pairs chunk by chunk with the branch-free law
 // (vectorised), then add each pair's force, in pair order, to its owner, to
-// its partner if the block owns it, else to the block's halo slot.
-template <bool ShearUpdate>
-void block_forces(const HookeHistory& law, const Box& box, const ContactList& L, const ForceBlock& b,
+// its partner if the block owns it, else to the block's halo slot. Law is an
+// evaluator (dem/hooke_history.hpp is the model): a value type with
+// `PairResult evaluate<ShearUpdate>(const PairInput&) const`; this loop knows
+// nothing of its formula (HOOMD's PotentialPair<Evaluator> pattern).
+template <class Law, bool ShearUpdate>
+void block_forces(const Law& law, const Box& box, const ContactList& L, const ForceBlock& b,
                   const Vec3* x, const Vec3* v, const Vec3* w, const double* rad, double* shear,
                   std::uint8_t* slid, Vec3* force, Vec3* torque, double* halo, std::size_t& touching,
                   std::size_t& sliding) {
@@ -96,7 +99,7 @@ void block_forces(const HookeHistory& law, const Box& box, const ContactList& L,
       const bool in_contact = in.rsq < radsum * radsum;
       // lanes out of contact are evaluated at a harmless separation, then discarded
       in.rsq = in_contact ? in.rsq : radsum * radsum;
-      const PairResult r = law.evaluate<ShearUpdate>(in);
+      const PairResult r = law.template evaluate<ShearUpdate>(in);
       s1[k] = in_contact ? r.s1 : 0.0;
       s2[k] = in_contact ? r.s2 : 0.0;
       s3[k] = in_contact ? r.s3 : 0.0;
@@ -131,7 +134,7 @@ void System::compute_forces(bool shear_update) {
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching, sliding) num_threads(nthreads())
   for (std::size_t bi = 0; bi < nb; ++bi) {
     const ForceBlock& b = L.blocks_[bi];
-    auto* fn = shear_update ? &block_forces<true> : &block_forces<false>;
+    auto* fn = shear_update ? &block_forces<HookeHistory, true> : &block_forces<HookeHistory, false>;
     fn(law, box_, L, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
        slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding);
   }
