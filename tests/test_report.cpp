@@ -229,6 +229,25 @@ TEST(Report, SlidingFiguresShowTheRecordOrSayWhyNot) {
   f16 = figure_section(html, 16);
   EXPECT_NE(f16.find("Not drawn: no point of the sweep has a slid fraction"), std::string::npos) << f16;
   EXPECT_EQ(f16.find("<img"), std::string::npos) << f16;
+
+  // analysed with the box mean kept: the labels and captions say sigma_zz, not sigma_zz - <sigma_zz>
+  for (const auto& p : s["points"]) {
+    const std::string pd = d + "/points/" + p["dir"].get<std::string>();
+    auto j = nlohmann::json::parse(test::slurp(pd + "/run.json"));
+    if (!j.contains("slid_contacts")) j["slid_contacts"] = 0;  // restored: the record was cut above
+    write_json_file(pd + "/run.json", j);
+    const test::Cli a = test::run_cli("analyze " + pd + " --set analysis.background=keep");
+    ASSERT_EQ(a.rc, 0) << a.out;
+  }
+  const test::Cli rk = test::run_cli("report " + d);
+  ASSERT_EQ(rk.rc, 0) << rk.out;
+  html = test::slurp(d + "/report/index.html");
+  const std::string f4 = figure_section(html, 4);
+  EXPECT_NE(f4.find("Circularly averaged sigma_zz (the box mean kept: analysis.background = keep) at the bottom layer"),
+            std::string::npos) << f4;
+  EXPECT_EQ(html.find("sigma_zz - &lt;sigma_zz&gt;"), std::string::npos);
+  const std::string gp = test::slurp(d + "/report/fig04_profiles_mu.gp");
+  EXPECT_NE(gp.find("set ylabel '{/Symbol s}_{zz} (k/d)'"), std::string::npos) << gp;
 }
 
 namespace {

@@ -88,7 +88,7 @@ void Report::fig03_xy_maps() {
     std::string body = "set multiplot layout " + std::to_string(rows.size()) + "," + std::to_string(layers.size()) +
                        "\nset size ratio -1\n" + diverging_palette +
                        "unset key\nset tics font ',8'\nset autoscale fix\nset xlabel 'x (d)' font ',8' offset 0,0.5\n"
-                       "set ylabel 'y (d)' font ',8' offset 1,0\nset cblabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)' font ',8' offset -0.5,0\n";
+                       "set ylabel 'y (d)' font ',8' offset 1,0\nset cblabel '" + zz_label_ + " (k/d)' font ',8' offset -0.5,0\n";
     for (std::size_t r = 0; r < rows.size(); ++r)
       for (std::size_t li = 0; li < layers.size(); ++li) {
         const auto& l = layers[li];
@@ -130,7 +130,7 @@ void Report::fig03_xy_maps() {
     const std::string fractions = config_text(*rows[0], "analysis", "layers");
     std::string frictions;  // the rows' own frictions (the sweep's nearest to 0, 0.05 and 10)
     for (std::size_t r = 0; r < rows.size(); ++r) frictions += (r ? ", " : "") + fmt(rows[r]->mu);
-    f.caption = "sigma_zz - <sigma_zz> in the planes normal to the force at the depths from the source of the columns: " + planes +
+    f.caption = zz_text_ + " in the planes normal to the force at the depths from the source of the columns: " + planes +
                 (fractions.empty() ? std::string("") : " (analysis.layers = " + fractions + " of L/2)") +
                 " (the +z and -z halves folded); rows: mu = " + frictions + " (the sweep's frictions nearest 0, 0.05 and 10) at F_app = " + fmt(F) +
                 "; each panel has its own colour scale, symmetric about zero (white): red above the box mean, blue below (stress positive in compression).";
@@ -157,7 +157,7 @@ void Report::fig06_rho_z_maps() {
     std::string body = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) +
                        "\nset size ratio -1\n" + diverging_palette +
                        "unset key\nset autoscale fix\nset xlabel '{/Symbol r} (d)' offset 0,0.5\nset ylabel 'z (d)' offset 1,0\n"
-                       "set yrange [*:*] reverse\nset rmargin 10\nset cblabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)' font ',8' offset -0.5,0\nset cbtics font ',8'\n";
+                       "set yrange [*:*] reverse\nset rmargin 10\nset cblabel '" + zz_label_ + " (k/d)' font ',8' offset -0.5,0\nset cbtics font ',8'\n";
     double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
     for (std::size_t k = 0; k < pick.size(); ++k) {
       const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
@@ -192,7 +192,7 @@ void Report::fig06_rho_z_maps() {
               gq(name) + " u 1:2:3 with image\n";
     }
     const Point& p0 = *pick[0];
-    f.caption = "Azimuthal average of sigma_zz - <sigma_zz> about the z axis through the source (rho mirrored, depth "
+    f.caption = "Azimuthal average of " + zz_text_ + " about the z axis through the source (rho mirrored, depth "
                 "downward, +z and -z folded), F_app = " + fmt(F) + "; the colour scale of each panel is symmetric about zero (white; red "
                 "above the box mean, blue below) and spans the largest |value| beyond r_min = R_c + " + fmt(setting(p0, "r_min_offset")) + " d = " +
                 fmt(p0.analysis().r_min) + " d (" + plain(p0) + "; the source region saturates)." + profile_bin_text(p0);

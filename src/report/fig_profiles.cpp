@@ -15,7 +15,7 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
   if (pts.size() < 2) return missing(f, "needs at least two points (" + key_of + ")");
   std::vector<std::string> files;
   // the key outside the frame, on the right, so that no curve is hidden
-  std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)'\n"
+  std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '" + zz_label_ + " (k/d)'\n"
                      "set key outside right top box opaque spacing 1.2\nset xzeroaxis lt 0\nset autoscale xfix\nplot ";
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
@@ -39,7 +39,7 @@ void Report::fig04_profiles_mu() {
   const double F = fmax();
   const auto series = at_force(F);
   profiles({4, "fig04_profiles_mu", "bottom-layer profiles against friction", "", ""}, series, "mu", false,
-           "Circularly averaged sigma_zz - <sigma_zz> at the bottom layer, F_app = " + fmt(F) + ", every friction of the sweep.");
+           "Circularly averaged " + zz_text_ + " at the bottom layer, F_app = " + fmt(F) + ", every friction of the sweep.");
 }
 
 void Report::fig05_profiles_force() {
@@ -50,9 +50,21 @@ void Report::fig05_profiles_force() {
 
 void Report::fig07_boussinesq() {
   const double m = nearest_mu(10);
-  profiles({7, "fig07_boussinesq", "bottom-layer profiles and the Boussinesq field", "", ""}, at_friction(m), "F", true,
+  const std::vector<const Point*> pts = at_friction(m);
+  // how far the parameter-free curve lies from the data: the recorded axis ratio measured / Boussinesq
+  std::string ratios;
+  for (const Point* p : pts) {
+    const json& b = p->analysis().detail.contains("boussinesq") ? p->analysis().detail["boussinesq"] : json();
+    if (b.is_object() && b.contains("amplitude_ratio") && b["amplitude_ratio"].is_number())
+      ratios += std::string(ratios.empty() ? "" : ", ") + fmt(b["amplitude_ratio"].get<double>(), 2) + " at F_app = " + fmt(p->force);
+  }
+  profiles({7, "fig07_boussinesq", "bottom-layer profiles and the Boussinesq field", "", ""}, pts, "F", true,
            "Bottom-layer profiles at mu = " + fmt(m) + " for every F_app (solid) and the Boussinesq field 3 F z^3/(2 pi r^5) "
-           "with F = F_app, no free parameter (dashed).");
+           "with F = F_app, no free parameter (dashed)." +
+               (ratios.empty() ? std::string("")
+                               : " On the axis the measured value is " + ratios +
+                                     " times the Boussinesq value (run.json analysis.boussinesq.amplitude_ratio): where it is below 1 "
+                                     "the dashed curve lies above the data by its inverse."));
 }
 
 void Report::fig08_fwhm() {

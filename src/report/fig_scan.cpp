@@ -34,10 +34,10 @@ void Report::fig09_angular_scan() {
     });
     const std::string body = std::string(diverging_palette) + symmetric_cbrange(amax) + "set autoscale fix\n"
                              "set xlabel '{/Symbol q} (degrees, signed by x)'\nset ylabel 'r (d)'\n"
-                             "set rmargin 12\nset cblabel 'r^2 ({/Symbol s}_{zz} - <{/Symbol s}_{zz}>) (k d)'\nset title " + gq(label(*scan)) +
+                             "set rmargin 12\nset cblabel 'r^2 (" + zz_label_ + ") (k d)'\nset title " + gq(label(*scan)) +
                              "\nset arrow from 0,graph 0 to 0,graph 1 nohead dt 2 lc rgb 'black' front\n"
                              "plot " + gq(name) + " u 1:2:3 with image notitle";
-    f.caption = "sigma_zz - <sigma_zz> at (r, theta) in " + fmt(setting(*scan, "shell_width")) + " d radial layers and " + fmt(setting(*scan, "angle_bin")) +
+    f.caption = zz_text_ + " at (r, theta) in " + fmt(setting(*scan, "shell_width")) + " d radial layers and " + fmt(setting(*scan, "angle_bin")) +
                 " degree bins, times r^2 to show the direction of the largest stress at every distance (colour scale symmetric about "
                 "zero, white; red above the box mean, blue below); dashed: the isotropic direction theta = 0. " + plain(*scan) + ".";
     render(f, 760, 560, body);
@@ -58,7 +58,7 @@ void Report::fig10_theta_profile() {
       for (std::size_t i = 0; i < t.rows(); ++i) o << t["theta"][i] << " " << t["sigma_zz"][i] << "\n";
     });
     const double tl = scan->analysis().theta_mu_left, tr = scan->analysis().theta_mu_right;
-    const std::string body = "set xlabel '{/Symbol q} (degrees)'\nset ylabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)'\nset title " + gq(label(*scan)) + "\n"
+    const std::string body = "set xlabel '{/Symbol q} (degrees)'\nset ylabel '" + zz_label_ + " (k/d)'\nset title " + gq(label(*scan)) + "\n"
                              "set arrow from " + fmt(tl, 6) + ",graph 0 to " + fmt(tl, 6) + ",graph 1 nohead lc rgb 'red'\n"
                              "set arrow from " + fmt(tr, 6) + ",graph 0 to " + fmt(tr, 6) + ",graph 1 nohead lc rgb 'red'\n"
                              "set autoscale xfix\nset offsets 2, 2, graph 0.05, graph 0.05\n"
@@ -113,8 +113,8 @@ void Report::fig11_xi() {
     // the estimators' labels on an opaque ground: their lines may lie a fraction of a d apart
     std::string body = "set style textbox opaque noborder\nset xlabel 'r (d)'\nset key outside right top box\nset title " + gq(label(*xp)) + "\nset xrange [" +
                        fmt(a.r_min, 6) + ":" + fmt(a.scan_limit, 6) + "]\n" +
-                       (logy ? "set logscale y\nset format y '10^{%T}'\nset ylabel '{/Symbol s}_{zz} - <{/Symbol s}_{zz}> (k/d)'\n"
-                             : "set ylabel 'r^2 ({/Symbol s}_{zz} - <{/Symbol s}_{zz}>) (k d)'\nset xzeroaxis\n");
+                       (logy ? "set logscale y\nset format y '10^{%T}'\nset ylabel '" + zz_label_ + " (k/d)'\n"
+                             : "set ylabel 'r^2 (" + zz_label_ + ") (k d)'\nset xzeroaxis\n");
     auto vline = [&](double x, const std::string& style, const std::string& text, double at) {
       if (!(x > 0)) return;
       body += "set arrow from " + fmt(x, 6) + ",graph 0 to " + fmt(x, 6) + ",graph 1 nohead " + style + "\n"
@@ -138,7 +138,7 @@ void Report::fig11_xi() {
       notes += " xi_mu is box-limited (at least " + fmt(setting(*xp, "box_limited_fraction")) + " of the scan limit): fits leave it out.";
     if (a.xi_estimators_disagree)
       notes += " The estimators disagree by more than " + fmt(setting(*xp, "estimator_agreement")) + " d.";
-    f.caption = "sigma_zz - <sigma_zz> along the fixed direction theta_mu = " + fmt(th) + " degrees (red; the mean of the left and "
+    f.caption = zz_text_ + " along the fixed direction theta_mu = " + fmt(th) + " degrees (red; the mean of the left and "
                 "right peaks of the angular profile averaged over the anisotropic zone), along the axis theta = 0 (black) and along "
                 "the peak direction theta_max(r) of each layer (dotted; squares: the anisotropic zone), in radial layers of " +
                 fmt(setting(*xp, "shell_width")) + " d and angle bins of " + fmt(setting(*xp, "angle_bin")) + " degrees from r_min = R_c + " +

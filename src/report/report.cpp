@@ -45,6 +45,18 @@ Report::Report(const fs::path& root) : root_(root), out_(root / "report"), summa
     points_.push_back(std::move(p));
   }
   fs::create_directories(out_);
+  std::set<std::string> background;
+  for (const auto& p : points_) {
+    const json& st = p.analysis().detail.contains("settings") ? p.analysis().detail["settings"] : json();
+    background.insert(st.is_object() ? st.value("background", std::string("subtract")) : std::string("subtract"));
+  }
+  if (background.size() == 1 && *background.begin() == "keep") {
+    zz_label_ = "{/Symbol s}_{zz}";
+    zz_text_ = "sigma_zz (the box mean kept: analysis.background = keep)";
+  } else if (background.size() > 1) {
+    zz_label_ = "{/Symbol s}_{zz} (- <{/Symbol s}_{zz}> where subtracted)";
+    zz_text_ = "sigma_zz (less its box mean <sigma_zz> at the points analysed with analysis.background = subtract)";
+  }
   for (const auto& p : points_) forces_.push_back(p.force);
   std::sort(forces_.begin(), forces_.end());
   forces_.erase(std::unique(forces_.begin(), forces_.end()), forces_.end());

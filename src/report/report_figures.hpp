@@ -195,7 +195,10 @@ class Report {
   double mu_floor_ = 1e-3;                          // where mu = 0 is drawn
   std::vector<std::pair<double, double>> boundary_;  // (F, mu)
   std::string boundary_file_, boundary_text_;
-  std::string collapse_caption_;  // Fig. 12's sentence on its collapse panel (fig12_collapse)
+  std::string collapse_caption_;
+  // the response's name in labels (gnuplot) and captions: sigma_zz - <sigma_zz>, or sigma_zz where
+  // every point was analysed with analysis.background = keep
+  std::string zz_label_ = "{/Symbol s}_{zz} - <{/Symbol s}_{zz}>", zz_text_ = "sigma_zz - <sigma_zz>";  // Fig. 12's sentence on its collapse panel (fig12_collapse)
 };
 
 }  // namespace greenpack::report_detail
