@@ -364,7 +364,7 @@ TEST(Symmetry, ProtocolOnTheWedgeEqualsTheFullBox) {
     EXPECT_EQ(w.symmetry, "cubic");
     EXPECT_EQ(w.symmetry_order, 48);
     EXPECT_EQ(a.symmetry, "cubic");
-    EXPECT_EQ(w.final_state.contacts.size(), f.final_state.contacts.size());
+    EXPECT_EQ(w.final_state.contact_count(), f.final_state.contact_count());
     EXPECT_EQ(w.relax.steps, f.relax.steps);
     const double fa = f.apparent.apparent_force, wa = w.apparent.apparent_force;
     const double fb = f.background_stress_zz(), wb = w.background_stress_zz();
@@ -408,7 +408,7 @@ TEST(Symmetry, FireOnTheWedgeEqualsTheFullBox) {
     EXPECT_EQ(w.relax.steps, f.relax.steps);
     EXPECT_LT(dx, 1e-10);
     EXPECT_NEAR(w.apparent.apparent_force, f.apparent.apparent_force, 1e-8 * f.apparent.apparent_force);
-    EXPECT_EQ(w.final_state.contacts.size(), f.final_state.contacts.size());
+    EXPECT_EQ(w.final_state.contact_count(), f.final_state.contact_count());
   }
 }
 
@@ -497,7 +497,8 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
   const ProtocolResult r = run_protocol(pk, pp);
   ASSERT_EQ(r.symmetry, "cubic");
   const Vec3 c0 = r.initial.particles.position[r.c0];
-  const std::vector<SignedContacts> states = {{&r.final_state.contacts, +1.0}, {&r.initial.contacts, -1.0}};
+  const std::vector<ContactRecord> fin = r.final_state.contact_list(), ini = r.initial.contact_list();
+  const std::vector<SignedContacts> states = {{&fin, +1.0}, {&ini, -1.0}};
   FftParams fp;
   fp.spacing = 0.25;
   const auto all = all_components();
@@ -523,6 +524,22 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
     std::printf("[ WEDGE    ] field %s: %zu of %zu branches deposited, %d^3 nodes, worst |diff| %.2e of the maximum\n",
                 symmetry_name(kind), t_fill.deposited, t_full.deposited, full.grid.n, worst);
     EXPECT_LT(worst, 1e-12) << symmetry_name(kind);
+    // only the branches that reach the wedge, given with the longest branch of all: bit for bit
+    // the same field (how a run passes the contacts it keeps as the wedge's)
+    double longest = 0;
+    for (const auto* list : {&fin, &ini})
+      for (const auto& c : *list) longest = std::max(longest, norm(c.xi - c.xj));
+    ASSERT_TRUE(deposits_wedge_only(fp, r.box, all, longest));
+    std::vector<ContactRecord> fin_near, ini_near;
+    for (const auto& c : fin)
+      if (reaches_wedge(c, fp, r.box)) fin_near.push_back(c);
+    for (const auto& c : ini)
+      if (reaches_wedge(c, fp, r.box)) ini_near.push_back(c);
+    EXPECT_LT(fin_near.size(), fin.size());
+    FftParams fq = fp;
+    fq.longest_branch = longest;
+    const StressField near = fft_stress({{&fin_near, +1.0}, {&ini_near, -1.0}}, r.box, all, fq);
+    for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(max_diff(near, filled, k, k), 0.0) << symmetry_name(kind);
   }
   // components the group mixes with others not asked for: the full deposit
   const WedgeGeometry cubic(SymmetryKind::cubic, r.box, c0);

@@ -232,6 +232,29 @@ void smooth_in_fourier(std::vector<AlignedVector<double>>& grids, const CgGrid& 
 
 }  // namespace
 
+namespace {
+// how far from the closed wedge a branch's spline footprint reaches: a node takes weight from
+// points within p/2 nodes per axis
+double wedge_reach(const FftParams& params, const Box& box) {
+  return std::sqrt(3.0) * 0.5 * params.spline_order * make_grid(box, params.spacing).spacing() + 1e-6;
+}
+}  // namespace
+
+// The wedge's distance function is 1-Lipschitz, so a branch whose nearer end lies farther than
+// the reach plus half its length contributes nothing to a node of the closed wedge. (The
+// offsets fold at L/4 beyond the wedge: in boxes too small for that to be safe every branch is
+// deposited, which the fill does not mind.)
+bool deposits_wedge_only(const FftParams& params, const Box& box, const std::vector<StressComponent>& components, double longest) {
+  return params.symmetry && components_closed(components, params.symmetry->group.kind) &&
+         wedge_reach(params, box) + longest < 0.25 * box.length;
+}
+
+bool reaches_wedge(const ContactRecord& c, const FftParams& params, const Box& box) {
+  const WedgeGeometry& w = *params.symmetry;
+  const double near = std::min(w.outside(w.offset(c.xi)), w.outside(w.offset(c.xj)));
+  return !(near > wedge_reach(params, box) + 0.5 * norm(c.xi - c.xj));
+}
+
 StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
                        const std::vector<StressComponent>& components, const FftParams& params,
                        FftTimings* timings) {
@@ -241,7 +264,7 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
     throw Error("cg.spline_order must be even, 2.." + std::to_string(max_spline_order) + " (got " +
                 std::to_string(params.spline_order) + ")");
   if (components.empty() || components.size() > 6) throw Error("cg.components must name 1 to 6 components");
-  double longest = 0;
+  double longest = params.longest_branch;
   for (const auto& st : states)
     for (const auto& c : *st.contacts) longest = std::max(longest, norm(c.xi - c.xj));
   const QuadratureRule rule = gauss_legendre(params.line_points > 0 ? params.line_points
@@ -258,24 +281,12 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
   if (params.symmetry && components_closed(components, params.symmetry->group.kind))
     fill = grid_wedge(grid, *params.symmetry);
   // every branch of every state, in order, with its sign; with the fill only
-  // those whose spline footprint can reach a node of the closed wedge. A
-  // node takes weight from points within p/2 nodes per axis, and the wedge's
-  // distance function is 1-Lipschitz, so a branch whose nearer end lies
-  // farther than that reach plus half its length contributes nothing there.
-  // (The offsets fold at L/4 beyond the wedge: in boxes too small for that to
-  // be safe every branch is deposited, which the fill does not mind.)
-  const double reach = std::sqrt(3.0) * 0.5 * p * h + 1e-6;
-  const bool select = fill && reach + longest < 0.25 * box.length;
+  // those that reach the wedge (deposits_wedge_only)
+  const bool select = deposits_wedge_only(params, box, components, longest);
   std::vector<std::pair<const ContactRecord*, double>> lines;
   for (const auto& st : states)
-    for (const auto& c : *st.contacts) {
-      if (select) {
-        const WedgeGeometry& w = *params.symmetry;
-        const double near = std::min(w.outside(w.offset(c.xi)), w.outside(w.offset(c.xj)));
-        if (near > reach + 0.5 * norm(c.xi - c.xj)) continue;
-      }
-      lines.push_back({&c, st.sign});
-    }
+    for (const auto& c : *st.contacts)
+      if (!select || reaches_wedge(c, params, box)) lines.push_back({&c, st.sign});
 
   const SlabOrder so = slab_order(lines, n, h, p);
   const int slabs = so.slabs;

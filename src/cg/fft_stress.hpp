@@ -35,12 +35,22 @@ struct FftParams {
   // grid is filled from the wedge (cg/symmetric_fill.hpp): the same field to
   // round-off, if the contacts really are symmetric -- the caller's promise.
   const WedgeGeometry* symmetry = nullptr;
+  // The longest branch of all the states' contacts, when the caller passes only some of them
+  // (those that reach the wedge, wedge_branches); 0: from the contacts given.
+  double longest_branch = 0;
 };
 
 struct SignedContacts {
   const std::vector<ContactRecord>* contacts;
   double sign;  // +1 or -1
 };
+
+// Whether fft_stress deposits only the branches within reach of the wedge (and fills the rest of
+// the grid by the group) for these parameters, components and longest branch -- and then the
+// test it applies to each branch. A caller holding the contacts as a stream passes fft_stress
+// those that pass it (with params.longest_branch): the same field, bit for bit, as from all.
+bool deposits_wedge_only(const FftParams& params, const Box& box, const std::vector<StressComponent>& components, double longest);
+bool reaches_wedge(const ContactRecord& c, const FftParams& params, const Box& box);
 
 // The automatic line_points: 5 for branches up to 1.33 w, 6 for 2 w
 // (measured error against the direct method: 1.4e-7 and 2.4e-7 of the

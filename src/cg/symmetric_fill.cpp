@@ -32,6 +32,21 @@ bool components_closed(const std::vector<StressComponent>& comps, SymmetryKind k
   return (diag == 0 || diag == 3) && (off == 0 || off == 3);
 }
 
+std::vector<StressComponent> component_closure(const std::vector<StressComponent>& comps, SymmetryKind kind) {
+  std::vector<StressComponent> out = comps;
+  if (kind != SymmetryKind::cubic) return out;
+  auto has = [&](StressComponent c) { return std::find(out.begin(), out.end(), c) != out.end(); };
+  using S = StressComponent;
+  for (const auto& set : {std::vector<S>{S::xx, S::yy, S::zz}, std::vector<S>{S::xy, S::yz, S::xz}}) {
+    bool any = false;
+    for (S c : set) any = any || has(c);
+    if (any)
+      for (S c : set)
+        if (!has(c)) out.push_back(c);
+  }
+  return out;
+}
+
 namespace {
 
 StressComponent component_of(int a, int b) {

@@ -33,6 +33,9 @@ std::optional<GridWedge> grid_wedge(const CgGrid& grid, const WedgeGeometry& wed
 // Whether the components are mapped onto themselves by the group (cubic:
 // xx, yy, zz all or none, and xy, yz, xz all or none; octant: always).
 bool components_closed(const std::vector<StressComponent>& comps, SymmetryKind kind);
+// COMPS and every component the group mixes them with (COMPS first, in their order): under the
+// cubic group a diagonal component brings the other two, an off-diagonal one the other two.
+std::vector<StressComponent> component_closure(const std::vector<StressComponent>& comps, SymmetryKind kind);
 
 // Copies every node outside the wedge from its representative, in all the
 // grids (one per component, comps[k] in grids[k]); node (x, y, z) at

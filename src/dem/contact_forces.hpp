@@ -3,6 +3,7 @@
 // the F_app measurement consume. Each closed contact appears once, with the
 // branch taken across the periodic boundary as the engine took it.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -21,5 +22,16 @@ struct ContactRecord {
 };
 
 std::vector<ContactRecord> contact_forces(const System& s);
+
+// A stream of contacts: a source calls the visitor once per contact (the full box's contacts of a
+// symmetry-reduced state are generated this way instead of stored; dem/unfold.hpp).
+using ContactVisitor = std::function<void(const ContactRecord&)>;
+using ContactSource = std::function<void(const ContactVisitor&)>;
+// the source of a stored list, in its order
+inline ContactSource source_of(const std::vector<ContactRecord>& cs) {
+  return [&cs](const ContactVisitor& f) {
+    for (const auto& c : cs) f(c);
+  };
+}
 
 }  // namespace greenpack

@@ -60,48 +60,59 @@ Particles unfold_particles(const System& s, const WedgeSetup& w) {
   return out;
 }
 
-std::vector<ContactRecord> unfold_contacts(const System& s, const WedgeSetup& w) {
+WedgeContacts::WedgeContacts(const System& s, const WedgeSetup& w)
+    : rows_(contact_forces(s)),
+      member_(w.orbits.member),
+      coset_offset_(s.wedge() ? s.wedge()->coset_offset : std::vector<std::int32_t>()),
+      coset_ops_(s.wedge() ? s.wedge()->coset_ops : std::vector<std::int32_t>()),
+      group_(s.wedge() ? s.wedge()->geometry.group : SymmetryGroup::make(SymmetryKind::full)),
+      c0_(s.wedge() ? s.wedge()->geometry.c0 : Vec3{}),
+      box_(s.box()),
+      owned_(std::int64_t(s.owned_count())),
+      order_(std::int64_t(w.orbits.order)) {
   check(s, w);
-  const WedgeGeometry& geo = s.wedge()->geometry;
-  const SymmetryGroup& grp = geo.group;
-  const WedgeSpec& spec = *s.wedge();
-  const std::int64_t R = std::int64_t(s.owned_count()), G = std::int64_t(w.orbits.order);
-  const Box& box = s.box();
-  const std::vector<ContactRecord> wedge = contact_forces(s);
-  // Every full-box contact {a, b}, a < b, is generated once: a is g . k for one owned k and one
-  // coset representative g of k's stabiliser (the other elements of the coset map k's contacts
-  // onto the same ones), and the contact is g applied to one contact of k seen from k -- each
-  // wedge contact seen from its owner and, when its partner is owned too, from the partner.
-  std::vector<ContactRecord> all;
-  all.reserve(wedge.size() * std::size_t(G) * 2 / 3);
-  auto emit = [&](std::int64_t k, std::int64_t partner, Vec3 xk, Vec3 xp, Vec3 f, Vec3 fn, bool slid) {
+  for_each([this](const ContactRecord&) { ++count_; });
+}
+
+// Every full-box contact {a, b}, a < b, is generated once: a is g . k for one owned k and one
+// coset representative g of k's stabiliser (the other elements of the coset map k's contacts
+// onto the same ones), and the contact is g applied to one contact of k seen from k -- each
+// wedge contact seen from its owner and, when its partner is owned too, from the partner.
+void WedgeContacts::for_each(const ContactVisitor& f) const {
+  const std::int64_t R = owned_, G = order_;
+  auto emit = [&](std::int64_t k, std::int64_t partner, Vec3 xk, Vec3 xp, Vec3 force, Vec3 fn, bool slid) {
     const auto [o, h] = decode(partner, R, G);
     auto one = [&](int g) {
-      const std::int64_t a = w.orbits.member[std::size_t(k * G + g)];
-      const std::int64_t b = w.orbits.member[std::size_t(o * G + grp.compose(g, h))];
+      const std::int64_t a = member_[std::size_t(k * G + g)];
+      const std::int64_t b = member_[std::size_t(o * G + group_.compose(g, h))];
       if (!(a < b)) return;  // generated from b's side (or not a pair)
-      const SymOp& op = grp.ops[std::size_t(g)];
+      const SymOp& op = group_.ops[std::size_t(g)];
       ContactRecord r;
       r.id_i = a;
       r.id_j = b;
-      const Vec3 x = geo.c0 + op.apply(xk - geo.c0);
-      r.xi = {box.wrap(x.x), box.wrap(x.y), box.wrap(x.z)};
+      const Vec3 x = c0_ + op.apply(xk - c0_);
+      r.xi = {box_.wrap(x.x), box_.wrap(x.y), box_.wrap(x.z)};
       r.xj = r.xi + op.apply(xp - xk);
-      r.force = op.apply(f);
+      r.force = op.apply(force);
       r.normal_force = op.apply(fn);
       r.slid = slid;
-      all.push_back(r);
+      f(r);
     };
     one(0);
-    for (std::int32_t c = spec.coset_offset[std::size_t(k)]; c < spec.coset_offset[std::size_t(k) + 1]; ++c)
-      one(spec.coset_ops[std::size_t(c)]);
+    for (std::int32_t c = coset_offset_[std::size_t(k)]; c < coset_offset_[std::size_t(k) + 1]; ++c) one(coset_ops_[std::size_t(c)]);
   };
-  for (const ContactRecord& c : wedge) {
+  for (const ContactRecord& c : rows_) {
     const auto [oi, hi] = decode(c.id_i, R, G);
     if (hi != 0) throw Error("unfold: a contact row of an image particle (internal error)");
     emit(oi, c.id_j, c.xi, c.xj, c.force, c.normal_force, c.slid);
     if (c.id_j < R) emit(c.id_j, c.id_i, c.xj, c.xi, -c.force, -c.normal_force, c.slid);
   }
+}
+
+std::vector<ContactRecord> WedgeContacts::unfolded() const {
+  std::vector<ContactRecord> all;
+  all.reserve(count_);
+  for_each([&](const ContactRecord& r) { all.push_back(r); });
   std::sort(all.begin(), all.end(), [](const ContactRecord& a, const ContactRecord& b) {
     return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
   });
@@ -111,5 +122,7 @@ std::vector<ContactRecord> unfold_contacts(const System& s, const WedgeSetup& w)
                   " generated twice (internal error)");
   return all;
 }
+
+std::vector<ContactRecord> unfold_contacts(const System& s, const WedgeSetup& w) { return WedgeContacts(s, w).unfolded(); }
 
 }  // namespace greenpack

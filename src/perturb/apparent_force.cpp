@@ -42,21 +42,29 @@ Crossing crossing(const std::vector<ContactRecord>& cs, Vec3 c0, const Box& box,
 
 }  // namespace
 
+namespace {
+int window_spheres(const ApparentForceParams& params) { return int(std::lround((params.outer - params.inner) / params.step)) + 1; }
+}  // namespace
+
+bool reaches_apparent_force_window(const ContactRecord& c, Vec3 c0, const Box& box, double cluster_radius,
+                                   const ApparentForceParams& params) {
+  const double r_max = cluster_radius + params.inner + (window_spheres(params) - 1) * params.step;
+  const Vec3 half = 0.5 * (c.xi - c.xj);
+  return norm(box.min_image(c.xj + half, c0)) - norm(half) < r_max + 1e-9;
+}
+
 ApparentForce measure_apparent_force(const std::vector<ContactRecord>& initial,
                                      const std::vector<ContactRecord>& final_state, Vec3 c0,
                                      const Box& box, double cluster_radius, const ApparentForceParams& params) {
   ApparentForce out;
-  const int n = int(std::lround((params.outer - params.inner) / params.step)) + 1;
+  const int n = window_spheres(params);
   // only contacts with an end inside the largest sphere can cross any: the
   // rest (nearly all of a large box) are left out once, in order, so the sums
   // are the same to the last bit
-  const double r_max = cluster_radius + params.inner + (n - 1) * params.step;
   auto near = [&](const std::vector<ContactRecord>& cs) {
     std::vector<ContactRecord> kept;
-    for (const auto& c : cs) {
-      const Vec3 half = 0.5 * (c.xi - c.xj);
-      if (norm(box.min_image(c.xj + half, c0)) - norm(half) < r_max + 1e-9) kept.push_back(c);
-    }
+    for (const auto& c : cs)
+      if (reaches_apparent_force_window(c, c0, box, cluster_radius, params)) kept.push_back(c);
     return kept;
   };
   const std::vector<ContactRecord> near_initial = near(initial), near_final = near(final_state);

@@ -31,6 +31,11 @@ struct ApparentForce {
   std::vector<double> full_shell_radial_force;   // F_rad(R) at the same R
 };
 
+// Whether contact C can cross a sphere of the F_app window about c0: an end within its largest
+// radius. measure_apparent_force uses only these, so a caller may pass only these.
+bool reaches_apparent_force_window(const ContactRecord& c, Vec3 c0, const Box& box, double cluster_radius,
+                                   const ApparentForceParams& params);
+
 ApparentForce measure_apparent_force(const std::vector<ContactRecord>& initial,
                                      const std::vector<ContactRecord>& final_state, Vec3 c0,
                                      const Box& box, double cluster_radius,

@@ -20,10 +20,31 @@ RelaxMethod parse_relax_method(const std::string& name) {
   throw Error("relaxation.method: \"" + name + "\" is not allowed; allowed: \"damped\" \"fire\"");
 }
 
-double virial_zz(const std::vector<ContactRecord>& contacts) {
+double virial_zz(const std::vector<ContactRecord>& contacts) { return virial_zz(source_of(contacts)); }
+
+double virial_zz(const ContactSource& contacts) {
   double v = 0;
-  for (const auto& c : contacts) v += c.force.z * (c.xi.z - c.xj.z);
+  contacts([&](const ContactRecord& c) { v += c.force.z * (c.xi.z - c.xj.z); });
   return v;
+}
+
+ContactSource StateSnapshot::contact_source() const {
+  if (wedge) return [w = wedge](const ContactVisitor& f) { w->for_each(f); };
+  return source_of(contacts);
+}
+
+std::vector<ContactRecord> StateSnapshot::contact_list() const { return wedge ? wedge->unfolded() : contacts; }
+
+std::vector<ContactRecord> StateSnapshot::contacts_where(const std::function<bool(const ContactRecord&)>& pred) const {
+  std::vector<ContactRecord> out;
+  contact_source()([&](const ContactRecord& c) {
+    if (pred(c)) out.push_back(c);
+  });
+  if (wedge)  // the order of the unfolded list
+    std::sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {
+      return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
+    });
+  return out;
 }
 
 namespace {
@@ -89,32 +110,71 @@ SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_
 
 using Relaxed = std::tuple<RelaxRecord, StateSnapshot, ApparentForce>;
 
+// A wedge engine's state as the full box's: the particles unfolded and put in p0's order, the
+// contacts kept as the wedge's (generated on demand).
+StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws, const Particles& p0) {
+  StateSnapshot st;
+  {
+    const Particles u = unfold_particles(sys, ws);  // indexed by id
+    st.particles.resize(u.size());
+    for (std::size_t i = 0; i < p0.size(); ++i) {
+      const std::size_t k = std::size_t(p0.id[i]);
+      st.particles.position[i] = u.position[k]; st.particles.velocity[i] = u.velocity[k];
+      st.particles.omega[i] = u.omega[k]; st.particles.force[i] = u.force[k]; st.particles.torque[i] = u.torque[k];
+      st.particles.radius[i] = u.radius[k]; st.particles.mass[i] = u.mass[k]; st.particles.id[i] = u.id[k];
+    }
+  }
+  st.wedge = std::make_shared<const WedgeContacts>(sys, ws);
+  st.virial_zz = virial_zz(st.contact_source());
+  return st;
+}
+
+// The unperturbed state on the wedge: relaxed there (the lattice already is), at rest; the
+// wedge's representatives take its relaxed positions, from which every swelling starts.
+StateSnapshot initial_on_wedge(WedgeSetup& ws, const Particles& p0, const ProtocolParams& params, const Box& box,
+                               const ProtocolObserver& observer, RelaxRecord* record) {
+  for (std::size_t k = 0; k < ws.owned.size(); ++k) {  // unswollen (the setup was found on a swollen copy)
+    ws.owned.radius[k] = p0.radius[ws.orbits.rep[k]];
+    ws.owned.mass[k] = p0.mass[ws.orbits.rep[k]];
+  }
+  System sys(ws.owned, box, params.engine, ws.spec);
+  ProtocolParams damped = params;
+  damped.method = RelaxMethod::damped;
+  *record = relax_with(sys, damped, params.initial_relax, "initial", 0, observer);
+  for (auto& v : sys.particles_mut().velocity) v = {};
+  for (auto& w : sys.particles_mut().omega) w = {};
+  const Particles& q = sys.particles();
+  for (std::size_t k = 0; k < sys.owned_count(); ++k) {  // owned ids are the representatives' order
+    const std::size_t id = std::size_t(q.id[k]);
+    ws.owned.position[id] = q.position[k];
+    ws.owned.velocity[id] = {};
+    ws.owned.omega[id] = {};
+  }
+  return unfolded_snapshot(sys, ws, p0);
+}
+
 // One swollen relaxation on the wedge, unfolded to the full box. The cluster is made of whole
 // shells, so any swelling keeps the orbits: only the representatives' radii and masses change.
+// NEAR_INITIAL: the unperturbed state's contacts that reach the F_app window.
 Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& cluster, double s, const WedgeSetup& wedge,
                        const ProtocolParams& params, const Box& box, int relaxation, const ProtocolObserver& observer,
-                       const ProtocolResult& out, Vec3 centre) {
-  Particles q = p0;
-  swell(q, cluster, s, params.density);
+                       const std::vector<ContactRecord>& near_initial, double cluster_radius, Vec3 centre) {
   WedgeSetup ws = wedge;
-  for (std::size_t k = 0; k < ws.owned.size(); ++k) {
-    ws.owned.radius[k] = q.radius[ws.orbits.rep[k]];
-    ws.owned.mass[k] = q.mass[ws.orbits.rep[k]];
+  {
+    Particles q = p0;
+    swell(q, cluster, s, params.density);
+    for (std::size_t k = 0; k < ws.owned.size(); ++k) {
+      ws.owned.radius[k] = q.radius[ws.orbits.rep[k]];
+      ws.owned.mass[k] = q.mass[ws.orbits.rep[k]];
+    }
   }
   System sys(ws.owned, box, params.engine, ws.spec);
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-  StateSnapshot fin;
-  const Particles u = unfold_particles(sys, ws);  // indexed by id: put back in p0's order
-  fin.particles.resize(u.size());
-  for (std::size_t i = 0; i < p0.size(); ++i) {
-    const std::size_t k = std::size_t(p0.id[i]);
-    fin.particles.position[i] = u.position[k]; fin.particles.velocity[i] = u.velocity[k];
-    fin.particles.omega[i] = u.omega[k]; fin.particles.force[i] = u.force[k]; fin.particles.torque[i] = u.torque[k];
-    fin.particles.radius[i] = u.radius[k]; fin.particles.mass[i] = u.mass[k]; fin.particles.id[i] = u.id[k];
-  }
-  fin.contacts = unfold_contacts(sys, ws);
-  fin.virial_zz = virial_zz(fin.contacts);
-  ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, box, out.cluster_radius, params.apparent);
+  StateSnapshot fin = unfolded_snapshot(sys, ws, p0);
+  const auto near = [&](const ContactRecord& c) {
+    return reaches_apparent_force_window(c, centre, box, cluster_radius, params.apparent);
+  };
+  ApparentForce af = measure_apparent_force(near_initial, fin.contacts_where(near), centre, box, cluster_radius, params.apparent);
   return {std::move(rec), std::move(fin), std::move(af)};
 }
 
@@ -123,45 +183,65 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
 ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
   ProtocolResult out;
   out.box = packing.box;
-  System base(packing.particles, packing.box, params.engine);
-  // the unperturbed state: relaxed (the lattice already is), at rest
-  ProtocolParams damped = params;
-  damped.method = RelaxMethod::damped;
-  out.initial_relax = relax_with(base, damped, params.initial_relax, "initial", 0, observer);
-  for (auto& v : base.particles_mut().velocity) v = {};
-  for (auto& w : base.particles_mut().omega) w = {};
-  out.initial = snapshot(base);
-
-  const Particles& p0 = base.particles();
-  out.c0 = centre_particle(p0, packing.box);
-  out.c0_id = p0.id[out.c0];
-  const auto cluster = swelling_cluster(p0, packing.box, out.c0, params.cluster_radius, params.cluster_fraction);
-  out.cluster_radius = cluster_radius(p0, packing.box, out.c0, cluster);
-  for (std::size_t i : cluster) out.cluster_ids.push_back(p0.id[i]);
-  const Vec3 centre = p0.position[out.c0];
-  const SymmetryChoice sym = choose_symmetry(p0, cluster, packing.box, centre, params);
+  // the source and the group, found on the packing (another engine simulates the full box)
+  out.c0 = centre_particle(packing.particles, packing.box);
+  std::vector<std::size_t> cluster =
+      swelling_cluster(packing.particles, packing.box, out.c0, params.cluster_radius, params.cluster_fraction);
+  Vec3 centre = packing.particles.position[out.c0];
+  SymmetryChoice sym;
+  if (!params.external) sym = choose_symmetry(packing.particles, cluster, packing.box, centre, params);
   out.symmetry = symmetry_name(sym.kind);
   out.symmetry_order = int(SymmetryGroup::make(sym.kind).order());
+  std::optional<System> base;  // the full box's unperturbed engine (none on the wedge)
+  if (sym.wedge) {
+    out.initial = initial_on_wedge(*sym.wedge, packing.particles, params, packing.box, observer, &out.initial_relax);
+  } else {
+    base.emplace(packing.particles, packing.box, params.engine);
+    // the unperturbed state: relaxed (the lattice already is), at rest
+    ProtocolParams damped = params;
+    damped.method = RelaxMethod::damped;
+    out.initial_relax = relax_with(*base, damped, params.initial_relax, "initial", 0, observer);
+    for (auto& v : base->particles_mut().velocity) v = {};
+    for (auto& w : base->particles_mut().omega) w = {};
+    out.initial = snapshot(*base);
+    // the source again on the relaxed state
+    const Particles& p = base->particles();
+    out.c0 = centre_particle(p, packing.box);
+    cluster = swelling_cluster(p, packing.box, out.c0, params.cluster_radius, params.cluster_fraction);
+    centre = p.position[out.c0];
+  }
+  const Particles& p0 = sym.wedge ? packing.particles : base->particles();
+  out.c0_id = p0.id[out.c0];
+  out.cluster_radius = cluster_radius(p0, packing.box, out.c0, cluster);
+  for (std::size_t i : cluster) out.cluster_ids.push_back(p0.id[i]);
   out.owned_particles = sym.wedge ? sym.wedge->owned.size() : p0.size();
+  const auto near = [&](const ContactRecord& c) {
+    return reaches_apparent_force_window(c, centre, packing.box, out.cluster_radius, params.apparent);
+  };
+  std::vector<ContactRecord> near_initial = out.initial.contacts_where(near);
 
   int relaxation = 0;  // the swollen relaxations so far
   auto one = [&](double s) -> Relaxed {
     ++relaxation;
     if (params.external) {
-      ExternalRelaxation x = params.external(base, cluster, s);
+      ExternalRelaxation x = params.external(*base, cluster, s);
       out.initial = std::move(x.initial);  // the other engine's unperturbed state: the response is all its own
-      ApparentForce af = measure_apparent_force(out.initial.contacts, x.final_state.contacts, centre, packing.box,
+      near_initial = out.initial.contacts_where(near);
+      ApparentForce af = measure_apparent_force(near_initial, x.final_state.contacts_where(near), centre, packing.box,
                                                 out.cluster_radius, params.apparent);
       return {std::move(x.relax), std::move(x.final_state), std::move(af)};
     }
-    if (sym.wedge) return relax_on_wedge(p0, cluster, s, *sym.wedge, params, packing.box, relaxation, observer, out, centre);
-    System sys = base;
+    if (sym.wedge)
+      return relax_on_wedge(p0, cluster, s, *sym.wedge, params, packing.box, relaxation, observer, near_initial,
+                            out.cluster_radius, centre);
+    System sys = *base;
     sys.clear_slid();  // the slid record covers this relaxation only
     swell(sys.particles_mut(), cluster, s, params.density);
     sys.invalidate();
     RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
     StateSnapshot fin = snapshot(sys);
-    ApparentForce af = measure_apparent_force(out.initial.contacts, fin.contacts, centre, packing.box, out.cluster_radius, params.apparent);
+    ApparentForce af = measure_apparent_force(near_initial, fin.contacts_where(near), centre, packing.box, out.cluster_radius,
+                                              params.apparent);
     return {std::move(rec), std::move(fin), std::move(af)};
   };
   auto keep = [&](double s, Relaxed&& r) {

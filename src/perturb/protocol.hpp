@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "dem/fire.hpp"
 #include "dem/relaxation.hpp"
 #include "dem/system.hpp"
+#include "dem/unfold.hpp"
 #include "packing/fcc.hpp"
 #include "perturb/apparent_force.hpp"
 
@@ -60,10 +62,23 @@ struct CalibrationIterate {
   bool converged;
 };
 
+// A state of the full box. Its contacts are stored (`contacts`), or, for a symmetry-reduced run,
+// kept as the wedge's and generated on demand (`wedge`; `contacts` then empty): the full list of
+// a 16-million-particle box would not fit beside everything else. Read them through the
+// accessors, which serve both.
 struct StateSnapshot {
   Particles particles;
   std::vector<ContactRecord> contacts;
+  std::shared_ptr<const WedgeContacts> wedge;
   double virial_zz = 0;            // sum over contacts of f_z r_z (k d^2)
+
+  std::size_t contact_count() const { return wedge ? wedge->size() : contacts.size(); }
+  // every contact once (a wedge's in the order it generates them)
+  ContactSource contact_source() const;
+  // the list: `contacts`, or the wedge's unfolded and sorted by (id_i, id_j)
+  std::vector<ContactRecord> contact_list() const;
+  // the contacts PRED keeps, in the order of contact_list()
+  std::vector<ContactRecord> contacts_where(const std::function<bool(const ContactRecord&)>& pred) const;
 };
 
 struct ExternalRelaxation {
@@ -122,5 +137,6 @@ struct ProtocolObserver {
 ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer = {});
 
 double virial_zz(const std::vector<ContactRecord>& contacts);
+double virial_zz(const ContactSource& contacts);
 
 }  // namespace greenpack

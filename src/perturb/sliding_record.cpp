@@ -10,10 +10,11 @@ namespace {
 
 using Pair = std::pair<std::int64_t, std::int64_t>;
 
-std::vector<Pair> sorted_pairs(const std::vector<ContactRecord>& cs) {
+// the source's pairs, sorted and unique; COUNT: how many contacts it gave
+std::vector<Pair> sorted_pairs(const ContactSource& cs, std::size_t* count) {
   std::vector<Pair> out;
-  out.reserve(cs.size());
-  for (const auto& c : cs) out.emplace_back(std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j));
+  cs([&](const ContactRecord& c) { out.emplace_back(std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)); });
+  *count = out.size();
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -32,24 +33,23 @@ std::size_t count_missing(const std::vector<Pair>& a, const std::vector<Pair>& b
 
 }  // namespace
 
-SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
-                             Vec3 c0, const Box& box) {
+SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box) {
   SlidingRecord r;
-  r.contacts_initial = initial.size();
-  r.contacts_final = final_state.size();
-  const std::vector<Pair> a = sorted_pairs(initial), b = sorted_pairs(final_state);
-  r.opened = count_missing(a, b);
-  r.closed = count_missing(b, a);
-  r.radius.reserve(final_state.size());
-  r.slid_flag.reserve(final_state.size());
-  for (const auto& c : final_state) {
+  {
+    const std::vector<Pair> a = sorted_pairs(initial, &r.contacts_initial), b = sorted_pairs(final_state, &r.contacts_final);
+    r.opened = count_missing(a, b);
+    r.closed = count_missing(b, a);
+  }
+  r.radius.reserve(r.contacts_final);
+  r.slid_flag.reserve(r.contacts_final);
+  final_state([&](const ContactRecord& c) {
     // xj is j's image nearest i: the midpoint of the branch, then its image nearest c0
     const Vec3 mid = (c.xi + c.xj) * 0.5;
     const double d = norm(box.min_image(mid, c0));
     r.radius.push_back(d);
     r.slid_flag.push_back(c.slid ? 1 : 0);
     if (c.slid) r.slid_radius.push_back(d);
-  }
+  });
   std::sort(r.slid_radius.begin(), r.slid_radius.end());
   r.slid = r.slid_radius.size();
   r.R_s = slid_radius_quantile(r, 9, 10);

@@ -33,8 +33,11 @@ struct SlidingRecord {
   std::vector<double> slid_radius;      // radii of the slid contacts, ascending
 };
 
-SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
-                             Vec3 c0, const Box& box);
+SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box);
+inline SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
+                                    Vec3 c0, const Box& box) {
+  return sliding_record(source_of(initial), source_of(final_state), c0, box);
+}
 
 // The smallest radius within which at least num/den of the slid contacts lie (NaN if none slid).
 double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t den);

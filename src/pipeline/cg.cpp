@@ -5,6 +5,7 @@
 #include <fstream>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,7 @@
 #include "io/json_file.hpp"
 #include "io/run_record.hpp"
 #include "io/lammps.hpp"
+#include "dem/symmetry.hpp"
 
 namespace greenpack {
 
@@ -108,7 +110,14 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
     states = {{&final_, +1.0}};
     if (stem == "response") states.push_back({&initial, -1.0});
   }
-  nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem);
+  // a symmetry-reduced run's contacts have its group about c0: the field deposits the wedge as
+  // the run did (the same field, bit for bit)
+  std::optional<WedgeGeometry> group;
+  if (!run_dir.empty() && fs::exists(fs::path(run_dir) / "run.json")) {
+    const RunRecord rec = read_run_record(run_dir);
+    if (!rec.error && rec.symmetry != "full") group.emplace(parse_symmetry(rec.symmetry), box, rec.centre_position);
+  }
+  nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem, nullptr, group ? &*group : nullptr);
   j["version"] = version;
   j["inputs"] = inputs;
   j["field"] = stem == "response" ? "sigma_f - sigma_i" : "sigma";

@@ -1,5 +1,7 @@
 #include "pipeline/cg_step.hpp"
 
+#include "cg/symmetric_fill.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -68,7 +70,18 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
   if (s.method == "fft") {
     FftParams fp = s.fft;
     fp.symmetry = symmetry;
-    f = fft_stress(states, box, s.components, fp, &tm);
+    // on a wedge, the components the group mixes the asked ones with are deposited too (the
+    // wedge's fill needs them: 3 components from 1/48 of the branches beat 1 from all), then dropped
+    const std::vector<StressComponent> comps = symmetry ? component_closure(s.components, symmetry->group.kind) : s.components;
+    f = fft_stress(states, box, comps, fp, &tm);
+    if (comps != s.components) {
+      StressField asked;
+      asked.grid = f.grid;
+      asked.width = f.width;
+      asked.components = s.components;
+      for (StressComponent c : s.components) asked.data.push_back(std::move(f.data[std::size_t(std::find(comps.begin(), comps.end(), c) - comps.begin())]));
+      f = std::move(asked);
+    }
   } else {
     std::vector<std::pair<const std::vector<ContactRecord>*, double>> st;
     for (const auto& x : states) st.push_back({x.contacts, x.sign});

@@ -14,6 +14,7 @@
 #include "pipeline/commands.hpp"
 #include "pipeline/analysis_step.hpp"
 #include "pipeline/cg_step.hpp"
+#include "cg/symmetric_fill.hpp"
 #include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -87,13 +88,13 @@ void write_state_vtu(const std::string& path, const StateSnapshot& state, const 
   std::vector<double> count(n, 0.0), fsum(n, 0.0);
   std::vector<std::size_t> index_of(n);
   for (std::size_t i = 0; i < n; ++i) index_of[p.id[i]] = i;
-  for (const auto& c : state.contacts) {
+  state.contact_source()([&](const ContactRecord& c) {
     const double fn = norm(c.normal_force);
     for (std::int64_t id : {c.id_i, c.id_j}) {
       count[index_of[id]] += 1;
       fsum[index_of[id]] += fn;
     }
-  }
+  });
   VtuArray id{"id", 1, {}, true}, radius{"radius", 1, {}}, disp{"displacement", 3, {}}, rel{"displacement_relative", 1, {}},
       contacts{"contacts", 1, count, true}, force{"force", 3, {}}, normal{"normal_force_sum", 1, fsum};
   double mean = 0;
@@ -143,8 +144,8 @@ std::string run_headline(const Config& cfg, const ProtocolParams& pp, std::size_
 std::vector<std::string> write_state_files(const Config& cfg, const ProtocolResult& r, const std::filesystem::path& dir) {
   std::vector<std::string> files;
   if (cfg.output.contacts) {
-    write_contacts((dir / "initial.contacts").string(), r.initial.contacts, r.box);
-    write_contacts((dir / "final.contacts").string(), r.final_state.contacts, r.box);
+    write_contacts((dir / "initial.contacts").string(), r.initial.contact_list(), r.box);
+    write_contacts((dir / "final.contacts").string(), r.final_state.contact_list(), r.box);
     files.insert(files.end(), {"initial.contacts", "final.contacts"});
   }
   if (cfg.output.vtu) {
@@ -156,6 +157,20 @@ std::vector<std::string> write_state_files(const Config& cfg, const ProtocolResu
   write_displacement_slab((dir / "displacement_slab.csv").string(), r.final_state, r.initial, r.box, centre_position(r));
   files.insert(files.end(), {"displacement_slab.csv", "log.txt"});
   return files;
+}
+
+double longest_branch(const StateSnapshot& st) {
+  double longest = 0;
+  st.contact_source()([&](const ContactRecord& c) { longest = std::max(longest, norm(c.xi - c.xj)); });
+  return longest;
+}
+
+// The contacts of a state the field needs: on the wedge, when the FFT deposit takes only the
+// branches that reach it (deposits_wedge_only, decided with the longest branch of both states),
+// those -- 1/48 of the list or so, and the same field as from all of them -- else the whole list.
+std::vector<ContactRecord> field_contacts(const StateSnapshot& st, const FftParams& fp, bool wedge_only, const Box& box) {
+  if (!st.wedge || !wedge_only) return st.contact_list();
+  return st.contacts_where([&](const ContactRecord& c) { return reaches_wedge(c, fp, box); });
 }
 
 // What the field and analysis stages give the record.
@@ -177,10 +192,19 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
   // symmetry keeps in place): the field deposits the wedge only
   std::optional<WedgeGeometry> group;
   if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
-  out.cg_record = coarse_grain_step({{&r.final_state.contacts, +1.0}, {&r.initial.contacts, -1.0}}, r.box, settings.cg,
-                                    dir.string(), "response", &field, group ? &*group : nullptr);
+  {
+    CgSettings cg = settings.cg;
+    cg.fft.longest_branch = std::max(longest_branch(r.final_state), longest_branch(r.initial));
+    FftParams fp = cg.fft;
+    fp.symmetry = group ? &*group : nullptr;
+    const bool wedge_only = cg.method == "fft" && group &&
+                            deposits_wedge_only(fp, r.box, component_closure(cg.components, group->group.kind), cg.fft.longest_branch);
+    const std::vector<ContactRecord> fin = field_contacts(r.final_state, fp, wedge_only, r.box),
+                                     ini = field_contacts(r.initial, fp, wedge_only, r.box);
+    out.cg_record = coarse_grain_step({{&fin, +1.0}, {&ini, -1.0}}, r.box, cg, dir.string(), "response", &field, fp.symmetry);
+  }
   out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.sliding = sliding_record(r.initial.contacts, r.final_state.contacts, c0, r.box);
+  out.sliding = sliding_record(r.initial.contact_source(), r.final_state.contact_source(), c0, r.box);
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force};
     set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
@@ -218,8 +242,8 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   rec.simulated_particles = r.owned_particles;
   rec.packing_source = packing_source;
   rec.box_length = r.box.length;
-  rec.contacts_initial = r.initial.contacts.size();
-  rec.contacts_final = r.final_state.contacts.size();
+  rec.contacts_initial = r.initial.contact_count();
+  rec.contacts_final = r.final_state.contact_count();
   rec.centre_position = centre_position(r);
   rec.cg = std::move(st.cg_record);
   rec.analysis = std::move(st.analysis);

@@ -18,6 +18,8 @@
 #include "packing/compression.hpp"
 #include "packing/disorder.hpp"
 
+#include "cg/symmetric_fill.hpp"
+
 namespace greenpack {
 
 double reference_pair_mass(const Config& c) { return 0.5 * (c.contact.density * pi / 6.0); }
@@ -47,12 +49,29 @@ int grid_side(const Config& c) { return make_grid(Box{box_length(c)}, c.cg.spaci
 
 }  // namespace
 
+// Whether a run of C will be symmetry-reduced (packing.symmetry auto or a group, the perfect
+// lattice, greenpack's engine): the estimate's premise; the run itself checks the state.
+bool runs_on_wedge(const Config& c) {
+  return c.packing.symmetry != "full" && c.engine.name == "native" && c.packing.protocol == "lattice" && c.packing.jitter == 0 &&
+         c.packing.polydispersity == 0 && c.packing.vacancies == 0;
+}
+
+// Measured (peak RSS of `greenpack run`): the full box costs ~4 kB per particle (the engine, its
+// contact list and both states' contact lists); on the wedge ~1 kB (the full box's particle arrays
+// of the packing and both states, the sliding record's pairs; the wedge's engine and contacts
+// are 1/48 of that). The field: its deposited components and the analysis's reference, with the
+// FFT's padding.
 std::uint64_t estimated_peak_memory(const Config& c, bool field) {
-  double bytes = 64e6 + 4096.0 * particle_count(c);
+  const bool wedge = field && runs_on_wedge(c);
+  // on the wedge the contact files unfold one state's list at a time (~6 contacts of 120 B per
+  // particle), the .vtu files their per-particle arrays
+  const double per_particle = wedge ? 1000.0 + (c.output.contacts ? 800.0 : 0.0) + (c.output.vtu ? 300.0 : 0.0) : 4096.0;
+  double bytes = 64e6 + per_particle * particle_count(c);
   if (field && c.cg.method != "none") {
     const double side = std::ceil(box_length(c) / c.cg.spacing);
-    // six double components, and the analysis's dilatation reference (one more) beside them
-    bytes += 56.0 * side * side * side;
+    std::vector<StressComponent> comps = cg_settings(c).components;
+    if (wedge) comps = component_closure(comps, c.packing.symmetry == "octant" ? SymmetryKind::octant : SymmetryKind::cubic);
+    bytes += 8.0 * double(comps.size() + 1) * 1.05 * side * side * side;
   }
   return std::uint64_t(bytes);
 }
