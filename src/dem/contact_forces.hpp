@@ -23,6 +23,11 @@ struct ContactRecord {
 
 std::vector<ContactRecord> contact_forces(const System& s);
 
+// The order of an unfolded contact list: by (id_i, id_j).
+inline bool in_pair_order(const ContactRecord& a, const ContactRecord& b) {
+  return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
+}
+
 // A stream of contacts: a source calls the visitor once per contact (the full box's contacts of a
 // symmetry-reduced state are generated this way instead of stored; dem/unfold.hpp).
 using ContactVisitor = std::function<void(const ContactRecord&)>;

@@ -113,9 +113,7 @@ std::vector<ContactRecord> WedgeContacts::unfolded() const {
   std::vector<ContactRecord> all;
   all.reserve(count_);
   for_each([&](const ContactRecord& r) { all.push_back(r); });
-  std::sort(all.begin(), all.end(), [](const ContactRecord& a, const ContactRecord& b) {
-    return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
-  });
+  std::sort(all.begin(), all.end(), in_pair_order);
   for (std::size_t k = 1; k < all.size(); ++k)
     if (all[k].id_i == all[k - 1].id_i && all[k].id_j == all[k - 1].id_j)
       throw Error("unfold: contact " + std::to_string(all[k].id_i) + "-" + std::to_string(all[k].id_j) +

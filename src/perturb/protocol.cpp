@@ -41,9 +41,7 @@ std::vector<ContactRecord> StateSnapshot::contacts_where(const std::function<boo
     if (pred(c)) out.push_back(c);
   });
   if (wedge)  // the order of the unfolded list
-    std::sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {
-      return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
-    });
+    std::sort(out.begin(), out.end(), in_pair_order);
   return out;
 }
 
