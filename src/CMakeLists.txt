@@ -62,6 +62,7 @@ add_library(greenpack
   pipeline/cg_step.cpp
   pipeline/analysis_step.cpp
   pipeline/run.cpp
+  pipeline/state_files.cpp
   pipeline/run_progress.cpp
   pipeline/simulate.cpp
   pipeline/sweep.cpp

@@ -108,6 +108,16 @@ SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_
 
 using Relaxed = std::tuple<RelaxRecord, StateSnapshot, ApparentForce>;
 
+// The unperturbed state of the full box: relaxed (the lattice already is), at rest.
+StateSnapshot initial_on_full_box(System& base, const ProtocolParams& params, const ProtocolObserver& observer, RelaxRecord* record) {
+  ProtocolParams damped = params;
+  damped.method = RelaxMethod::damped;
+  *record = relax_with(base, damped, params.initial_relax, "initial", 0, observer);
+  for (auto& v : base.particles_mut().velocity) v = {};
+  for (auto& w : base.particles_mut().omega) w = {};
+  return snapshot(base);
+}
+
 // A wedge engine's state as the full box's: the particles unfolded and put in p0's order, the
 // contacts kept as the wedge's (generated on demand).
 StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws, const Particles& p0) {
@@ -176,6 +186,26 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
   return {std::move(rec), std::move(fin), std::move(af)};
 }
 
+// The calibration of the swelling to the target F_app: secant steps on F_app(s) from the first
+// relaxation, F_app(0) = 0 as the point before it; RELAX relaxes at s and keeps the result in OUT.
+void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::function<void(double)>& relax) {
+  const double T = params.force_target;
+  out.calibrated = false;
+  double s_prev = 0, f_prev = 0;  // F_app(0) = 0: the first secant step is the linear estimate
+  for (int it = 0; it < params.max_calibration; ++it) {
+    const double s = out.swelling, f = out.apparent.apparent_force;
+    if (std::fabs(f - T) <= params.force_tolerance * T) { out.calibrated = true; break; }
+    if (f == f_prev) break;  // no information: stop, recorded as not calibrated
+    double s_next = s - (f - T) * (s - s_prev) / (f - f_prev);
+    if (!(s_next > 0)) s_next = 0.5 * s;
+    s_prev = s;
+    f_prev = f;
+    relax(s_next);
+  }
+  const double f = out.apparent.apparent_force;
+  if (std::fabs(f - T) <= params.force_tolerance * T) out.calibrated = true;
+}
+
 }  // namespace
 
 ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
@@ -195,13 +225,7 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
     out.initial = initial_on_wedge(*sym.wedge, packing.particles, params, packing.box, observer, &out.initial_relax);
   } else {
     base.emplace(packing.particles, packing.box, params.engine);
-    // the unperturbed state: relaxed (the lattice already is), at rest
-    ProtocolParams damped = params;
-    damped.method = RelaxMethod::damped;
-    out.initial_relax = relax_with(*base, damped, params.initial_relax, "initial", 0, observer);
-    for (auto& v : base->particles_mut().velocity) v = {};
-    for (auto& w : base->particles_mut().omega) w = {};
-    out.initial = snapshot(*base);
+    out.initial = initial_on_full_box(*base, params, observer, &out.initial_relax);
     // the source again on the relaxed state
     const Particles& p = base->particles();
     out.c0 = centre_particle(p, packing.box);
@@ -254,23 +278,7 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
   };
 
   keep(params.swelling, one(params.swelling));
-  if (params.force_target > 0) {
-    const double T = params.force_target;
-    out.calibrated = false;
-    double s_prev = 0, f_prev = 0;  // F_app(0) = 0: the first secant step is the linear estimate
-    for (int it = 0; it < params.max_calibration; ++it) {
-      const double s = out.swelling, f = out.apparent.apparent_force;
-      if (std::fabs(f - T) <= params.force_tolerance * T) { out.calibrated = true; break; }
-      if (f == f_prev) break;  // no information: stop, recorded as not calibrated
-      double s_next = s - (f - T) * (s - s_prev) / (f - f_prev);
-      if (!(s_next > 0)) s_next = 0.5 * s;
-      s_prev = s;
-      f_prev = f;
-      keep(s_next, one(s_next));
-    }
-    const double f = out.apparent.apparent_force;
-    if (std::fabs(f - T) <= params.force_tolerance * T) out.calibrated = true;
-  }
+  if (params.force_target > 0) calibrate(out, params, [&](double s) { keep(s, one(s)); });
   return out;
 }
 

@@ -46,6 +46,15 @@ void update_run_record(const std::string& run_dir, const nlohmann::json& j, cons
   }
 }
 
+// A symmetry-reduced run's contacts have its group about c0 (run.json): with it the field
+// deposits the wedge as the run did, the same field bit for bit. None for a full-box run.
+std::optional<WedgeGeometry> recorded_group(const std::string& run_dir, const Box& box) {
+  if (!std::filesystem::exists(std::filesystem::path(run_dir) / "run.json")) return std::nullopt;
+  const RunRecord rec = read_run_record(run_dir);
+  if (rec.error || rec.symmetry == "full") return std::nullopt;
+  return WedgeGeometry(parse_symmetry(rec.symmetry), box, rec.centre_position);
+}
+
 }  // namespace
 
 int cg_command(const std::string& run_dir, const std::vector<std::string>& lammps,
@@ -110,13 +119,7 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
     states = {{&final_, +1.0}};
     if (stem == "response") states.push_back({&initial, -1.0});
   }
-  // a symmetry-reduced run's contacts have its group about c0: the field deposits the wedge as
-  // the run did (the same field, bit for bit)
-  std::optional<WedgeGeometry> group;
-  if (!run_dir.empty() && fs::exists(fs::path(run_dir) / "run.json")) {
-    const RunRecord rec = read_run_record(run_dir);
-    if (!rec.error && rec.symmetry != "full") group.emplace(parse_symmetry(rec.symmetry), box, rec.centre_position);
-  }
+  const std::optional<WedgeGeometry> group = run_dir.empty() ? std::nullopt : recorded_group(run_dir, box);
   nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem, nullptr, group ? &*group : nullptr);
   j["version"] = version;
   j["inputs"] = inputs;

@@ -60,6 +60,29 @@ CgSettings cg_settings(const Config& cfg) {
   return s;
 }
 
+namespace {
+
+// The FFT field of the asked components. On a wedge the components the group mixes them with are
+// deposited too (the wedge's fill needs them: 3 components from 1/48 of the branches beat 1 from
+// all), then dropped.
+StressField fft_field(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s, const WedgeGeometry* symmetry,
+                      FftTimings* tm) {
+  FftParams fp = s.fft;
+  fp.symmetry = symmetry;
+  const std::vector<StressComponent> comps = symmetry ? component_closure(s.components, symmetry->group.kind) : s.components;
+  StressField f = fft_stress(states, box, comps, fp, tm);
+  if (comps == s.components) return f;
+  StressField asked;
+  asked.grid = f.grid;
+  asked.width = f.width;
+  asked.components = s.components;
+  for (StressComponent c : s.components)
+    asked.data.push_back(std::move(f.data[std::size_t(std::find(comps.begin(), comps.end(), c) - comps.begin())]));
+  return asked;
+}
+
+}  // namespace
+
 nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s,
                                  const std::string& dir, const std::string& stem, StressField* out,
                                  const WedgeGeometry* symmetry) {
@@ -68,20 +91,7 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
   StressField f;
   FftTimings tm;
   if (s.method == "fft") {
-    FftParams fp = s.fft;
-    fp.symmetry = symmetry;
-    // on a wedge, the components the group mixes the asked ones with are deposited too (the
-    // wedge's fill needs them: 3 components from 1/48 of the branches beat 1 from all), then dropped
-    const std::vector<StressComponent> comps = symmetry ? component_closure(s.components, symmetry->group.kind) : s.components;
-    f = fft_stress(states, box, comps, fp, &tm);
-    if (comps != s.components) {
-      StressField asked;
-      asked.grid = f.grid;
-      asked.width = f.width;
-      asked.components = s.components;
-      for (StressComponent c : s.components) asked.data.push_back(std::move(f.data[std::size_t(std::find(comps.begin(), comps.end(), c) - comps.begin())]));
-      f = std::move(asked);
-    }
+    f = fft_field(states, box, s, symmetry, &tm);
   } else {
     std::vector<std::pair<const std::vector<ContactRecord>*, double>> st;
     for (const auto& x : states) st.push_back({x.contacts, x.sign});
