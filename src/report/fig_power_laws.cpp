@@ -78,7 +78,7 @@ void Report::fig12_power_laws() {
   std::string body = "set multiplot layout 2,3 spacing 0.09,0.16\nset logscale xy\nset xlabel '{/Symbol m} (dimensionless)'\n" + xrange +
                      "set xtics (" + log_tics(mlo / 1.4, mhi * 1.4) + ")\nset format y '%g'\n" +
                      "set key inside bottom left box opaque font ',8' samplen 2\nset autoscale yfix\n"
-                     "set offsets 0, 0, graph 0.06, graph 0.6\n",  // room below the data, falling with mu, for the boxed key
+                     "set offsets 0, 0, graph 0.06, graph 0.32\n",  // room below the data, falling with mu, for the boxed key
               ftext;
   for (const auto& pn : panels) {
     // points: mu value used-in-fit box-limited, one block per F_app; fit lines over their windows, one block per valid fit
