@@ -497,7 +497,9 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
   const ProtocolResult r = run_protocol(pk, pp);
   ASSERT_EQ(r.symmetry, "cubic");
   const Vec3 c0 = r.initial.particles.position[r.c0];
-  const std::vector<ContactRecord> fin = r.final_state.contact_list(), ini = r.initial.contact_list();
+  std::vector<ContactRecord> fin_list, ini_list;
+  const std::vector<ContactRecord>& fin = r.final_state.contact_list(fin_list);
+  const std::vector<ContactRecord>& ini = r.initial.contact_list(ini_list);
   const std::vector<SignedContacts> states = {{&fin, +1.0}, {&ini, -1.0}};
   FftParams fp;
   fp.spacing = 0.25;
@@ -531,10 +533,11 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
       for (const auto& c : *list) longest = std::max(longest, norm(c.xi - c.xj));
     ASSERT_TRUE(deposits_wedge_only(fp, r.box, all, longest));
     std::vector<ContactRecord> fin_near, ini_near;
+    const WedgeReach reaches = wedge_reach(fp, r.box);
     for (const auto& c : fin)
-      if (reaches_wedge(c, fp, r.box)) fin_near.push_back(c);
+      if (reaches(c)) fin_near.push_back(c);
     for (const auto& c : ini)
-      if (reaches_wedge(c, fp, r.box)) ini_near.push_back(c);
+      if (reaches(c)) ini_near.push_back(c);
     EXPECT_LT(fin_near.size(), fin.size());
     FftParams fq = fp;
     fq.longest_branch = longest;

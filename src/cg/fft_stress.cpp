@@ -232,13 +232,10 @@ void smooth_in_fourier(std::vector<AlignedVector<double>>& grids, const CgGrid& 
 
 }  // namespace
 
-namespace {
-// how far from the closed wedge a branch's spline footprint reaches: a node takes weight from
-// points within p/2 nodes per axis
-double wedge_reach(const FftParams& params, const Box& box) {
-  return std::sqrt(3.0) * 0.5 * params.spline_order * make_grid(box, params.spacing).spacing() + 1e-6;
+// A node takes weight from points within p/2 nodes per axis.
+WedgeReach wedge_reach(const FftParams& params, const Box& box) {
+  return {params.symmetry, std::sqrt(3.0) * 0.5 * params.spline_order * make_grid(box, params.spacing).spacing() + 1e-6};
 }
-}  // namespace
 
 // The wedge's distance function is 1-Lipschitz, so a branch whose nearer end lies farther than
 // the reach plus half its length contributes nothing to a node of the closed wedge. (The
@@ -246,13 +243,12 @@ double wedge_reach(const FftParams& params, const Box& box) {
 // deposited, which the fill does not mind.)
 bool deposits_wedge_only(const FftParams& params, const Box& box, const std::vector<StressComponent>& components, double longest) {
   return params.symmetry && components_closed(components, params.symmetry->group.kind) &&
-         wedge_reach(params, box) + longest < 0.25 * box.length;
+         wedge_reach(params, box).reach + longest < 0.25 * box.length;
 }
 
-bool reaches_wedge(const ContactRecord& c, const FftParams& params, const Box& box) {
-  const WedgeGeometry& w = *params.symmetry;
-  const double near = std::min(w.outside(w.offset(c.xi)), w.outside(w.offset(c.xj)));
-  return !(near > wedge_reach(params, box) + 0.5 * norm(c.xi - c.xj));
+bool WedgeReach::operator()(const ContactRecord& c) const {
+  const double near = std::min(wedge->outside(wedge->offset(c.xi)), wedge->outside(wedge->offset(c.xj)));
+  return !(near > reach + 0.5 * norm(c.xi - c.xj));
 }
 
 StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
@@ -282,11 +278,12 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
     fill = grid_wedge(grid, *params.symmetry);
   // every branch of every state, in order, with its sign; with the fill only
   // those that reach the wedge (deposits_wedge_only)
-  const bool select = deposits_wedge_only(params, box, components, longest);
+  std::optional<WedgeReach> select;
+  if (deposits_wedge_only(params, box, components, longest)) select = wedge_reach(params, box);
   std::vector<std::pair<const ContactRecord*, double>> lines;
   for (const auto& st : states)
     for (const auto& c : *st.contacts)
-      if (!select || reaches_wedge(c, params, box)) lines.push_back({&c, st.sign});
+      if (!select || (*select)(c)) lines.push_back({&c, st.sign});
 
   const SlabOrder so = slab_order(lines, n, h, p);
   const int slabs = so.slabs;

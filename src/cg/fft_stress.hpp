@@ -50,7 +50,13 @@ struct SignedContacts {
 // test it applies to each branch. A caller holding the contacts as a stream passes fft_stress
 // those that pass it (with params.longest_branch): the same field, bit for bit, as from all.
 bool deposits_wedge_only(const FftParams& params, const Box& box, const std::vector<StressComponent>& components, double longest);
-bool reaches_wedge(const ContactRecord& c, const FftParams& params, const Box& box);
+// The per-branch test, made once for a grid (its reach costs a grid size), then applied to each branch.
+struct WedgeReach {
+  const WedgeGeometry* wedge;
+  double reach;  // how far from the closed wedge a branch's spline footprint reaches
+  bool operator()(const ContactRecord& c) const;
+};
+WedgeReach wedge_reach(const FftParams& params, const Box& box);  // params.symmetry must be set
 
 // The automatic line_points: 5 for branches up to 1.33 w, 6 for 2 w
 // (measured error against the direct method: 1.4e-7 and 2.4e-7 of the

@@ -40,10 +40,9 @@ Crossing crossing(const std::vector<ContactRecord>& cs, Vec3 c0, const Box& box,
   return out;
 }
 
-}  // namespace
-
-namespace {
+// the spheres of the F_app window
 int window_spheres(const ApparentForceParams& params) { return int(std::lround((params.outer - params.inner) / params.step)) + 1; }
+
 }  // namespace
 
 bool reaches_apparent_force_window(const ContactRecord& c, Vec3 c0, const Box& box, double cluster_radius,

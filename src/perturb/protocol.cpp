@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <tuple>
+#include <utility>
 
 #include "core/error.hpp"
 #include "dem/symmetry.hpp"
@@ -33,7 +33,11 @@ ContactSource StateSnapshot::contact_source() const {
   return source_of(contacts);
 }
 
-std::vector<ContactRecord> StateSnapshot::contact_list() const { return wedge ? wedge->unfolded() : contacts; }
+const std::vector<ContactRecord>& StateSnapshot::contact_list(std::vector<ContactRecord>& storage) const {
+  if (!wedge) return contacts;
+  storage = wedge->unfolded();
+  return storage;
+}
 
 std::vector<ContactRecord> StateSnapshot::contacts_where(const std::function<bool(const ContactRecord&)>& pred) const {
   std::vector<ContactRecord> out;
@@ -106,7 +110,7 @@ SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_
   return out;
 }
 
-using Relaxed = std::tuple<RelaxRecord, StateSnapshot, ApparentForce>;
+using Relaxed = std::pair<RelaxRecord, StateSnapshot>;
 
 // The unperturbed state of the full box: relaxed (the lattice already is), at rest.
 StateSnapshot initial_on_full_box(System& base, const ProtocolParams& params, const ProtocolObserver& observer, RelaxRecord* record) {
@@ -163,10 +167,8 @@ StateSnapshot initial_on_wedge(WedgeSetup& ws, const Particles& p0, const Protoc
 
 // One swollen relaxation on the wedge, unfolded to the full box. The cluster is made of whole
 // shells, so any swelling keeps the orbits: only the representatives' radii and masses change.
-// NEAR_INITIAL: the unperturbed state's contacts that reach the F_app window.
 Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& cluster, double s, const WedgeSetup& wedge,
-                       const ProtocolParams& params, const Box& box, int relaxation, const ProtocolObserver& observer,
-                       const std::vector<ContactRecord>& near_initial, double cluster_radius, Vec3 centre) {
+                       const ProtocolParams& params, const Box& box, int relaxation, const ProtocolObserver& observer) {
   WedgeSetup ws = wedge;
   {
     Particles q = p0;
@@ -178,12 +180,7 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
   }
   System sys(ws.owned, box, params.engine, ws.spec);
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-  StateSnapshot fin = unfolded_snapshot(sys, ws, p0);
-  const auto near = [&](const ContactRecord& c) {
-    return reaches_apparent_force_window(c, centre, box, cluster_radius, params.apparent);
-  };
-  ApparentForce af = measure_apparent_force(near_initial, fin.contacts_where(near), centre, box, cluster_radius, params.apparent);
-  return {std::move(rec), std::move(fin), std::move(af)};
+  return {std::move(rec), unfolded_snapshot(sys, ws, p0)};
 }
 
 // The calibration of the swelling to the target F_app: secant steps on F_app(s) from the first
@@ -249,28 +246,23 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
       ExternalRelaxation x = params.external(*base, cluster, s);
       out.initial = std::move(x.initial);  // the other engine's unperturbed state: the response is all its own
       near_initial = out.initial.contacts_where(near);
-      ApparentForce af = measure_apparent_force(near_initial, x.final_state.contacts_where(near), centre, packing.box,
-                                                out.cluster_radius, params.apparent);
-      return {std::move(x.relax), std::move(x.final_state), std::move(af)};
+      return {std::move(x.relax), std::move(x.final_state)};
     }
-    if (sym.wedge)
-      return relax_on_wedge(p0, cluster, s, *sym.wedge, params, packing.box, relaxation, observer, near_initial,
-                            out.cluster_radius, centre);
+    if (sym.wedge) return relax_on_wedge(p0, cluster, s, *sym.wedge, params, packing.box, relaxation, observer);
     System sys = *base;
     sys.clear_slid();  // the slid record covers this relaxation only
     swell(sys.particles_mut(), cluster, s, params.density);
     sys.invalidate();
     RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-    StateSnapshot fin = snapshot(sys);
-    ApparentForce af = measure_apparent_force(near_initial, fin.contacts_where(near), centre, packing.box, out.cluster_radius,
-                                              params.apparent);
-    return {std::move(rec), std::move(fin), std::move(af)};
+    return {std::move(rec), snapshot(sys)};
   };
+  // a relaxation's result kept, with its F_app (from the contacts that reach the window)
   auto keep = [&](double s, Relaxed&& r) {
     out.swelling = s;
-    out.relax = std::move(std::get<0>(r));
-    out.final_state = std::move(std::get<1>(r));
-    out.apparent = std::move(std::get<2>(r));
+    out.relax = std::move(r.first);
+    out.final_state = std::move(r.second);
+    out.apparent = measure_apparent_force(near_initial, out.final_state.contacts_where(near), centre, packing.box,
+                                          out.cluster_radius, params.apparent);
     out.calibration.push_back({s, out.apparent.apparent_force, out.relax.steps, out.relax.converged});
     if (observer.on_relaxed)
       observer.on_relaxed({relaxation, params.force_target > 0 ? params.max_calibration + 1 : 1, s, out.apparent.apparent_force,

@@ -26,10 +26,9 @@ namespace {
 
 // After greenpack cg rewrote a run's own response field: run.json's field record follows, and
 // the analysis is made again (or removed, when the new field has no sigma_zz in response.npy).
-void update_run_record(const std::string& run_dir, const nlohmann::json& j, const CgSettings& s) {
+void update_run_record(const std::string& run_dir, RunRecord run, const nlohmann::json& j, const CgSettings& s) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  RunRecord run = read_run_record(run_dir);
   run.cg = j;
   run.cg.erase("inputs");
   const bool zz = std::find(s.components.begin(), s.components.end(), StressComponent::zz) != s.components.end();
@@ -48,11 +47,9 @@ void update_run_record(const std::string& run_dir, const nlohmann::json& j, cons
 
 // A symmetry-reduced run's contacts have its group about c0 (run.json): with it the field
 // deposits the wedge as the run did, the same field bit for bit. None for a full-box run.
-std::optional<WedgeGeometry> recorded_group(const std::string& run_dir, const Box& box) {
-  if (!std::filesystem::exists(std::filesystem::path(run_dir) / "run.json")) return std::nullopt;
-  const RunRecord rec = read_run_record(run_dir);
-  if (rec.error || rec.symmetry == "full") return std::nullopt;
-  return WedgeGeometry(parse_symmetry(rec.symmetry), box, rec.centre_position);
+std::optional<WedgeGeometry> recorded_group(const std::optional<RunRecord>& rec, const Box& box) {
+  if (!rec || rec->error || rec->symmetry == "full") return std::nullopt;
+  return WedgeGeometry(parse_symmetry(rec->symmetry), box, rec->centre_position);
 }
 
 }  // namespace
@@ -119,7 +116,10 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
     states = {{&final_, +1.0}};
     if (stem == "response") states.push_back({&initial, -1.0});
   }
-  const std::optional<WedgeGeometry> group = run_dir.empty() ? std::nullopt : recorded_group(run_dir, box);
+  // the run's record, read once: its group for the deposit, and updated below when its own field is replaced
+  std::optional<RunRecord> run;
+  if (!run_dir.empty() && fs::exists(fs::path(run_dir) / "run.json")) run = read_run_record(run_dir);
+  const std::optional<WedgeGeometry> group = recorded_group(run, box);
   nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem, nullptr, group ? &*group : nullptr);
   j["version"] = version;
   j["inputs"] = inputs;
@@ -128,8 +128,8 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
   j["config"] = cfg.to_json()["cg"];
   write_json_file((fs::path(out_dir) / (stem + ".json")).string(), j);
   std::error_code ec;
-  if (!run_dir.empty() && stem == "response" && fs::equivalent(out_dir, run_dir, ec) && fs::exists(fs::path(run_dir) / "run.json"))
-    update_run_record(run_dir, j, s);  // the run's own field was replaced: its record and its analysis follow, never stale
+  if (run && stem == "response" && fs::equivalent(out_dir, run_dir, ec))
+    update_run_record(run_dir, std::move(*run), j, s);  // the run's own field was replaced: its record and its analysis follow, never stale
   std::printf("greenpack cg: %s on a %d^3 grid (spacing %.4g, w = %g), %zu components, %.2f s\n  record: %s\n",
               j["field"].get<std::string>().c_str(), j["grid"]["points_per_side"].get<int>(),
               j["grid"]["spacing"].get<double>(), s.fft.width, s.components.size(),

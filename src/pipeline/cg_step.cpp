@@ -60,6 +60,10 @@ CgSettings cg_settings(const Config& cfg) {
   return s;
 }
 
+std::vector<StressComponent> deposited_components(const CgSettings& s, const WedgeGeometry* symmetry) {
+  return symmetry && s.method == "fft" ? component_closure(s.components, symmetry->group.kind) : s.components;
+}
+
 namespace {
 
 // The FFT field of the asked components. On a wedge the components the group mixes them with are
@@ -69,7 +73,7 @@ StressField fft_field(const std::vector<SignedContacts>& states, const Box& box,
                       FftTimings* tm) {
   FftParams fp = s.fft;
   fp.symmetry = symmetry;
-  const std::vector<StressComponent> comps = symmetry ? component_closure(s.components, symmetry->group.kind) : s.components;
+  const std::vector<StressComponent> comps = deposited_components(s, symmetry);
   StressField f = fft_stress(states, box, comps, fp, tm);
   if (comps == s.components) return f;
   StressField asked;

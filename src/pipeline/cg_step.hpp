@@ -27,6 +27,10 @@ struct CgSettings {
 // Errors name the cg.* key at fault.
 CgSettings cg_settings(const Config& cfg);
 
+// The components the field deposits: the asked ones, and on a wedge with the FFT method those
+// the group mixes them with (its fill needs them; they are dropped after the transform).
+std::vector<StressComponent> deposited_components(const CgSettings& s, const WedgeGeometry* symmetry);
+
 // Computes the field of the signed states and writes DIR/STEM.vti, .npy (as
 // chosen); returns the record for run.json / STEM.json. `field` receives the
 // field if not null. `symmetry`: the point group the contacts are known to

@@ -14,7 +14,6 @@
 #include "pipeline/commands.hpp"
 #include "pipeline/analysis_step.hpp"
 #include "pipeline/cg_step.hpp"
-#include "cg/symmetric_fill.hpp"
 #include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -68,14 +67,6 @@ double longest_branch(const StateSnapshot& st) {
   return longest;
 }
 
-// The contacts of a state the field needs: on the wedge, when the FFT deposit takes only the
-// branches that reach it (deposits_wedge_only, decided with the longest branch of both states),
-// those -- 1/48 of the list or so, and the same field as from all of them -- else the whole list.
-std::vector<ContactRecord> field_contacts(const StateSnapshot& st, const FftParams& fp, bool wedge_only, const Box& box) {
-  if (!st.wedge || !wedge_only) return st.contact_list();
-  return st.contacts_where([&](const ContactRecord& c) { return reaches_wedge(c, fp, box); });
-}
-
 // What the field and analysis stages give the record.
 struct ResponseStages {
   nlohmann::json cg_record;                // null for cg.method = none
@@ -100,10 +91,14 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
     cg.fft.longest_branch = std::max(longest_branch(r.final_state), longest_branch(r.initial));
     FftParams fp = cg.fft;
     fp.symmetry = group ? &*group : nullptr;
-    const bool wedge_only = cg.method == "fft" && group &&
-                            deposits_wedge_only(fp, r.box, component_closure(cg.components, group->group.kind), cg.fft.longest_branch);
-    const std::vector<ContactRecord> fin = field_contacts(r.final_state, fp, wedge_only, r.box),
-                                     ini = field_contacts(r.initial, fp, wedge_only, r.box);
+    std::optional<WedgeReach> reaches;  // the branches fft_stress will take (deposits_wedge_only)
+    if (cg.method == "fft" && deposits_wedge_only(fp, r.box, deposited_components(cg, fp.symmetry), cg.fft.longest_branch))
+      reaches = wedge_reach(fp, r.box);
+    // a wedge state passes only the branches fft_stress will take (1/48 of its list or so: the
+    // same field as from all of them), a full-box state its own list
+    std::vector<ContactRecord> fin_kept, ini_kept;
+    const auto& fin = reaches ? (fin_kept = r.final_state.contacts_where(*reaches)) : r.final_state.contact_list(fin_kept);
+    const auto& ini = reaches ? (ini_kept = r.initial.contacts_where(*reaches)) : r.initial.contact_list(ini_kept);
     out.cg_record = coarse_grain_step({{&fin, +1.0}, {&ini, -1.0}}, r.box, cg, dir.string(), "response", &field, fp.symmetry);
   }
   out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -95,8 +95,9 @@ Vec3 centre_position(const ProtocolResult& r) {
 std::vector<std::string> write_state_files(const Config& cfg, const ProtocolResult& r, const std::filesystem::path& dir) {
   std::vector<std::string> files;
   if (cfg.output.contacts) {
-    write_contacts((dir / "initial.contacts").string(), r.initial.contact_list(), r.box);
-    write_contacts((dir / "final.contacts").string(), r.final_state.contact_list(), r.box);
+    std::vector<ContactRecord> unfolded;  // a wedge state's list, one state at a time
+    write_contacts((dir / "initial.contacts").string(), r.initial.contact_list(unfolded), r.box);
+    write_contacts((dir / "final.contacts").string(), r.final_state.contact_list(unfolded), r.box);
     files.insert(files.end(), {"initial.contacts", "final.contacts"});
   }
   if (cfg.output.vtu) {
