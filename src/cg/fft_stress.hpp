@@ -36,7 +36,7 @@ struct FftParams {
   // round-off, if the contacts really are symmetric -- the caller's promise.
   const WedgeGeometry* symmetry = nullptr;
   // The longest branch of all the states' contacts, when the caller passes only some of them
-  // (those that reach the wedge, wedge_branches); 0: from the contacts given.
+  // (those that pass wedge_reach); 0: from the contacts given.
   double longest_branch = 0;
 };
 
