@@ -1,7 +1,9 @@
 // The sweep report: a tiny real sweep renders every figure it has points
 // for, says which it cannot draw, references only files that exist, and
 // loads in headless Chromium (Debian chromium) with every image decoded.
+#include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <set>
@@ -398,4 +400,34 @@ TEST(Report, FiguresHaveUnitsColourBarTitlesDistinctSeriesKeysClearOfTheDataAndP
       EXPECT_NE(f.find("Reproduce: <code>greenpack report sweep</code>"), std::string::npos) << f;
     }
   }
+
+  // the phase diagrams' boundary is drawn as a bracket per F_app, named in the caption, and a bracket
+  // wider than a decade says so: F_app = 0.01 crosses between mu = 0.1 and 1, F_app = 0.05 between 0 and 0.1
+  auto s2 = s;
+  for (auto& p : s2["points"]) {
+    const double mu = p["friction"].get<double>(), F = p["force_target"].get<double>();
+    p["xi_mu"] = mu == 0 ? 5.0 : (F == 0.01 && mu == 0.1 ? 3.0 : 0.0);
+  }
+  write_json_file(d + "/summary.json", s2);
+  write_report(d);
+  const std::string bd = test::slurp(rd + "/phase_boundary.dat");
+  std::vector<std::vector<double>> rows;
+  std::istringstream bin(bd);
+  for (std::string row; std::getline(bin, row);)
+    if (!row.empty() && row[0] != '#') {
+      std::istringstream r(row);
+      rows.emplace_back(std::istream_iterator<double>(r), std::istream_iterator<double>());
+    }
+  ASSERT_EQ(rows.size(), 2u) << bd;
+  EXPECT_EQ(rows[0][1], 0.01);
+  EXPECT_NEAR(rows[0][0], std::sqrt(0.1), 1e-8);
+  EXPECT_EQ(rows[0][2], 0.1);
+  EXPECT_EQ(rows[0][3], 1.0);
+  EXPECT_EQ(rows[1][1], 0.05);
+  EXPECT_EQ(rows[1][3], 0.1);
+  EXPECT_LT(rows[1][2], 0.1);  // mu = 0, at its drawn column
+  const std::string f13 = figure_section(test::slurp(rd + "/index.html"), 13);
+  EXPECT_NE(f13.find("between mu = 0.1 and 1 at F_app = 0.01; between mu = 0 and 0.1 at F_app = 0.05 (more than a decade apart"), std::string::npos)
+      << f13;
+  EXPECT_NE(test::slurp(rd + "/fig13_phase_xi.gp").find("u 1:2:3:4 w xerrorbars"), std::string::npos);
 }

@@ -11,29 +11,45 @@
 namespace greenpack::report_detail {
 
 void Report::find_phase_boundary() {
-  // the anisotropic/isotropic boundary: per F_app, the geometric mean of the largest friction
-  // still anisotropic (xi_mu > 0) and the next, isotropic one
+  // The anisotropic/isotropic boundary, per F_app: it lies between the largest friction still
+  // anisotropic (xi_mu > 0) and the next, isotropic one (xi_mu = 0). The figure draws that bracket,
+  // not only a point inside it: a sweep's frictions can leave it decades wide.
   double mu_floor = 1e300;
   for (const auto& p : points_)
     if (p.mu > 0) mu_floor = std::min(mu_floor, p.mu);
   mu_floor_ = mu_floor < 1e300 ? mu_floor / 4 : 1e-3;  // where mu = 0 is drawn (its own column, Figs. 13-14)
   boundary_.clear();
+  std::vector<std::string> texts;
   for (double F2 : forces_) {
-    const auto s2 = at_force(F2);
-    for (std::size_t k = 0; k + 1 < s2.size(); ++k) {
-      const bool aniso_a = s2[k]->row.xi_mu > 0;  // false for NaN (no analysis)
-      const bool aniso_b = s2[k + 1]->row.xi_mu > 0;
-      if (aniso_a && !aniso_b) {
-        const double ma = s2[k]->mu > 0 ? s2[k]->mu : mu_floor_;
-        boundary_.push_back({F2, std::sqrt(ma * s2[k + 1]->mu)});
-        break;
-      }
+    std::vector<const Point*> s2;  // the series' analysed points, by friction
+    for (const Point* p : at_force(F2))
+      if (std::isfinite(p->row.xi_mu)) s2.push_back(p);
+    if (s2.empty()) continue;
+    const std::string at = " at F_app = " + fmt(F2);
+    std::size_t k = 0;
+    while (k < s2.size() && s2[k]->row.xi_mu > 0) ++k;
+    if (k == s2.size()) {
+      texts.push_back("above mu = " + fmt(s2.back()->mu) + at + " (every friction anisotropic)");
+    } else if (k == 0) {
+      texts.push_back("below mu = " + fmt(s2.front()->mu) + at + " (every friction isotropic)");
+    } else {
+      const PhaseBracket b{F2, s2[k - 1]->mu, s2[k]->mu};
+      boundary_.push_back(b);
+      const bool wide = b.mu_aniso == 0 || b.mu_iso / b.mu_aniso > 10;
+      texts.push_back("between mu = " + fmt(b.mu_aniso) + " and " + fmt(b.mu_iso) + at +
+                      (wide ? " (more than a decade apart: add frictions between them to place it)" : ""));
     }
   }
-  boundary_file_ = dat("phase_boundary.dat", "F_app mu at the anisotropic/isotropic boundary (geometric mean of the last anisotropic and the first isotropic friction)",
-                                        [&](std::ostream& o) { for (const auto& [F2, m] : boundary_) o << m << " " << F2 << "\n"; });
+  boundary_file_ = dat("phase_boundary.dat",
+                       "mu_drawn F_app mu_aniso mu_iso: the anisotropic/isotropic boundary lies between mu_aniso (the last friction with xi_mu > 0; mu = 0 "
+                       "written as " + fmt(mu_floor_, 6) + ") and mu_iso (the first with xi_mu = 0), drawn at their geometric mean",
+                       [&](std::ostream& o) {
+                         for (const auto& b : boundary_)
+                           o << fmt(b.drawn_at(mu_floor_), 9) << " " << b.force << " " << fmt(b.mu_aniso > 0 ? b.mu_aniso : mu_floor_, 9) << " "
+                             << b.mu_iso << "\n";
+                       });
   boundary_text_.clear();
-  for (const auto& [F2, m] : boundary_) boundary_text_ += (boundary_text_.empty() ? "" : ", ") + std::string("mu = ") + fmt(m) + " at F_app = " + fmt(F2);
+  for (const auto& t : texts) boundary_text_ += (boundary_text_.empty() ? "" : "; ") + t;
 }
 
 void Report::fig13_14_phase(Figure f, const std::string& column, const std::string& title_text, const std::string& plain_name, bool shows_xi) {
@@ -77,7 +93,10 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
     for (int m = 1; m <= 9; ++m) {
       const double v = m * std::pow(10.0, e);
       if (v < mlo / 1.3 || v > xhi) continue;
-      tics += std::string(tics.empty() ? "" : ", ") + (m == 1 ? "'" + fmt(v) + "' " + fmt(v, 9) : "'' " + fmt(v, 9) + " 1");
+      if (!tics.empty()) tics += ", ";
+      // a labelled decade, or a minor tic (append: gcc 12's -Wrestrict misfires on "..." + std::string&&)
+      if (m == 1) tics.append("'").append(fmt(v)).append("' ").append(fmt(v, 9));
+      else tics.append("'' ").append(fmt(v, 9)).append(" 1");
     }
   std::string ytics;  // F_app tics at the forces of the sweep
   for (double F2 : forces_) ytics += (ytics.empty() ? "'" : ", '") + fmt(F2) + "' " + fmt(F2, 9);
@@ -95,20 +114,30 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
                 " + 0.02 nohead lw 1.5 lc rgb 'black' front\n";
   }
   const std::string pss = fmt(ps, 3);
-  body += "plot " + gq(name) + " u 1:2:3 w p pt 5 ps " + pss + " lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps " +
-          fmt(ps * 1.45, 3) + " lw 1.5 lc rgb 'black' t 'twin-peak bottom profile'";
+  // the boundary first, so that the points lie on top of its bars: the brackets, and a dashed line
+  // through their midpoints where there are two or more
+  std::string plot;
+  if (!boundary_.empty()) {
+    plot = gq(boundary_file_) + " u 1:2:3:4 w xerrorbars pt 7 ps 1 lw 2 lc rgb '#d55e00' t 'boundary: last {/Symbol x}_{/Symbol m} > 0 to first {/Symbol x}_{/Symbol m} = 0', ";
+    if (boundary_.size() > 1) plot += "'' u 1:2 w l lw 2 dt 2 lc rgb '#d55e00' notitle, ";
+  }
+  plot += gq(name) + " u 1:2:3 w p pt 5 ps " + pss + " lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps " + fmt(ps * 1.45, 3) +
+          " lw 1.5 lc rgb 'black' t 'twin-peak bottom profile'";
   bool boxed = false;
   for (const auto& p : points_) boxed = boxed || row_flag(p, "box_limited");
   if (shows_xi && boxed)
-    body += ", '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " + fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'white' notitle, keyentry w p pt 2 ps " +
+    plot += ", '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " + fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'white' notitle, keyentry w p pt 2 ps " +
             fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'black' t '×: box-limited {/Symbol x}_{/Symbol m} (a lower bound)'";
-  if (!boundary_.empty()) body += ", " + gq(boundary_file_) + " u 1:2 w l lw 2 dt 2 lc rgb '#d55e00' t 'anisotropic / isotropic ({/Symbol x}_{/Symbol m} > 0 / = 0)'";
+  body += "plot " + plot;
   f.caption = "Phase diagram of " + plain_name + " over friction and F_app" +
               (has_zero ? " (mu = 0 in its own column, left of the axis break)" : std::string("")) +
               "; open circles mark the twin-peak bottom profiles" +
               (shows_xi && boxed ? "; crosses the box-limited xi_mu (at least " + box_limit_text(points_) + ": a lower bound)" : "") +
-              "; the dashed line is the anisotropic/isotropic boundary (between the largest friction with xi_mu > 0 and the next" +
-              std::string(boundary_.empty() ? "; no series crosses it" : ": " + boundary_text_) + ").";
+              "; the anisotropic/isotropic boundary (xi_mu > 0 / xi_mu = 0) lies, per F_app, " +
+              (boundary_text_.empty() ? std::string("nowhere: no point has a xi_mu") : boundary_text_) +
+              (boundary_.empty() ? std::string(".")
+                                 : std::string("; each bar spans that bracket, its marker at the geometric mean") +
+                                       (boundary_.size() > 1 ? ", joined by the dashed line." : "."));
   render(f, 820, 640, body);
   use(f, {name, boundary_file_});
 }

@@ -193,7 +193,13 @@ class Report {
   std::map<std::string, std::vector<std::string>> data_;  // figure name -> data files
   // the anisotropic/isotropic boundary of the phase diagrams (find_phase_boundary)
   double mu_floor_ = 1e-3;                          // where mu = 0 is drawn
-  std::vector<std::pair<double, double>> boundary_;  // (F, mu)
+  // per F_app whose series crosses: the last friction with xi_mu > 0 (0 for mu = 0) and the first with
+  // xi_mu = 0; the boundary lies between them and is drawn at their geometric mean
+  struct PhaseBracket {
+    double force, mu_aniso, mu_iso;
+    double drawn_at(double mu_floor) const { return std::sqrt((mu_aniso > 0 ? mu_aniso : mu_floor) * mu_iso); }
+  };
+  std::vector<PhaseBracket> boundary_;
   std::string boundary_file_, boundary_text_;
   std::string collapse_caption_;
   // the response's name in labels (gnuplot) and captions: sigma_zz - <sigma_zz>, or sigma_zz where
