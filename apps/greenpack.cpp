@@ -95,8 +95,9 @@ int main(int argc, char** argv) {
              "Configuration keys (defaults; every key of greenpack run, and sweep.*):\n" + greenpack::Config::describe_keys());
 
   std::string rp_dir;
-  auto* rp = app.add_subcommand("report", "write SWEEP_DIR/report/index.html: every figure of the paper from a sweep (gnuplot PNG + SVG)");
-  rp->add_option("sweep_dir", rp_dir, "a sweep directory (greenpack sweep)")->required()->check(CLI::ExistingDirectory);
+  auto* rp = app.add_subcommand("report", "write DIR/report/index.html: every figure of the paper from a sweep, or those one run allows "
+                                          "(Figs. 2, 3, 6, 9, 10, 11, 15, 16) from a run directory (gnuplot PNG + SVG)");
+  rp->add_option("dir", rp_dir, "a sweep directory (greenpack sweep) or a run directory (greenpack run)")->required()->check(CLI::ExistingDirectory);
   rp->footer(globals);
 
   std::string cv_in, cv_out;

@@ -31,7 +31,7 @@ add_dependencies(greenpack_tests greenpack_cli)
 # A test not named below is a unit test.
 set(GP_TESTS_LAMMPS "Lammps.*:LammpsEngine.*:Protocol.BackgroundStressMatchesLammps:ConvertCli.*")
 set(GP_TESTS_CHROMIUM "Report.TinySweepRendersEveryFigureAndLoadsInChromium")
-string(CONCAT GP_TESTS_E2E "RunCli.*:CgCli.*:Cli.*:Sweep.*:AnalysisRuns.*:Report.PowerLaw*:Report.Sliding*:Report.FiguresHave*"
+string(CONCAT GP_TESTS_E2E "RunCli.*:CgCli.*:Cli.*:Sweep.*:AnalysisRuns.*:Report.PowerLaw*:Report.Sliding*:Report.FiguresHave*:Report.OneRun*"
     ":Reliability.RerunSweep*:Reliability.PointNames*:Reliability.KilledOverwrite*:Reliability.RunRefuses*"
     ":Reliability.DivergedSimulations*:Reliability.RestartApplies*:Reliability.UsageErrors*"
     ":Symmetry.RunRecordsTheSymmetry*:Symmetry.RunOnTheWedge*:Sliding.RunDirectoryHoldsTheRecord"

@@ -431,3 +431,31 @@ TEST(Report, FiguresHaveUnitsColourBarTitlesDistinctSeriesKeysClearOfTheDataAndP
       << f13;
   EXPECT_NE(test::slurp(rd + "/fig13_phase_xi.gp").find("u 1:2:3:4 w xerrorbars"), std::string::npos);
 }
+
+TEST(Report, OneRunDirectoryGetsTheFiguresOnePointAllowsAndOtherDirectoriesAreRefused) {
+  const std::string d = test::temp_dir("report_run");
+  std::filesystem::remove_all(d);
+  const std::string run = d + "/run";
+  const test::Cli r = test::run_cli("run --quiet -o " + run + " --set packing.cells=6 --set perturbation.cluster_radius=1.2 --set contact.friction=0.1");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const test::Cli rep = test::run_cli("report " + run);
+  ASSERT_EQ(rep.rc, 0) << rep.out;
+  const std::string html = test::slurp(run + "/report/index.html");
+  for (int k : {2, 3, 6, 9, 10, 11, 16}) {
+    const std::string f = figure_section(html, k);
+    EXPECT_EQ(f.find("Not drawn"), std::string::npos) << k << ": " << f;
+    EXPECT_NE(f.find("<img"), std::string::npos) << k;
+  }
+  EXPECT_NE(figure_section(html, 12).find("Not drawn: needs a sweep"), std::string::npos);
+  EXPECT_NE(html.find("<p>Run <code>"), std::string::npos);
+  EXPECT_NE(html.find("href=\"../run.json\""), std::string::npos);
+  // a run directory gets no sweep files
+  for (const char* f : {"summary.csv", "summary.json", "fits.txt"}) EXPECT_FALSE(std::filesystem::exists(run + "/" + f)) << f;
+  // a directory that is neither is refused, and nothing is written into it
+  const std::string other = d + "/other";
+  std::filesystem::create_directories(other);
+  const test::Cli bad = test::run_cli("report " + other);
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_NE(bad.out.find("is neither a sweep directory"), std::string::npos) << bad.out;
+  EXPECT_TRUE(std::filesystem::is_empty(other));
+}

@@ -318,11 +318,25 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
   return failed ? 5 : 0;
 }
 
-int report_command(const std::string& sweep_dir) {
-  summarize_sweep(sweep_dir);  // the summary of whatever is finished now
-  const ReportResult r = write_report(sweep_dir);
+int report_command(const std::string& dir) {
+  // a sweep (sweep.json or points/) gets its summary remade and every figure; one run (run.json) the
+  // figures a single point allows; anything else is refused before anything is written into it
+  const fs::path root(dir);
+  ReportResult r;
+  if (fs::exists(root / "sweep.json") || fs::is_directory(root / "points")) {
+    summarize_sweep(dir);  // the summary of whatever is finished now
+    r = write_report(dir);
+  } else if (fs::exists(root / "run.json")) {
+    const RunRecord run = read_run_record(dir);
+    if (!run.analysis) throw Error((root / "run.json").string() + " has no analysis: run `greenpack analyze " + dir + "` first");
+    SweepSummary one;
+    one.points.push_back(summary_point(run, "."));
+    r = write_run_report(dir, one);
+  } else {
+    throw Error("report: " + dir + " is neither a sweep directory (sweep.json or points/, from greenpack sweep) nor a run directory (run.json, from greenpack run)");
+  }
   std::printf("greenpack report: %d figures, %d not drawn for want of points\n  report: %s\n", r.figures, r.missing, r.index.c_str());
-  print_fits(fs::path(sweep_dir));
+  if (fs::exists(root / "fits.txt")) print_fits(root);
   return 0;
 }
 

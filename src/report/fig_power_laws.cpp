@@ -33,6 +33,7 @@ void Report::fig12_power_laws() {
     const double v = row.column(k);
     return v > 0 ? v : 0.0;
   };
+  if (single_run_) return missing(f, "needs a sweep: the power laws are fitted over several frictions (greenpack sweep)");
   bool any = false;
   for (const auto& s : per)
     for (const auto& pn : panels) any = any || fit_of(s.fits, pn.key).valid;

@@ -25,14 +25,17 @@ namespace greenpack {
 
 namespace report_detail {
 
-Report::Report(const fs::path& root) : root_(root), out_(root / "report"), summary_(read_sweep_summary(root.string())) {
+Report::Report(const fs::path& root) : Report(root, read_sweep_summary(root.string()), false) {}
+
+Report::Report(const fs::path& root, SweepSummary summary, bool single_run)
+    : root_(root), out_(root / "report"), summary_(std::move(summary)), single_run_(single_run) {
   for (const SummaryPoint& r : summary_.points) {
-    if (r.dir.empty() || r.dir.find('/') != std::string::npos || r.dir.rfind('.', 0) == 0)
+    if (!single_run && (r.dir.empty() || r.dir.find('/') != std::string::npos || r.dir.rfind('.', 0) == 0))
       throw Error((root / "summary.json").string() + ": a point whose dir is not a plain directory name");
     Point p;
     p.mu = r.friction;
     p.force = r.force_target;
-    p.dir = root / "points" / r.dir;
+    p.dir = single_run ? root : root / "points" / r.dir;
     p.row = r;
     if (!fs::exists(p.dir / "run.json")) continue;
     try {
@@ -107,6 +110,7 @@ std::string paper_figure(int number) { return number >= 2 && number <= 14 ? "Pap
 std::string Report::sweep_name() const {
   fs::path p = root_.lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
+  if (p.empty() || p == "." || p.filename() == "..") return fs::absolute(p).lexically_normal().filename().string();  // `report .`: its name
   return p.is_relative() ? p.string() : p.filename().string();
 }
 
@@ -125,11 +129,13 @@ void Report::write_header(std::ostream& h) const {
   char date[32] = "";
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  h << "<p>Sweep <code>" << html_escape(sweep_name()) << "</code>, " << points_.size() << " analysed points. N = " << html_escape(join(n))
+  h << "<p>" << (single_run_ ? "Run" : "Sweep") << " <code>" << html_escape(sweep_name()) << "</code>, " << points_.size()
+    << (points_.size() == 1 ? " analysed point" : " analysed points") << ". N = " << html_escape(join(n))
     << " particles in a periodic cube of side L = " << html_escape(join(box)) << "; points computed by greenpack " << html_escape(join(versions)) << "; report written by greenpack " << version << " on " << date
     << ". Figures follow the numbering of Cakir &amp; Silbert (each caption names the paper's figure); each is rendered by gnuplot from the "
-       ".dat files and the .gp script linked under it. Summary table: <a href=\"../summary.csv\">summary.csv</a>, "
-       "<a href=\"../summary.json\">summary.json</a>.</p>\n";
+       ".dat files and the .gp script linked under it. "
+    << (single_run_ ? "The run's record: <a href=\"../run.json\">run.json</a>; the figures that need several points (a sweep) say so.</p>\n"
+                    : "Summary table: <a href=\"../summary.csv\">summary.csv</a>, <a href=\"../summary.json\">summary.json</a>.</p>\n");
   // the configuration: the sweep's (sweep.json), else the first point's
   json cfg;
   std::ifstream in(root_ / "sweep.json");
@@ -141,15 +147,20 @@ void Report::write_header(std::ostream& h) const {
   }
   if (cfg.is_null() && !points_.empty()) cfg = points_.front().run.config;
   if (!cfg.is_object()) return;
-  h << "<p>The points come from <code>greenpack sweep CONFIG.toml -o " << html_escape(sweep_name())
-    << "</code> with this configuration (each point's friction and F_app from sweep.friction and sweep.force):</p>\n"
-       "<table><caption>Configuration</caption>\n";
+  if (single_run_)
+    h << "<p>The point comes from <code>greenpack run -o " << html_escape(sweep_name()) << "</code> with this configuration:</p>\n"
+                                                                                          "<table><caption>Configuration</caption>\n";
+  else
+    h << "<p>The points come from <code>greenpack sweep CONFIG.toml -o " << html_escape(sweep_name())
+      << "</code> with this configuration (each point's friction and F_app from sweep.friction and sweep.force):</p>\n"
+         "<table><caption>Configuration</caption>\n";
   for (const char* sect : {"packing", "perturbation", "contact", "sweep", "relaxation", "cg", "analysis"}) {
     if (!cfg.contains(sect) || !cfg[sect].is_object()) continue;
     std::string row;
     for (const auto& [k, v] : cfg[sect].items()) {
       // each point's own friction and F_app come from sweep.friction and sweep.force, not these
-      if (!v.is_primitive() || (std::string(sect) == "contact" && k == "friction") || (std::string(sect) == "perturbation" && k == "force"))
+      if (!v.is_primitive() ||
+          (!single_run_ && ((std::string(sect) == "contact" && k == "friction") || (std::string(sect) == "perturbation" && k == "force"))))
         continue;
       row += (row.empty() ? "" : ", ") + k + " = " + (v.is_string() ? v.get<std::string>() : v.is_number() ? fmt(v.get<double>(), 6) : v.dump());
     }
@@ -232,6 +243,14 @@ ReportResult write_report(const std::string& sweep_dir) {
     return report_detail::Report(sweep_dir).build();
   } catch (const nlohmann::json::exception& e) {  // the checks above missed a key: still an error naming where, never a raw one
     throw Error("report of " + sweep_dir + ": a point's run.json or the summary.json has unexpected content (" + e.what() + ")");
+  }
+}
+
+ReportResult write_run_report(const std::string& run_dir, const SweepSummary& one) {
+  try {
+    return report_detail::Report(run_dir, one, true).build();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("report of " + run_dir + ": its run.json has unexpected content (" + e.what() + ")");
   }
 }
 

@@ -5,6 +5,8 @@
 // whose points are not in the sweep say so instead of failing.
 #include <string>
 
+#include "io/summary_record.hpp"
+
 namespace greenpack {
 
 struct ReportResult {
@@ -15,5 +17,8 @@ struct ReportResult {
 
 // Needs SWEEP_DIR/summary.json (greenpack sweep writes it) and gnuplot.
 ReportResult write_report(const std::string& sweep_dir);
+// One run's report in RUN_DIR/report: the figures a single point allows (Figs. 2, 3, 9, 10, 11 and
+// the sliding profile); ONE is the run's summary row (dir ".").
+ReportResult write_run_report(const std::string& run_dir, const SweepSummary& one);
 
 }  // namespace greenpack

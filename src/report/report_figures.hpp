@@ -101,6 +101,8 @@ inline constexpr const char* pt_name[] = {"circles", "squares", "triangles", "in
 class Report {
  public:
   explicit Report(const fs::path& root);  // reads summary.json and every analysed point's run.json (report.cpp)
+  // a single run's report: ROOT is the run directory itself, SUMMARY its one row
+  Report(const fs::path& root, SweepSummary summary, bool single_run);
 
   ReportResult build();
 
@@ -187,6 +189,7 @@ class Report {
 
   fs::path root_, out_;
   SweepSummary summary_;
+  bool single_run_ = false;  // root_ is one run's directory (report RUN_DIR), not a sweep's
   std::vector<Point> points_;
   std::vector<double> forces_;
   std::vector<Figure> figures_;

@@ -47,6 +47,8 @@ FitRecord fit_record(const PowerLaw& f, bool joint = false) {
   return r;
 }
 
+}  // namespace
+
 // a point's row: its record's values (NaN where it has none)
 SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
   SummaryPoint v;
@@ -82,6 +84,8 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
   v.wall_s = j.timings.at("total_s");
   return v;
 }
+
+namespace {
 
 // one line of fits.txt
 std::string fit_line(const std::string& what, const std::string& symbol, const PowerLaw& f, bool joint = false) {
