@@ -20,7 +20,7 @@ import numpy as np
 
 
 def load(d):
-    a = np.genfromtxt(d + "/summary.csv", delimiter=",", names=True, skip_header=1, dtype=None, encoding="utf-8")
+    a = np.genfromtxt(d + "/summary.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
     return {(float(r["friction"]), float(r["force_target"])): r for r in np.atleast_1d(a)}
 
 

@@ -351,7 +351,7 @@ TEST(AnalysisRuns, FrictionlessIsTwinPeakAndHighFrictionSmallForceSinglePeak) {
     EXPECT_TRUE(std::filesystem::exists(a["dir"].get<std::string>() + "/analysis/" + f)) << f;
   // the tables open in numpy with the header's columns
   const std::string out = test::run_shell("/usr/bin/python3 -c \"import numpy as np; t = np.genfromtxt('" + a["dir"].get<std::string>() +
-                                           "/analysis/shells.csv', delimiter=',', names=True, skip_header=1); "
+                                           "/analysis/shells.csv', delimiter=',', names=True); "
                                            "print(t.dtype.names[:4], len(t))\" 2>&1").out;
   EXPECT_NE(out.find("('r', 'theta_left', 'theta_right', 'theta_max')"), std::string::npos) << out;
 

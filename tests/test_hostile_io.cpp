@@ -389,7 +389,7 @@ TEST(HostileIo, SummaryAndReportLeaveOutARunJsonWithoutItsKeysNamingTheFile) {
             std::string::npos) << r.out;
   const auto s = nlohmann::json::parse(test::slurp(dir + "/summary.json"));
   EXPECT_EQ(s["points"].size(), 1u);
-  EXPECT_NE(test::slurp(dir + "/report/index.html").find(", 1 analysed points."), std::string::npos);
+  EXPECT_NE(test::slurp(dir + "/report/index.html").find(", 1 analysed point."), std::string::npos);
 }
 
 TEST(HostileIo, CorruptPackingCacheIsReportedByNameAndComputedAgain) {

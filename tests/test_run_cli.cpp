@@ -52,7 +52,7 @@ print('final_disp_max', abs(b['displacement']).max(), 'rel_mean', b['displacemen
 print('types id', a['id'].dtype, 'contacts', a['contacts'].dtype, 'ids', sorted(a['id'].tolist()) == list(range(g.GetNumberOfPoints())))
 print('box_length %.6f' % g.GetFieldData().GetArray('box_length').GetValue(0))
 import numpy as np
-s = np.genfromtxt(sys.argv[1] + '/displacement_slab.csv', delimiter=',', names=True, skip_header=1)
+s = np.genfromtxt(sys.argv[1] + '/displacement_slab.csv', delimiter=',', names=True)
 ids = s['id'].astype(int)
 same = np.array_equal(b['displacement'][ids], np.stack([s['u_x'], s['u_y'], s['u_z']], axis=1)) and \
        np.array_equal(b['displacement_relative'][ids], s['u_rel'])

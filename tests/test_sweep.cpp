@@ -271,9 +271,8 @@ TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   EXPECT_TRUE(by_mu[0.05]["dilatation_l2"].is_null());
   // summary.csv: the named columns, NaN where a point has no value
   std::istringstream in(test::slurp(root + "/summary.csv"));
-  std::string comment, header, line;
-  std::getline(in, comment);
-  std::getline(in, header);
+  std::string header, line;
+  std::getline(in, header);  // the first line is the header: what the table is lives in csv-metadata.json
   std::vector<std::string> names, cells;
   for (std::istringstream h(header); std::getline(h, line, ',');) names.push_back(line);
   std::map<double, std::map<std::string, std::string>> rows;
@@ -290,6 +289,30 @@ TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   EXPECT_EQ(std::stod(rows[0.05]["R_s50"]), 6.25);
   EXPECT_EQ(std::stod(rows[10]["slid_contacts"]), 0);
   EXPECT_EQ(rows[10]["R_s"], "nan");
+  // numpy reads the table as it is (genfromtxt, names=True), and every value equals summary.json's
+  // (null as NaN, true/false as 1/0, twin_peak as response == "twin-peak"); the CSVW metadata beside it describes it and lists its columns
+  const std::string script = root + "/check_csv.py";
+  std::ofstream(script) << R"(import sys, json, math, numpy as np
+d = sys.argv[1]
+a = np.atleast_1d(np.genfromtxt(d + '/summary.csv', delimiter=',', names=True))
+pts = sorted(json.load(open(d + '/summary.json'))['points'], key=lambda p: (p['force_target'], p['friction']))
+bad = []
+for name in a.dtype.names:
+    for k, p in enumerate(pts):
+        v, w = float(a[name][k]), p.get(name)
+        if name == 'twin_peak':  # the JSON names the response
+            w = None if p.get('response') is None else p['response'] == 'twin-peak'
+        w = float('nan') if w is None else float(w)
+        if not (v == w or (math.isnan(v) and math.isnan(w))): bad.append((name, k, v, w))
+meta = json.load(open(d + '/csv-metadata.json'))
+t = [t for t in meta['tables'] if t['url'] == 'summary.csv'][0]
+print('rows', len(a), 'columns', len(a.dtype.names), 'mismatches', bad)
+print('metadata', [c['name'] for c in t['tableSchema']['columns']] == list(a.dtype.names), 'described', 'lengths in d' in t['dc:description'])
+)";
+  const test::Cli py = test::run_shell("/usr/bin/python3 " + script + " " + root);
+  ASSERT_EQ(py.rc, 0) << py.out;
+  EXPECT_NE(py.out.find("rows 2 columns " + std::to_string(names.size()) + " mismatches []"), std::string::npos) << py.out;
+  EXPECT_NE(py.out.find("metadata True described True"), std::string::npos) << py.out;
 }
 
 // ------------------------------------------------------------ the sweep runner

@@ -1,5 +1,6 @@
 #include "io/csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,16 +10,52 @@
 #include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/json_file.hpp"
 
 namespace greenpack {
+
+std::string csv_metadata_path(const std::string& csv_path) {
+  return (std::filesystem::path(csv_path).parent_path() / "csv-metadata.json").string();
+}
+
+namespace {
+
+// What a table is and its units, in the directory's CSVW metadata (W3C "CSV on the Web": a table
+// group, one entry per table, the entry of this table replaced), so that the table itself is a
+// plain header and rows that every CSV reader takes as it is.
+void write_csv_metadata(const std::string& path, const std::string& comment, const std::vector<CsvColumn>& columns) {
+  const std::string meta = csv_metadata_path(path);
+  const std::string url = std::filesystem::path(path).filename().string();
+  nlohmann::json group;
+  if (std::ifstream in(meta); in) {
+    try {
+      in >> group;
+    } catch (const std::exception&) {
+      group = nullptr;  // not ours, or torn: written anew
+    }
+  }
+  if (!group.is_object() || !group.contains("tables") || !group["tables"].is_array())
+    group = {{"@context", "http://www.w3.org/ns/csvw"}, {"dc:description", "the CSV tables of this directory (greenpack)"}, {"tables", nlohmann::json::array()}};
+  nlohmann::json cols = nlohmann::json::array();
+  for (const auto& c : columns) cols.push_back({{"name", c.name}, {"titles", c.name}, {"datatype", "double"}});
+  nlohmann::json table = {{"url", url}, {"dc:description", comment}, {"null", "nan"}, {"tableSchema", {{"columns", cols}}}};
+  auto& tables = group["tables"];
+  auto same = std::find_if(tables.begin(), tables.end(), [&](const nlohmann::json& t) { return t.is_object() && t.value("url", "") == url; });
+  if (same != tables.end()) *same = table;
+  else tables.push_back(table);
+  std::sort(tables.begin(), tables.end(), [](const nlohmann::json& a, const nlohmann::json& b) { return a.value("url", "") < b.value("url", ""); });
+  write_json_file(meta, group);
+}
+
+}  // namespace
 
 void write_csv(const std::string& path, const std::string& comment, const std::vector<CsvColumn>& columns) {
   if (columns.empty()) throw Error("csv " + path + ": no columns");
   const std::size_t rows = columns[0].values->size();
   for (const auto& c : columns)
     if (c.values->size() != rows) throw Error("csv " + path + ": column " + c.name + " has the wrong length");
+  write_csv_metadata(path, comment, columns);
   write_file_atomically(path, [&](std::ostream& out) {
-    out << "# " << comment << "\n";
     for (std::size_t k = 0; k < columns.size(); ++k) out << (k ? "," : "") << columns[k].name;
     out << "\n";
     char cell[40];
