@@ -29,18 +29,6 @@ find_package(CLI11 CONFIG QUIET)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
-# the commit the binary was built from (greenpack --version), "unknown" outside a git checkout
-find_package(Git QUIET)
-set(GREENPACK_COMMIT "unknown")
-if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GREENPACK_COMMIT
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT GREENPACK_COMMIT)
-    set(GREENPACK_COMMIT "unknown")
-  endif()
-endif()
-
 add_subdirectory(src)
 add_subdirectory(apps)
 

@@ -19,10 +19,12 @@
 // other, then one dispatch; it holds no logic of its own.
 int main(int argc, char** argv) {
   CLI::App app{"greenpack: stress response of frictional granular packings (DEM, Goldhirsch coarse graining, analysis)"};
-  app.set_version_flag("--version", std::string("greenpack ") + greenpack::version + " (commit " + greenpack::build_commit +
+  app.set_version_flag("--version", std::string("greenpack ") + greenpack::version + " (commit " + greenpack::build_commit() +
                                           ", " + greenpack::build_type + " build)");
   app.require_subcommand(1);
   app.fallthrough();  // global flags may follow the subcommand
+  // an output path may not be empty (-o ""): a usage error, not a filesystem one
+  const CLI::Validator non_empty([](std::string& v) { return v.empty() ? std::string("an empty path") : std::string(); }, "PATH");
   bool progress = false, quiet = false;
   app.add_flag("--progress", progress, "show progress on stderr even when it is not a terminal");
   app.add_flag("--quiet", quiet, "no progress output");
@@ -32,7 +34,7 @@ int main(int argc, char** argv) {
   auto* sim = app.add_subcommand("simulate", "build a packing (optionally swell its centre) and run N steps of the engine");
   sim->add_option("config", config, "TOML configuration (default: the built-in defaults listed below)")->check(CLI::ExistingFile);
   sim->add_option("--set", sets, "override one key, KEY=VALUE (repeatable)")->take_all();
-  sim->add_option("-o,--output", out, "output directory")->capture_default_str();
+  sim->add_option("-o,--output", out, "output directory")->capture_default_str()->check(non_empty);
   bool sim_overwrite = false;
   sim->add_flag("--overwrite", sim_overwrite, "replace the simulation already in the output directory");
   bool print_config = false, dry_run = false;
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "one (mu, F_app) point: packing, swelling, relaxation to equilibrium, F_app; writes a run directory");
   run->add_option("config", run_config, "TOML configuration (default: the built-in defaults listed below)")->check(CLI::ExistingFile);
   run->add_option("--set", run_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
-  run->add_option("-o,--output", run_out, "run directory")->capture_default_str();
+  run->add_option("-o,--output", run_out, "run directory")->capture_default_str()->check(non_empty);
   run->add_flag("--overwrite", overwrite, "replace a finished run directory");
   run->add_option("--packing-cache", packing_cache, "keep/reuse the compressed unperturbed packing in this directory (packing.protocol = compress)");
   run->add_flag("--print-config", print_config, print_help);
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
   cg->add_option("--state", cg_state, "for a run directory: response (sigma_f - sigma_i), final or initial")->capture_default_str();
   cg->add_option("--config", cg_config, "TOML file with cg.* keys")->check(CLI::ExistingFile);
   cg->add_option("--set", cg_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
-  cg->add_option("-o,--output", cg_out, "output directory (default: the run directory; out/cg for LAMMPS input)");
+  cg->add_option("-o,--output", cg_out, "output directory (default: the run directory; out/cg for LAMMPS input)")->check(non_empty);
   cg->footer(globals + "Keys (defaults):\n" + greenpack::Config::describe_keys({"cg", "integration"}));
 
   std::string an_run, an_config;
@@ -85,7 +87,7 @@ int main(int argc, char** argv) {
   auto* sw = app.add_subcommand("sweep", "run the mu x F_app grid (sweep.friction, sweep.force): one run directory per point, resumable, then the summary and power laws");
   sw->add_option("config", sw_config, "TOML configuration (default: built-in)")->check(CLI::ExistingFile);
   sw->add_option("--set", sw_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
-  sw->add_option("-o,--output", sw_out, "sweep directory")->capture_default_str();
+  sw->add_option("-o,--output", sw_out, "sweep directory")->capture_default_str()->check(non_empty);
   sw->add_option("--jobs", sw_jobs, "points run side by side (the cores are shared out)")->capture_default_str();
   bool sw_fresh = false;
   sw->add_flag("--fresh", sw_fresh, "set finished points made with another configuration aside (SWEEP_DIR/stale/) and run them again");
@@ -103,7 +105,7 @@ int main(int argc, char** argv) {
   std::string cv_in, cv_out;
   auto* cv = app.add_subcommand("convert", "write a checkpoint's state as a .vtu (ParaView) or a LAMMPS data file (.data)");
   cv->add_option("checkpoint", cv_in, "a checkpoint (final.ckpt of greenpack simulate)")->required()->check(CLI::ExistingFile);
-  cv->add_option("-o,--output", cv_out, "FILE.vtu or FILE.data: the extension picks the format")->required();
+  cv->add_option("-o,--output", cv_out, "FILE.vtu or FILE.data: the extension picks the format")->required()->check(non_empty);
   cv->footer(globals);
 
   std::string ex_format, ex_config, ex_out;
@@ -112,11 +114,27 @@ int main(int argc, char** argv) {
   ex->add_option("format", ex_format, "the format: lammps")->required();
   ex->add_option("config", ex_config, "TOML configuration (default: the built-in defaults listed below)")->check(CLI::ExistingFile);
   ex->add_option("--set", ex_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
-  ex->add_option("-o,--output", ex_out, "output directory (new or empty)")->required();
+  ex->add_option("-o,--output", ex_out, "output directory (new or empty)")->required()->check(non_empty);
   ex->footer(globals + "Run the deck with `mpirun -np R lmp -in relax.in` in DIR; import it with greenpack cg --lammps (DIR/README.txt).\n"
              "Configuration keys (defaults; packing.*, contact.*, integration.dt and skin, perturbation.* and relaxation.* go into the deck):\n" +
              greenpack::Config::describe_keys());
 
+  // the first word is the command (the global flags take no value): an unknown one is named
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.empty() || a[0] == '-') continue;
+    std::string names;
+    bool known = false;
+    for (const auto* c : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || c->get_name() == a;
+      names += (names.empty() ? "" : ", ") + c->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "greenpack: error: unknown command '%s'; the commands are %s (greenpack --help)\n", a.c_str(), names.c_str());
+      return 2;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

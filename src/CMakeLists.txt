@@ -1,5 +1,12 @@
 configure_file(core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/greenpack_version.hpp @ONLY)
+# the commit, at every build (greenpack --version, run.json): rewritten only when it changed
+add_custom_target(greenpack_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp
+  COMMENT "greenpack: the build's commit" VERBATIM)
 add_library(greenpack
+  ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp
   core/progress.cpp
   core/process.cpp
   packing/fcc.cpp
@@ -72,4 +79,5 @@ add_library(greenpack
   pipeline/convert.cpp
 )
 target_include_directories(greenpack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(greenpack greenpack_build_commit)
 target_link_libraries(greenpack PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP PkgConfig::FFTW3)

@@ -2,10 +2,13 @@
 // Small builders shared by the tests.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -40,9 +43,26 @@ inline EngineParams default_engine(double mu, double dt = 0.05) {
   return e;
 }
 
+// The temporary directories this test process made: removed when it ends with every test passed,
+// kept (for a look) when one failed.
+inline std::vector<std::string>& temp_dirs_made() {
+  static std::vector<std::string> dirs;
+  return dirs;
+}
+struct RemoveTempDirsWhenPassed : ::testing::Environment {
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Failed()) return;
+    std::error_code ec;
+    for (const auto& d : temp_dirs_made()) std::filesystem::remove_all(d, ec);
+  }
+};
+inline ::testing::Environment* const remove_temp_dirs = ::testing::AddGlobalTestEnvironment(new RemoveTempDirsWhenPassed);
+
 inline std::string temp_dir(const std::string& name) {
   std::string d = std::string(::testing::TempDir()) + "greenpack_" + name + "_" + std::to_string(::getpid());
   std::filesystem::create_directories(d);
+  auto& made = temp_dirs_made();
+  if (std::find(made.begin(), made.end(), d) == made.end()) made.push_back(d);
   return d;
 }
 

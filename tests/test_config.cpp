@@ -86,6 +86,14 @@ TEST(Cli, ErrorsExitNonZeroAndNameTheKey) {
   EXPECT_NE(r.out.find("greenpack 0."), std::string::npos);
   EXPECT_NE(r.out.find("(commit "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" build)"), std::string::npos) << r.out;
+  // the commit is the one the binary was built from (taken at build time, not at configure time):
+  // in a git checkout, what git says of the tree the binary was built from
+  const test::Cli git = test::run_shell("git -C '" + std::string(GREENPACK_SOURCE_DIR) + "' describe --always --dirty --abbrev=12 2>/dev/null");
+  if (git.rc == 0 && !git.out.empty()) {
+    const std::string commit = git.out.substr(0, git.out.find('\n'));
+    const std::string clean = commit.substr(0, commit.find("-dirty"));  // a tree edited after the build is still its commit
+    EXPECT_NE(r.out.find("(commit " + clean), std::string::npos) << r.out << " vs " << commit;
+  }
   r = test::run_cli("simulate --help");
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("contact.friction"), std::string::npos);

@@ -223,6 +223,32 @@ TEST(Reliability, UsageErrorsExitTwoAndImpossibleJobsAreRefusedBeforeAnyWork) {
   // --set with spaces around "="
   EXPECT_EQ(test::run_cli("simulate -o " + d + "/sp --quiet --set \"packing.cells = 4\" --set simulate.steps=1").rc, 0);
   EXPECT_EQ(read_json(d + "/sp/simulate.json")["particles"].get<int>(), 256);
+  // an unknown command is named; an empty output path is a usage error, not an internal one
+  const test::Cli unk = test::run_cli("frobnicate");
+  EXPECT_NE(unk.out.find("unknown command 'frobnicate'"), std::string::npos) << unk.out;
+  const test::Cli empty = test::run_cli("run -o ''" + small_point);
+  EXPECT_EQ(empty.rc, 2) << empty.out;
+  EXPECT_NE(empty.out.find("an empty path"), std::string::npos) << empty.out;
+  // a value of the wrong type says what it got
+  const test::Cli big = test::run_cli("run --dry-run --set contact.friction=1e400");
+  EXPECT_EQ(big.rc, 2);
+  EXPECT_NE(big.out.find("got 1e400, which is beyond the range of a double"), std::string::npos) << big.out;
+  EXPECT_NE(test::run_cli("run --dry-run --set output.vtu=1").out.find("expected true or false, got an integer"), std::string::npos);
+  // the sweep's lists are checked whatever the command
+  const test::Cli sw = test::run_cli("run --dry-run --set 'sweep.friction=0 abc'");
+  EXPECT_EQ(sw.rc, 2);
+  EXPECT_NE(sw.out.find("sweep.friction: 'abc' is not a non-negative finite number"), std::string::npos) << sw.out;
+  // a simulate that fails on its input leaves no directory behind; one whose trajectory cannot fit
+  // on the disk is refused before it starts, and its dry run counts the frames
+  const test::Cli nock = test::run_cli("simulate -o " + d + "/nock --set simulate.restart=" + d + "/none.ckpt");
+  EXPECT_EQ(nock.rc, 2) << nock.out;
+  EXPECT_FALSE(fs::exists(d + "/nock"));
+  const test::Cli huge = test::run_cli("simulate -o " + d + "/huge --set packing.cells=6 --set simulate.dump_every=1 --set simulate.steps=1000000000");
+  EXPECT_EQ(huge.rc, 2) << huge.out;
+  EXPECT_NE(huge.out.find("GB of disk"), std::string::npos) << huge.out;
+  EXPECT_FALSE(fs::exists(d + "/huge"));
+  const test::Cli dry = test::run_cli("simulate --dry-run --set packing.cells=6 --set simulate.dump_every=10 --set simulate.steps=100");
+  EXPECT_NE(dry.out.find("the checkpoint and 11 trajectory frames"), std::string::npos) << dry.out;
 }
 
 TEST(Reliability, ConfigurationHashIgnoresThreadsAndSeesEveryResultKey) {

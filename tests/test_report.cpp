@@ -390,6 +390,9 @@ TEST(Report, FiguresHaveUnitsColourBarTitlesDistinctSeriesKeysClearOfTheDataAndP
   const auto run = nlohmann::json::parse(test::slurp(d + "/points/" + s["points"][0]["dir"].get<std::string>() + "/run.json"));
   EXPECT_NE(html.find("N = " + std::to_string(run["particles"].get<long>()) + " particles"), std::string::npos);
   EXPECT_NE(html.find("greenpack " + run["version"].get<std::string>()), std::string::npos);
+  ASSERT_TRUE(run["commit"].is_string());  // run.json records the build's commit, and the header names it
+  EXPECT_FALSE(run["commit"].get<std::string>().empty());
+  EXPECT_NE(html.find("(commit " + run["commit"].get<std::string>() + ")"), std::string::npos);
   EXPECT_NE(html.find("<caption>Configuration</caption>"), std::string::npos);
   EXPECT_EQ(html.find(std::filesystem::absolute(d).string()), std::string::npos) << "the sweep's absolute path in the page";
   for (int k = 2; k <= 16; ++k) {

@@ -393,6 +393,8 @@ TEST(Sweep, KilledSweepResumesWithIdenticalResultsAndNoRepeatedWork) {
   // a finished sweep has nothing left to do
   const test::Cli again = test::run_cli("sweep -o " + b + tiny_sweep);
   EXPECT_NE(again.out.find("6 finished, 0 to run"), std::string::npos) << again.out;
+  // per-point progress lines follow --quiet (the tiny sweep's) like every other progress output
+  EXPECT_EQ(resumed.out.find(" done ("), std::string::npos) << resumed.out;
 }
 
 TEST(Sweep, BadListsAreClearErrors) {

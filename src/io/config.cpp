@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <sstream>
@@ -44,6 +45,17 @@ std::vector<double> parse_numbers(const std::string& s, const std::string& key, 
   return v;
 }
 
+std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive) {
+  const std::vector<double> v = parse_numbers(s, key, positive ? "a positive finite number" : "a non-negative finite number",
+                                              [positive](double x) { return positive ? x > 0 : x >= 0; });
+  const std::vector<std::string> words = split_list(s);
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (std::find(v.begin(), v.begin() + std::ptrdiff_t(k), v[k]) != v.begin() + std::ptrdiff_t(k))
+      throw Error(key + ": the value " + words[k] + " is listed twice");
+  if (v.empty()) throw Error(key + " is empty");
+  return v;
+}
+
 namespace {
 
 using config_schema::Key;
@@ -64,6 +76,25 @@ std::string range_text(const Key& k) {
   return o.str();
 }
 
+// what a value of the wrong type is, for the message: its type with its article, and a text's own
+// words (a number too large for a double arrives as text)
+std::string got(const toml::node& node) {
+  if (auto sv = node.value_exact<std::string>()) {
+    char* end = nullptr;
+    const double v = std::strtod(sv->c_str(), &end);
+    if (!sv->empty() && end && *end == '\0' && !std::isfinite(v)) return "got " + *sv + ", which is beyond the range of a double";
+    return "got the text \"" + *sv + "\"";
+  }
+  switch (node.type()) {
+    case toml::node_type::integer: return "got an integer";
+    case toml::node_type::floating_point: return "got a number with a fraction";
+    case toml::node_type::boolean: return "got true/false";
+    case toml::node_type::array: return "got a list";
+    case toml::node_type::table: return "got a table";
+    default: return "got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]);
+  }
+}
+
 void assign(const Key& k, const toml::node& node, const std::string& where) {
   const std::string pre = where + k.name + ": ";
   auto check_range = [&](double v) {
@@ -78,21 +109,21 @@ void assign(const Key& k, const toml::node& node, const std::string& where) {
     double v;
     if (auto f = node.value_exact<double>()) v = *f;
     else if (auto i = node.value_exact<std::int64_t>()) v = double(*i);
-    else throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    else throw Error(pre + "expected " + range_text(k) + ", " + got(node));
     check_range(v);
     **d = v;
   } else if (auto* b = std::get_if<bool*>(&k.target)) {
     auto bv = node.value_exact<bool>();
-    if (!bv) throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    if (!bv) throw Error(pre + "expected " + range_text(k) + ", " + got(node));
     **b = *bv;
   } else if (auto* i = std::get_if<std::int64_t*>(&k.target)) {
     auto iv = node.value_exact<std::int64_t>();
-    if (!iv) throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    if (!iv) throw Error(pre + "expected " + range_text(k) + ", " + got(node));
     check_range(double(*iv));
     **i = *iv;
   } else {
     auto sv = node.value_exact<std::string>();
-    if (!sv) throw Error(pre + "expected " + range_text(k) + ", got a " + std::string(toml::impl::node_type_friendly_names[int(node.type())]));
+    if (!sv) throw Error(pre + "expected " + range_text(k) + ", " + got(node));
     if (!k.choices.empty()) {
       bool ok = false;
       for (const auto& c : k.choices) ok = ok || c == *sv;
@@ -152,6 +183,9 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
     walk(c, t, "", path + ": ");
   }
   for (const auto& o : overrides) c.set(o);
+  // the sweep's lists are checked whatever the command, so that a wrong one is an error at once
+  parse_number_list(c.sweep.friction, "sweep.friction", false);
+  parse_number_list(c.sweep.force, "sweep.force", true);
   return c;
 }
 

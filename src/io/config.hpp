@@ -17,6 +17,9 @@ std::vector<std::string> split_list(const std::string& s);
 // accept is empty), else Error "KEY: 'ITEM' is not REQUIREMENT" (e.g. "a positive finite number").
 std::vector<double> parse_numbers(const std::string& s, const std::string& key, const std::string& requirement,
                                   const std::function<bool(double)>& accept = {});
+// A sweep's list ("0 0.05, 10" -> {0, 0.05, 10}): non-negative, or positive, finite numbers, none
+// listed twice, at least one; errors name the key.
+std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive);
 
 struct Config {
   struct {

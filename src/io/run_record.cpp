@@ -102,6 +102,7 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
   const JsonReader r(j, where);
   RunRecord x;
   x.version = r.text("version");
+  if (j.contains("commit") && j["commit"].is_string()) x.commit = j["commit"].get<std::string>();  // optional: added within schema 1
   x.point_hash = r.text("point_hash");
   x.config = r.object("config").json();
   x.converged = r.flag("converged");
@@ -175,7 +176,7 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
 }
 
 nlohmann::json RunRecord::to_json() const {
-  nlohmann::json j = {{"schema", schema}, {"version", version}, {"config", config}, {"point_hash", point_hash}, {"converged", converged}};
+  nlohmann::json j = {{"schema", schema}, {"version", version}, {"commit", commit}, {"config", config}, {"point_hash", point_hash}, {"converged", converged}};
   if (error) {
     j["error"] = {{"kind", error->kind}, {"message", error->message}};
     return j;

@@ -57,6 +57,7 @@ struct RunFailure {
 struct RunRecord {
   int schema = run_record_schema;
   std::string version, point_hash;
+  std::string commit;  // the build's commit (git describe); empty in records from before it was recorded
   nlohmann::json config = nlohmann::json::object();  // the resolved configuration (Config::to_json)
   bool converged = false;
   std::optional<RunFailure> error;  // a failed run records only the fields above and this

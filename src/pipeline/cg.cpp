@@ -122,6 +122,7 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
   const std::optional<WedgeGeometry> group = recorded_group(run, box);
   nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem, nullptr, group ? &*group : nullptr);
   j["version"] = version;
+  j["commit"] = build_commit();
   j["inputs"] = inputs;
   j["field"] = stem == "response" ? "sigma_f - sigma_i" : "sigma";
   j["contacts"] = {{"final", final_.size()}, {"initial", initial.size()}};

@@ -118,6 +118,7 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   const ProtocolParams& pp = settings.protocol;
   RunRecord rec;
   rec.version = version;
+  rec.commit = build_commit();
   rec.config = cfg.to_json();
   rec.point_hash = cfg.result_hash();
   rec.converged = r.converged();
@@ -212,6 +213,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
     progress.finish();
     RunRecord failed;
     failed.version = version;
+    failed.commit = build_commit();
     failed.config = cfg.to_json();
     failed.point_hash = cfg.result_hash();
     failed.error = RunFailure{kind, message};

@@ -90,6 +90,13 @@ std::uint64_t estimated_disk(const Config& c) {
   return std::uint64_t(bytes);
 }
 
+std::uint64_t estimated_simulate_disk(const Config& c) {
+  const double n = particle_count(c);
+  const std::int64_t dump = c.simulate.dump_every;
+  const double frames = dump > 0 ? double(c.simulate.steps / dump + 1) : 0.0;
+  return std::uint64_t(1e5 + 420 * n + frames * 165 * n);
+}
+
 std::string point_plan(const Config& c, bool field) {
   char b[600];
   const double need = double(estimated_peak_memory(c, field)), have = double(memory_available());
@@ -106,8 +113,12 @@ std::string point_plan(const Config& c, bool field) {
   std::string out = b;
   if (field) {
     std::snprintf(b, sizeof b, "  disk: about %.3g GB per run directory\n", double(estimated_disk(c)) / 1e9);
-    out += b;
+  } else {
+    const std::int64_t dump = c.simulate.dump_every;
+    std::snprintf(b, sizeof b, "  disk: about %.3g GB (the checkpoint%s)\n", double(estimated_simulate_disk(c)) / 1e9,
+                  dump > 0 ? (" and " + std::to_string(c.simulate.steps / dump + 1) + " trajectory frames").c_str() : "");
   }
+  out += b;
   return out;
 }
 

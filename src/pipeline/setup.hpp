@@ -51,6 +51,9 @@ void check_memory(const Config& c, bool field, int copies = 1);
 // files chosen by cg.save_field / cg.components / cg.precision, and ~1 MB of
 // tables and records.
 std::uint64_t estimated_disk(const Config& c);
+// Bytes greenpack simulate writes: its checkpoint (rewritten in place) and, with simulate.dump_every,
+// every trajectory frame (measured: about 165 bytes a particle a frame, 420 for the checkpoint).
+std::uint64_t estimated_simulate_disk(const Config& c);
 // What `--dry-run` prints for one point: N, box, the field grid, memory and disk.
 std::string point_plan(const Config& c, bool field);
 

@@ -151,21 +151,33 @@ int simulate_command(const std::string& config_path, const std::vector<std::stri
     for (const char* f : {"simulate.json", "final.ckpt"})
       if (fs::exists(dir / f))
         throw Error("output directory " + out_dir + " already holds a simulation (" + f + "); pass --overwrite to replace it");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error("cannot create the output directory " + out_dir + ": " + ec.message());
-  if (access(dir.c_str(), W_OK) != 0) throw Error("cannot write in the output directory " + out_dir);
   nlohmann::json report;
   if (cfg.packing.symmetry == "cubic" || cfg.packing.symmetry == "octant")
     throw Error("packing.symmetry = " + cfg.packing.symmetry +
                 ": greenpack simulate runs the full box only (use auto or full; greenpack run uses the wedge)");
   report["version"] = version;
+  report["commit"] = build_commit();
   report["config"] = cfg.to_json();
   report["symmetry"] = "full";
   report["symmetry_order"] = 1;
   const int threads = int(cfg.integration.threads);
 
-  System sys = make_system(cfg, report);
+  System sys = make_system(cfg, report);  // reads and checks a restart's checkpoint before anything is created
+  std::error_code ec;
+  {  // a trajectory that cannot fit is refused before it fills the disk (the space where the directory will be)
+    fs::path probe = fs::absolute(dir, ec);
+    while (!probe.empty() && !fs::exists(probe, ec) && probe != probe.parent_path()) probe = probe.parent_path();
+    const double need = double(estimated_simulate_disk(cfg)), free = double(fs::space(probe, ec).available);
+    if (!ec && need > free) {
+      char b[300];
+      std::snprintf(b, sizeof b, "simulate.dump_every = %lld over %lld steps needs about %.3g GB of disk, and %s has %.3g GB free: dump less often",
+                    (long long)cfg.simulate.dump_every, (long long)cfg.simulate.steps, need / 1e9, out_dir.c_str(), free / 1e9);
+      throw Error(b);
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw Error("cannot create the output directory " + out_dir + ": " + ec.message());
+  if (access(dir.c_str(), W_OK) != 0) throw Error("cannot write in the output directory " + out_dir);
   if (sys.needs_setup()) sys.setup();
   const double initial_overlap = sys.max_overlap_ratio();
   const auto t_setup = clock::now();

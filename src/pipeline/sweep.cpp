@@ -23,6 +23,7 @@
 #include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
+#include "core/progress.hpp"
 #include "io/json_file.hpp"
 #include "io/staged_directory.hpp"
 #include "report/report.hpp"
@@ -204,6 +205,7 @@ std::size_t run_points(const std::vector<SweepPoint>& todo, const std::vector<Ch
     if (g > 0) task.argv.insert(task.argv.end(), {"--set", "perturbation.swelling_guess=" + shortest_decimal(g)});
   };
   std::size_t done = 0, failed = 0;
+  Progress progress("greenpack sweep", 0);
   run_children(tasks, jobs, [&](std::size_t i, int rc, std::size_t still_running) {
     const SweepPoint& p = todo[i];
     ++done;
@@ -217,8 +219,10 @@ std::size_t run_points(const std::vector<SweepPoint>& todo, const std::vector<Ch
     }
     const double secs = std::chrono::duration<double>(clock::now() - t0).count();
     const double eta = secs / double(done) * double(todo.size() - done);
-    std::fprintf(stderr, "greenpack sweep: %zu/%zu done (%zu failed), %zu running, %.0f s elapsed, ETA ~%.0f s\n",
-                 plan.finished_before + done, all.size(), failed, still_running, secs, eta);
+    char line[160];  // a progress line: under --quiet / --progress like every other
+    std::snprintf(line, sizeof line, "%zu/%zu done (%zu failed), %zu running, %.0f s elapsed, ETA ~%.0f s", plan.finished_before + done, all.size(),
+                  failed, still_running, secs, eta);
+    progress.message(line);
   }, prepare, ready);
   return failed;
 }
@@ -304,6 +308,7 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
 
   const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
   const int threads = int(std::max(1L, cores / (long(jobs) * ranks.local_size)));
+  // the plan: one line, always (what the sweep will do); the per-point lines below are progress
   std::fprintf(stderr, "greenpack sweep%s: %zu points, %zu finished, %zu to run, %d at a time x %d threads; about %.3g GB of disk for them\n",
                ranks.size > 1 ? (" rank " + std::to_string(ranks.rank) + "/" + std::to_string(ranks.size)).c_str() : "",
                all.size(), plan.finished_before, todo.size(), jobs, threads, double(todo.size()) * double(estimated_disk(cfg)) / 1e9);

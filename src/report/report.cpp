@@ -119,7 +119,7 @@ void Report::write_header(std::ostream& h) const {
   for (const auto& p : points_) {
     n.insert(fmt(double(p.run.particles), 12));
     box.insert(fmt(p.run.box_length, 4) + " d");
-    versions.insert(p.run.version);
+    versions.insert(p.run.version + (p.run.commit.empty() ? "" : " (commit " + p.run.commit + ")"));
   }
   auto join = [](const std::set<std::string>& v) {
     std::string o;
@@ -131,7 +131,7 @@ void Report::write_header(std::ostream& h) const {
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   h << "<p>" << (single_run_ ? "Run" : "Sweep") << " <code>" << html_escape(sweep_name()) << "</code>, " << points_.size()
     << (points_.size() == 1 ? " analysed point" : " analysed points") << ". N = " << html_escape(join(n))
-    << " particles in a periodic cube of side L = " << html_escape(join(box)) << "; points computed by greenpack " << html_escape(join(versions)) << "; report written by greenpack " << version << " on " << date
+    << " particles in a periodic cube of side L = " << html_escape(join(box)) << "; points computed by greenpack " << html_escape(join(versions)) << "; report written by greenpack " << version << " (commit " << html_escape(build_commit()) << ") on " << date
     << ". Figures follow the numbering of Cakir &amp; Silbert (each caption names the paper's figure); each is rendered by gnuplot from the "
        ".dat files and the .gp script linked under it. "
     << (single_run_ ? "The run's record: <a href=\"../run.json\">run.json</a>; the figures that need several points (a sweep) say so.</p>\n"

@@ -13,17 +13,6 @@ namespace greenpack {
 
 namespace fs = std::filesystem;
 
-std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive) {
-  const std::vector<double> v = parse_numbers(s, key, positive ? "a positive finite number" : "a non-negative finite number",
-                                              [positive](double x) { return positive ? x > 0 : x >= 0; });
-  const std::vector<std::string> words = split_list(s);
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (std::find(v.begin(), v.begin() + std::ptrdiff_t(k), v[k]) != v.begin() + std::ptrdiff_t(k))
-      throw Error(key + ": the value " + words[k] + " is listed twice");
-  if (v.empty()) throw Error(key + " is empty");
-  return v;
-}
-
 static std::string point_name(double mu, double force) {
   return "mu_" + shortest_decimal(mu) + "_F_" + shortest_decimal(force);
 }

@@ -19,8 +19,6 @@ struct SweepPoint {
   std::string hash;  // point_hash of its configuration (empty: not known)
 };
 
-// "0 0.05, 10" -> {0, 0.05, 10}; errors name the key, and a value listed twice.
-std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive);
 // Every force x every friction, forces outermost. Names use the shortest
 // decimal text that reads back as the same double, so distinct values never
 // share a directory.
