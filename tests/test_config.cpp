@@ -1,6 +1,7 @@
 // Configuration: defaults, overrides and the errors for bad input; the CLI's exit codes.
 #include <cstdio>
 #include <fstream>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -117,8 +118,15 @@ TEST(Cli, CmakeInstallPutsTheBinaryExamplesAndDocsInThePrefix) {
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_EQ(test::run_shell("'" + prefix + "/bin/greenpack' --version").rc, 0);
   EXPECT_TRUE(std::filesystem::exists(prefix + "/share/greenpack/examples/demo.toml"));
-  EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/user-guide.md"));
-  EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/definitions.md"));
+  EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/docs/user-guide.md"));
+  EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/docs/definitions.md"));
+  // the installed README's relative links lead to installed files
+  const std::string readme = test::slurp(prefix + "/share/doc/greenpack/README.md");
+  const std::regex link(R"(\]\(([^)#:]+)\))");
+  int links = 0;
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), link); it != std::sregex_iterator(); ++it, ++links)
+    EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/" + (*it)[1].str())) << (*it)[1];
+  EXPECT_GE(links, 4);
 }
 
 TEST(Cli, PrintConfigLoadsBackAndDryRunWritesNothing) {
