@@ -119,6 +119,8 @@ comp = m['components']
 same = all(np.array_equal(v[:, ['xx', 'yy', 'zz', 'xy', 'yz', 'xz'].index(c)].reshape((n, n, n), order='F'), a[..., k]) for k, c in enumerate(comp))
 x = np.array(m['origin'][0]) + m['spacing'] * np.arange(n)
 print('npy', list(a.shape) == m['shape'], 'x_last %.12f' % x[-1], 'L %.12f' % m['box_length'], 'tensor_equals_npy', same)
+print('writer', fd.GetAbstractArray('written_by').GetValue(0) == m['written_by'], m['written_by'].startswith('greenpack '), '(commit ' in m['written_by'])
+print('mercury', 'MercuryCG' in m['kernel'] and 'w/sqrt(2)' in fd.GetAbstractArray('kernel').GetValue(0))
 )";
   const std::string out = run_python(script, d);
   EXPECT_NE(out.find("tensor sigma 6 XX YY ZZ XY YZ XZ arrays 1"), std::string::npos) << out;
@@ -127,6 +129,9 @@ print('npy', list(a.shape) == m['shape'], 'x_last %.12f' % x[-1], 'L %.12f' % m[
   char xl[64];
   std::snprintf(xl, sizeof xl, "x_last %.12f L %.12f", f.grid.spacing() * (f.grid.n - 1), f.grid.length);
   EXPECT_NE(out.find(std::string("npy True ") + xl + " tensor_equals_npy True"), std::string::npos) << out;
+  // both files say what wrote them and the kernel's MercuryCG equivalent
+  EXPECT_NE(out.find("writer True True True"), std::string::npos) << out;
+  EXPECT_NE(out.find("mercury True"), std::string::npos) << out;
 }
 
 TEST(CgCli, RunDirectoryFieldIsReproducedByGreenpackCg) {

@@ -1,3 +1,4 @@
+#include "greenpack_version.hpp"
 #include "io/field_file.hpp"
 
 #include <algorithm>
@@ -52,9 +53,11 @@ std::string vtk_string_array(const std::string& name, const std::string& value) 
 // The conventions every field file states about itself.
 const char* field_units = "stress in k/d (k: contact stiffness kn, d: particle diameter); lengths in d";
 const char* field_sign = "compression positive";
-const char* field_kernel = "Gaussian phi(R) = exp(-|R|^2/w^2)/(pi^(3/2) w^3), w = cg_width (w/sqrt(2) is its standard deviation)";
+const char* field_kernel = "Gaussian phi(R) = exp(-|R|^2/w^2)/(pi^(3/2) w^3), w = cg_width (w/sqrt(2) is its standard deviation: MercuryCG's Gaussian of width w/sqrt(2))";
 
 std::string field_description(const std::string& d) { return d.empty() ? "coarse-grained stress sigma" : d; }
+// the program that wrote the file: version and commit
+std::string field_writer() { return std::string("greenpack ") + version + " (commit " + build_commit() + ")"; }
 
 }  // namespace
 
@@ -79,7 +82,7 @@ void write_field_vti(const std::string& path, const StressField& f, FieldPrecisi
   head += std::string("<DataArray type=\"Float64\" Name=\"cg_width\" NumberOfTuples=\"1\" format=\"ascii\">") + w + "</DataArray>\n";
   head += vtk_string_array("field", field_description(description)) + vtk_string_array("units", field_units) +
           vtk_string_array("sign_convention", field_sign) + vtk_string_array("kernel", field_kernel) +
-          vtk_string_array("component_order", order) + "</FieldData>\n";
+          vtk_string_array("component_order", order) + vtk_string_array("written_by", field_writer()) + "</FieldData>\n";
   head += "<Piece Extent=\"" + extent + "\">\n";
   std::uint64_t offset = 0;
   if (tensor) {
@@ -143,7 +146,8 @@ nlohmann::json field_file_metadata(const StressField& f, FieldPrecision precisio
           {"cg_width", f.width},
           {"kernel", field_kernel},
           {"units", field_units},
-          {"sign_convention", field_sign}};
+          {"sign_convention", field_sign},
+          {"written_by", field_writer()}};
 }
 
 void write_field_npy(const std::string& path, const StressField& f, FieldPrecision precision) {
