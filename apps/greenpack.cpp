@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   cg->add_option("--config", cg_config, "TOML file with cg.* keys")->check(CLI::ExistingFile);
   cg->add_option("--set", cg_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
   cg->add_option("-o,--output", cg_out, "output directory (default: the run directory; out/cg for LAMMPS input)")->check(non_empty);
-  cg->footer(globals + "Keys (defaults):\n" + greenpack::Config::describe_keys({"cg", "integration"}));
+  cg->footer(globals + "Keys (defaults):\n" + greenpack::Config::describe_keys({"cg", "integration.threads"}));
 
   std::string an_run, an_config;
   std::vector<std::string> an_sets;
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   an->add_option("--config", an_config, "TOML file with analysis.* keys")->check(CLI::ExistingFile);
   an->add_option("--set", an_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
   an->footer(globals + "Keys (defaults; the run's recorded settings are kept for keys not given):\n" +
-             greenpack::Config::describe_keys({"analysis", "integration"}));
+             greenpack::Config::describe_keys({"analysis", "integration.threads"}));
 
   std::string sw_config, sw_out = "out/sweep";
   std::vector<std::string> sw_sets;

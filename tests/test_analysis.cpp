@@ -393,6 +393,15 @@ TEST(AnalysisRuns, FrictionlessIsTwinPeakAndHighFrictionSmallForceSinglePeak) {
   const test::Cli w2 = test::run_cli("cg " + d + " --set analysis.angle_bin=2");
   EXPECT_EQ(w2.rc, 2);
   EXPECT_NE(w2.out.find("analysis.angle_bin does not apply to greenpack cg"), std::string::npos) << w2.out;
+  // of the integration keys only the thread count applies (and the help lists only it)
+  const test::Cli w3 = test::run_cli("analyze " + d + " --set integration.dt=0.9");
+  EXPECT_EQ(w3.rc, 2);
+  EXPECT_NE(w3.out.find("integration.dt does not apply to greenpack analyze (it takes analysis.*, integration.threads keys)"), std::string::npos) << w3.out;
+  for (const char* cmd : {"analyze --help", "cg --help"}) {
+    const std::string h = test::run_cli(cmd).out;
+    EXPECT_NE(h.find("integration.threads"), std::string::npos) << cmd;
+    EXPECT_EQ(h.find("integration.dt"), std::string::npos) << cmd;
+  }
   // a field without zz: the stale analysis is removed, not left beside it
   ASSERT_EQ(test::run_cli("cg " + d + " --set cg.components=xx").rc, 0);
   const auto k3 = nlohmann::json::parse(test::slurp(d + "/run.json"));

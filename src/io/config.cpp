@@ -242,11 +242,13 @@ void Config::set_from_json(const nlohmann::json& echo, const std::string& where)
 }
 
 void Config::only(const std::vector<std::string>& sections, const std::string& command, const std::string& hint) const {
+  // an entry is a section ("analysis": every analysis.* key) or one key ("integration.threads")
   for (const std::string& k : given) {
     const std::string sec = k.substr(0, k.find('.'));
     if (std::find(sections.begin(), sections.end(), sec) != sections.end()) continue;
+    if (std::find(sections.begin(), sections.end(), k) != sections.end()) continue;
     std::string list;
-    for (const auto& s : sections) list += (list.empty() ? "" : ", ") + s + ".*";
+    for (const auto& s : sections) list += (list.empty() ? "" : ", ") + (s.find('.') == std::string::npos ? s + ".*" : s);
     throw Error(k + " does not apply to greenpack " + command + " (it takes " + list + " keys)" + (hint.empty() ? "" : "; " + hint));
   }
 }
@@ -292,7 +294,9 @@ std::string Config::describe_keys(const std::vector<std::string>& sections) {
   std::ostringstream o;
   for (const auto& k : schema(c)) {
     const std::string sec = k.name.substr(0, k.name.find('.'));
-    if (!sections.empty() && std::find(sections.begin(), sections.end(), sec) == sections.end()) continue;
+    if (!sections.empty() && std::find(sections.begin(), sections.end(), sec) == sections.end() &&
+        std::find(sections.begin(), sections.end(), k.name) == sections.end())
+      continue;
     o << "  " << k.name << " = ";
     std::visit([&](auto* p) {
       if constexpr (std::is_same_v<std::decay_t<decltype(*p)>, std::string>) o << '"' << *p << '"';

@@ -100,7 +100,8 @@ struct Config {
   // The keys of a configuration echo (to_json's form, e.g. run.json's
   // "config"), checked as a file's would be; `where` names its source.
   void set_from_json(const nlohmann::json& echo, const std::string& where);
-  // Refuses every given key outside these sections, naming the command.
+  // Refuses every given key outside SECTIONS, naming the command; each entry is a section ("cg")
+  // or one key ("integration.threads").
   void only(const std::vector<std::string>& sections, const std::string& command, const std::string& hint) const;
   nlohmann::json to_json() const;
   // Every key that can change a run's results: all but integration.threads
@@ -115,7 +116,7 @@ struct Config {
   bool was_given(const std::string& key) const;
   // Every known key with its allowed range, for --help and error messages.
   static std::string describe_keys();
-  // Only the keys of these sections (e.g. {"cg", "integration"}).
+  // Only these sections' keys and these single keys (e.g. {"cg", "integration.threads"}).
   static std::string describe_keys(const std::vector<std::string>& sections);
   // The whole configuration as a TOML file that loads back to the same values.
   std::string to_toml() const;

@@ -31,7 +31,7 @@ void ThermoLog::comment(const std::string& line) {
 void ThermoLog::row(const ThermoRow& r) {
   const double ratio = r.initial_residual > 0 ? r.residual / r.initial_residual : std::nan("");
   const double eta = r.eta_s >= 0 ? r.eta_s : std::nan("");
-  check(std::fprintf(f_, "%d %lld %.6e %.6e %.6e %zu %zu %.2f %.0f\n", r.relaxation, (long long)r.step, ratio, r.residual,
+  check(std::fprintf(f_, "%d %lld %.6e %.6e %.6e %zu %zu %.2f %.2f\n", r.relaxation, (long long)r.step, ratio, r.residual,
                      r.kinetic_energy, r.contacts, r.slid, r.elapsed_s, eta));
 }
 

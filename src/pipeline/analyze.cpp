@@ -42,7 +42,7 @@ Config analysis_config(const RunRecord& run, const std::string& run_dir, const s
 
 int analyze_command(const std::string& run_dir, const std::string& config, const std::vector<std::string>& overrides) {
   Config::load(config, overrides)
-      .only({"analysis", "integration"}, "analyze",
+      .only({"analysis", "integration.threads"}, "analyze",
             "cg.* keys change the field: greenpack cg RUN_DIR --set ... rewrites it (and re-analyses); other keys need greenpack run");
   RunRecord j = finished_record(run_dir);
   const AnalysisRecord a = analyze_run_directory(run_dir, j, analysis_config(j, run_dir, config, overrides));

@@ -59,7 +59,7 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
                const std::vector<std::string>& overrides, std::string out_dir) {
   namespace fs = std::filesystem;
   const Config cfg = Config::load(config, overrides);
-  cfg.only({"cg", "integration"}, "cg", "analysis.* keys change the analysis: greenpack analyze RUN_DIR --set ...");
+  cfg.only({"cg", "integration.threads"}, "cg", "analysis.* keys change the analysis: greenpack analyze RUN_DIR --set ...");
   CgSettings s = cg_settings(cfg);
   if (s.method == "none") throw Error("cg.method = none: nothing to do");
   if (run_dir.empty() == lammps.empty())
