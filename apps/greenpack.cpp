@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
 
   std::string rp_dir;
   auto* rp = app.add_subcommand("report", "write DIR/report/index.html: every figure of the paper from a sweep, or those one run allows "
-                                          "(Figs. 2, 3, 6, 9, 10, 11, 15, 16) from a run directory (gnuplot PNG + SVG)");
+                                          "(Figs. 2, 3, 6, 8 when single-peak, 9, 10, 11, 15, 16) from a run directory (gnuplot PNG + SVG)");
   rp->add_option("dir", rp_dir, "a sweep directory (greenpack sweep) or a run directory (greenpack run)")->required()->check(CLI::ExistingDirectory);
   rp->footer(globals);
 

@@ -87,13 +87,16 @@ TEST(Cli, ErrorsExitNonZeroAndNameTheKey) {
   EXPECT_NE(r.out.find("greenpack 0."), std::string::npos);
   EXPECT_NE(r.out.find("(commit "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" build)"), std::string::npos) << r.out;
-  // the commit is the one the binary was built from (taken at build time, not at configure time):
-  // in a git checkout, what git says of the tree the binary was built from
-  const test::Cli git = test::run_shell("git -C '" + std::string(GREENPACK_SOURCE_DIR) + "' describe --always --dirty --abbrev=12 2>/dev/null");
-  if (git.rc == 0 && !git.out.empty()) {
-    const std::string commit = git.out.substr(0, git.out.find('\n'));
-    const std::string clean = commit.substr(0, commit.find("-dirty"));  // a tree edited after the build is still its commit
-    EXPECT_NE(r.out.find("(commit " + clean), std::string::npos) << r.out << " vs " << commit;
+  // in a git checkout of its own (SRC/.git, as the build looks for it) the commit is one of the
+  // repository's, HEAD or an ancestor of it (HEAD may have moved on since the build)
+  const std::string src = GREENPACK_SOURCE_DIR;
+  if (std::filesystem::exists(src + "/.git")) {
+    const auto at = r.out.find("(commit ");
+    ASSERT_NE(at, std::string::npos);
+    std::string commit = r.out.substr(at + 8, r.out.find_first_of(",)", at) - at - 8);
+    commit = commit.substr(0, commit.find("-dirty"));
+    ASSERT_NE(commit, "unknown") << r.out;
+    EXPECT_EQ(test::run_shell("git -C '" + src + "' merge-base --is-ancestor '" + commit + "' HEAD 2>&1").rc, 0) << r.out;
   }
   r = test::run_cli("simulate --help");
   EXPECT_EQ(r.rc, 0);

@@ -393,8 +393,20 @@ TEST(Sweep, KilledSweepResumesWithIdenticalResultsAndNoRepeatedWork) {
   // a finished sweep has nothing left to do
   const test::Cli again = test::run_cli("sweep -o " + b + tiny_sweep);
   EXPECT_NE(again.out.find("6 finished, 0 to run"), std::string::npos) << again.out;
-  // per-point progress lines follow --quiet (the tiny sweep's) like every other progress output
-  EXPECT_EQ(resumed.out.find(" done ("), std::string::npos) << resumed.out;
+}
+
+TEST(Sweep, PerPointLinesFollowQuietAndProgress) {
+  // the per-point lines are progress: shown with --progress, not with --quiet (nor, by default,
+  // when stderr is not a terminal, as here); the plan line is shown either way
+  const std::string base = test::temp_dir("sweep_progress");
+  const std::string args = " --set packing.cells=6 --set perturbation.cluster_radius=1.2 --set sweep.friction=0.1 --set sweep.force=0.05";
+  const test::Cli shown = test::run_cli("sweep --progress -o " + fresh(base, "p") + args);
+  ASSERT_EQ(shown.rc, 0) << shown.out;
+  EXPECT_NE(shown.out.find("greenpack sweep: 1/1 done (0 failed)"), std::string::npos) << shown.out;
+  const test::Cli quiet = test::run_cli("sweep --quiet -o " + fresh(base, "q") + args);
+  ASSERT_EQ(quiet.rc, 0) << quiet.out;
+  EXPECT_EQ(quiet.out.find(" done ("), std::string::npos) << quiet.out;
+  EXPECT_NE(quiet.out.find("1 points, 0 finished, 1 to run"), std::string::npos) << quiet.out;
 }
 
 TEST(Sweep, BadListsAreClearErrors) {

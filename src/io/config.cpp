@@ -82,6 +82,7 @@ std::string got(const toml::node& node) {
   if (auto sv = node.value_exact<std::string>()) {
     char* end = nullptr;
     const double v = std::strtod(sv->c_str(), &end);
+    if (!sv->empty() && end && *end == '\0' && std::isnan(v)) return "got " + *sv + ", which is not a number";
     if (!sv->empty() && end && *end == '\0' && !std::isfinite(v)) return "got " + *sv + ", which is beyond the range of a double";
     return "got the text \"" + *sv + "\"";
   }

@@ -34,17 +34,20 @@ void write_csv_metadata(const std::string& path, const std::string& comment, con
       group = nullptr;  // not ours, or torn: written anew
     }
   }
-  if (!group.is_object() || !group.contains("tables") || !group["tables"].is_array())
-    group = {{"@context", "http://www.w3.org/ns/csvw"}, {"dc:description", "the CSV tables of this directory (greenpack)"}, {"tables", nlohmann::json::array()}};
+  // the entries kept: tables (objects with a string url) other than this one; anything else in
+  // the file (not a table group, a malformed entry) is not greenpack's and is written anew
+  nlohmann::json tables = nlohmann::json::array();
+  if (group.is_object() && group.contains("tables") && group["tables"].is_array())
+    for (const auto& t : group["tables"])
+      if (t.is_object() && t.contains("url") && t["url"].is_string() && t["url"].get<std::string>() != url) tables.push_back(t);
   nlohmann::json cols = nlohmann::json::array();
   for (const auto& c : columns) cols.push_back({{"name", c.name}, {"titles", c.name}, {"datatype", "double"}});
-  nlohmann::json table = {{"url", url}, {"dc:description", comment}, {"null", "nan"}, {"tableSchema", {{"columns", cols}}}};
-  auto& tables = group["tables"];
-  auto same = std::find_if(tables.begin(), tables.end(), [&](const nlohmann::json& t) { return t.is_object() && t.value("url", "") == url; });
-  if (same != tables.end()) *same = table;
-  else tables.push_back(table);
-  std::sort(tables.begin(), tables.end(), [](const nlohmann::json& a, const nlohmann::json& b) { return a.value("url", "") < b.value("url", ""); });
-  write_json_file(meta, group);
+  tables.push_back({{"url", url}, {"dc:description", comment}, {"null", "nan"}, {"tableSchema", {{"columns", cols}}}});
+  std::sort(tables.begin(), tables.end(),
+            [](const nlohmann::json& a, const nlohmann::json& b) { return a["url"].get<std::string>() < b["url"].get<std::string>(); });
+  write_json_file(meta, {{"@context", "http://www.w3.org/ns/csvw"},
+                         {"dc:description", "the CSV tables of this directory (greenpack)"},
+                         {"tables", tables}});
 }
 
 }  // namespace
@@ -54,7 +57,6 @@ void write_csv(const std::string& path, const std::string& comment, const std::v
   const std::size_t rows = columns[0].values->size();
   for (const auto& c : columns)
     if (c.values->size() != rows) throw Error("csv " + path + ": column " + c.name + " has the wrong length");
-  write_csv_metadata(path, comment, columns);
   write_file_atomically(path, [&](std::ostream& out) {
     for (std::size_t k = 0; k < columns.size(); ++k) out << (k ? "," : "") << columns[k].name;
     out << "\n";
@@ -69,6 +71,7 @@ void write_csv(const std::string& path, const std::string& comment, const std::v
       out << "\n";
     }
   });
+  write_csv_metadata(path, comment, columns);  // after the table: it describes a table that exists
 }
 
 const std::vector<double>& CsvTable::operator[](const std::string& name) const {

@@ -90,8 +90,8 @@ std::uint64_t estimated_disk(const Config& c) {
   return std::uint64_t(bytes);
 }
 
-std::uint64_t estimated_simulate_disk(const Config& c) {
-  const double n = particle_count(c);
+std::uint64_t estimated_simulate_disk(const Config& c, double particles) {
+  const double n = particles >= 0 ? particles : particle_count(c);
   const std::int64_t dump = c.simulate.dump_every;
   const double frames = dump > 0 ? double(c.simulate.steps / dump + 1) : 0.0;
   return std::uint64_t(1e5 + 420 * n + frames * 165 * n);

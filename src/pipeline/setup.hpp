@@ -53,7 +53,8 @@ void check_memory(const Config& c, bool field, int copies = 1);
 std::uint64_t estimated_disk(const Config& c);
 // Bytes greenpack simulate writes: its checkpoint (rewritten in place) and, with simulate.dump_every,
 // every trajectory frame (measured: about 165 bytes a particle a frame, 420 for the checkpoint).
-std::uint64_t estimated_simulate_disk(const Config& c);
+// N: the particles simulated (a restart's checkpoint's), or < 0 for packing.cells' count.
+std::uint64_t estimated_simulate_disk(const Config& c, double particles = -1);
 // What `--dry-run` prints for one point: N, box, the field grid, memory and disk.
 std::string point_plan(const Config& c, bool field);
 

@@ -162,16 +162,21 @@ int simulate_command(const std::string& config_path, const std::vector<std::stri
   report["symmetry_order"] = 1;
   const int threads = int(cfg.integration.threads);
 
-  System sys = make_system(cfg, report);  // reads and checks a restart's checkpoint before anything is created
+  // where the directory will be: its nearest existing ancestor must be writable before any work
   std::error_code ec;
-  {  // a trajectory that cannot fit is refused before it fills the disk (the space where the directory will be)
-    fs::path probe = fs::absolute(dir, ec);
-    while (!probe.empty() && !fs::exists(probe, ec) && probe != probe.parent_path()) probe = probe.parent_path();
-    const double need = double(estimated_simulate_disk(cfg)), free = double(fs::space(probe, ec).available);
+  fs::path probe = fs::absolute(dir, ec);
+  while (!probe.empty() && !fs::exists(probe, ec) && probe != probe.parent_path()) probe = probe.parent_path();
+  if (!fs::is_directory(probe, ec))
+    throw Error("cannot create the output directory " + out_dir + ": " + probe.string() + " is not a directory");
+  if (access(probe.c_str(), W_OK) != 0) throw Error("cannot write in " + probe.string() + " (for the output directory " + out_dir + ")");
+  System sys = make_system(cfg, report);  // reads and checks a restart's checkpoint before anything is created
+  {  // a trajectory that cannot fit is refused before it fills the disk
+    const double need = double(estimated_simulate_disk(cfg, double(sys.particles().size()))), free = double(fs::space(probe, ec).available);
     if (!ec && need > free) {
       char b[300];
-      std::snprintf(b, sizeof b, "simulate.dump_every = %lld over %lld steps needs about %.3g GB of disk, and %s has %.3g GB free: dump less often",
-                    (long long)cfg.simulate.dump_every, (long long)cfg.simulate.steps, need / 1e9, out_dir.c_str(), free / 1e9);
+      std::snprintf(b, sizeof b, "greenpack simulate needs about %.3g GB of disk (%lld steps, simulate.dump_every = %lld), and %s has %.3g GB free: %s",
+                    need / 1e9, (long long)cfg.simulate.steps, (long long)cfg.simulate.dump_every, out_dir.c_str(), free / 1e9,
+                    cfg.simulate.dump_every > 0 ? "dump less often" : "free some space");
       throw Error(b);
     }
   }

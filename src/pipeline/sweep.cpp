@@ -333,6 +333,7 @@ int report_command(const std::string& dir) {
     r = write_report(dir);
   } else if (fs::exists(root / "run.json")) {
     const RunRecord run = read_run_record(dir);
+    if (run.error) throw Error((root / "run.json").string() + " records a failed run (" + run.error->kind + "): nothing to report");
     if (!run.analysis) throw Error((root / "run.json").string() + " has no analysis: run `greenpack analyze " + dir + "` first");
     SweepSummary one;
     one.points.push_back(summary_point(run, "."));

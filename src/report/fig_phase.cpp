@@ -26,12 +26,18 @@ void Report::find_phase_boundary() {
       if (std::isfinite(p->row.xi_mu)) s2.push_back(p);
     if (s2.empty()) continue;
     const std::string at = " at F_app = " + fmt(F2);
-    std::size_t k = 0;
-    while (k < s2.size() && s2[k]->row.xi_mu > 0) ++k;
-    if (k == s2.size()) {
+    // the first step from xi_mu > 0 to xi_mu = 0, in order of friction
+    std::size_t k = 1;
+    while (k < s2.size() && !(s2[k - 1]->row.xi_mu > 0 && !(s2[k]->row.xi_mu > 0))) ++k;
+    const bool all_aniso = std::all_of(s2.begin(), s2.end(), [](const Point* p) { return p->row.xi_mu > 0; });
+    const bool all_iso = std::none_of(s2.begin(), s2.end(), [](const Point* p) { return p->row.xi_mu > 0; });
+    if (all_aniso) {
       texts.push_back("above mu = " + fmt(s2.back()->mu) + at + " (every friction anisotropic)");
-    } else if (k == 0) {
-      texts.push_back("below mu = " + fmt(s2.front()->mu) + at + " (every friction isotropic)");
+    } else if (all_iso) {
+      texts.push_back(s2.front()->mu > 0 ? "below mu = " + fmt(s2.front()->mu) + at + " (every friction isotropic)"
+                                         : "nowhere" + at + " (every friction isotropic, mu = 0 included)");
+    } else if (k == s2.size()) {  // isotropic below, anisotropic above: no step from > 0 to 0
+      texts.push_back("not bracketed" + at + " (xi_mu = 0 at low friction, > 0 above it)");
     } else {
       const PhaseBracket b{F2, s2[k - 1]->mu, s2[k]->mu};
       boundary_.push_back(b);

@@ -110,7 +110,6 @@ std::string paper_figure(int number) { return number >= 2 && number <= 14 ? "Pap
 std::string Report::sweep_name() const {
   fs::path p = root_.lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
-  if (p.empty() || p == "." || p.filename() == "..") return fs::absolute(p).lexically_normal().filename().string();  // `report .`: its name
   return p.is_relative() ? p.string() : p.filename().string();
 }
 
@@ -224,7 +223,7 @@ ReportResult Report::build() {
   fig10_theta_profile();
   fig11_xi();
   fig12_power_laws();
-  find_phase_boundary();
+  if (points_.size() >= 2) find_phase_boundary();  // the phase diagrams need two points; one run has none
   fig13_14_phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "{/Symbol x}_{/Symbol m}/L (dimensionless)",
                  "xi_mu / L", true);
   fig13_14_phase({13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""}, "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)",

@@ -17,8 +17,8 @@ struct ReportResult {
 
 // Needs SWEEP_DIR/summary.json (greenpack sweep writes it) and gnuplot.
 ReportResult write_report(const std::string& sweep_dir);
-// One run's report in RUN_DIR/report: the figures a single point allows (Figs. 2, 3, 9, 10, 11 and
-// the sliding profile); ONE is the run's summary row (dir ".").
+// One run's report in RUN_DIR/report: the figures a single point allows (Figs. 2, 3, 6, 8 when it is
+// single-peak, 9, 10, 11, 15, 16); ONE is the run's summary row (dir ".").
 ReportResult write_run_report(const std::string& run_dir, const SweepSummary& one);
 
 }  // namespace greenpack

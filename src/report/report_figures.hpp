@@ -131,7 +131,21 @@ class Report {
   // the bottom-layer profiles of a list of points (Figs. 4, 5, 7)
   void profiles(Figure f, const std::vector<const Point*>& pts, const std::string& key_of, bool with_boussinesq, const std::string& caption);
   // the point that shows the angular construction (Figs. 9, 10): mu nearest 0.05 at the largest F_app
-  const Point* scan_point() const { return find(nearest_mu(0.05), fmax()); }
+  // the point of Figs. 9-10: at the largest F_app, the friction nearest the paper's mu = 0.05 among
+  // the anisotropic points (xi_mu > 0: Fig. 10 averages their anisotropic layers), else among all
+  const Point* scan_point() const {
+    const Point* best = nullptr;
+    double dist = 1e300;
+    for (bool aniso : {true, false}) {
+      for (const auto& p : points_) {
+        if (p.force != fmax() || (aniso && !(p.row.xi_mu > 0))) continue;
+        const double d = p.mu == 0 ? 1e200 : std::fabs(std::log(p.mu / 0.05));
+        if (!best || d < dist) dist = d, best = &p;
+      }
+      if (best) return best;
+    }
+    return nullptr;
+  }
   void missing(Figure f, const std::string& why) {
     f.missing = why;
     figures_.push_back(f);
