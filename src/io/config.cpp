@@ -242,12 +242,21 @@ void Config::set_from_json(const nlohmann::json& echo, const std::string& where)
   }
 }
 
+namespace {
+
+// Whether KEY is among SELECTED, each entry a section ("analysis": every analysis.* key) or one key
+// ("integration.threads").
+bool selected(const std::vector<std::string>& selected, const std::string& key) {
+  const std::string sec = key.substr(0, key.find('.'));
+  return std::find(selected.begin(), selected.end(), sec) != selected.end() ||
+         std::find(selected.begin(), selected.end(), key) != selected.end();
+}
+
+}  // namespace
+
 void Config::only(const std::vector<std::string>& sections, const std::string& command, const std::string& hint) const {
-  // an entry is a section ("analysis": every analysis.* key) or one key ("integration.threads")
   for (const std::string& k : given) {
-    const std::string sec = k.substr(0, k.find('.'));
-    if (std::find(sections.begin(), sections.end(), sec) != sections.end()) continue;
-    if (std::find(sections.begin(), sections.end(), k) != sections.end()) continue;
+    if (selected(sections, k)) continue;
     std::string list;
     for (const auto& s : sections) list += (list.empty() ? "" : ", ") + (s.find('.') == std::string::npos ? s + ".*" : s);
     throw Error(k + " does not apply to greenpack " + command + " (it takes " + list + " keys)" + (hint.empty() ? "" : "; " + hint));
@@ -294,10 +303,7 @@ std::string Config::describe_keys(const std::vector<std::string>& sections) {
   Config c;
   std::ostringstream o;
   for (const auto& k : schema(c)) {
-    const std::string sec = k.name.substr(0, k.name.find('.'));
-    if (!sections.empty() && std::find(sections.begin(), sections.end(), sec) == sections.end() &&
-        std::find(sections.begin(), sections.end(), k.name) == sections.end())
-      continue;
+    if (!sections.empty() && !selected(sections, k.name)) continue;
     o << "  " << k.name << " = ";
     std::visit([&](auto* p) {
       if constexpr (std::is_same_v<std::decay_t<decltype(*p)>, std::string>) o << '"' << *p << '"';

@@ -112,14 +112,23 @@ SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_
 
 using Relaxed = std::pair<RelaxRecord, StateSnapshot>;
 
-// The unperturbed state of the full box: relaxed (the lattice already is), at rest.
-StateSnapshot initial_on_full_box(System& base, const ProtocolParams& params, const ProtocolObserver& observer, RelaxRecord* record) {
+// The unperturbed state's relaxation (damped dynamics whatever relaxation.method says; the lattice
+// already is relaxed), left at rest. The same on the full box and on the wedge.
+RelaxRecord relax_at_rest(System& sys, const ProtocolParams& params, const ProtocolObserver& observer) {
   ProtocolParams damped = params;
   damped.method = RelaxMethod::damped;
-  *record = relax_with(base, damped, params.initial_relax, "initial", 0, observer);
-  for (auto& v : base.particles_mut().velocity) v = {};
-  for (auto& w : base.particles_mut().omega) w = {};
-  return snapshot(base);
+  RelaxRecord record = relax_with(sys, damped, params.initial_relax, "initial", 0, observer);
+  for (auto& v : sys.particles_mut().velocity) v = {};
+  for (auto& w : sys.particles_mut().omega) w = {};
+  return record;
+}
+
+// The wedge's representatives take the radii and masses of their particles in P (unswollen or swollen).
+void take_sizes(WedgeSetup& ws, const Particles& p) {
+  for (std::size_t k = 0; k < ws.owned.size(); ++k) {
+    ws.owned.radius[k] = p.radius[ws.orbits.rep[k]];
+    ws.owned.mass[k] = p.mass[ws.orbits.rep[k]];
+  }
 }
 
 // A wedge engine's state as the full box's: the particles unfolded and put in p0's order, the
@@ -145,16 +154,9 @@ StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws, const P
 // wedge's representatives take its relaxed positions, from which every swelling starts.
 StateSnapshot initial_on_wedge(WedgeSetup& ws, const Particles& p0, const ProtocolParams& params, const Box& box,
                                const ProtocolObserver& observer, RelaxRecord* record) {
-  for (std::size_t k = 0; k < ws.owned.size(); ++k) {  // unswollen (the setup was found on a swollen copy)
-    ws.owned.radius[k] = p0.radius[ws.orbits.rep[k]];
-    ws.owned.mass[k] = p0.mass[ws.orbits.rep[k]];
-  }
+  take_sizes(ws, p0);  // unswollen (the setup was found on a swollen copy)
   System sys(ws.owned, box, params.engine, ws.spec);
-  ProtocolParams damped = params;
-  damped.method = RelaxMethod::damped;
-  *record = relax_with(sys, damped, params.initial_relax, "initial", 0, observer);
-  for (auto& v : sys.particles_mut().velocity) v = {};
-  for (auto& w : sys.particles_mut().omega) w = {};
+  *record = relax_at_rest(sys, params, observer);
   const Particles& q = sys.particles();
   for (std::size_t k = 0; k < sys.owned_count(); ++k) {  // owned ids are the representatives' order
     const std::size_t id = std::size_t(q.id[k]);
@@ -173,10 +175,7 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
   {
     Particles q = p0;
     swell(q, cluster, s, params.density);
-    for (std::size_t k = 0; k < ws.owned.size(); ++k) {
-      ws.owned.radius[k] = q.radius[ws.orbits.rep[k]];
-      ws.owned.mass[k] = q.mass[ws.orbits.rep[k]];
-    }
+    take_sizes(ws, q);
   }
   System sys(ws.owned, box, params.engine, ws.spec);
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
@@ -222,7 +221,8 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
     out.initial = initial_on_wedge(*sym.wedge, packing.particles, params, packing.box, observer, &out.initial_relax);
   } else {
     base.emplace(packing.particles, packing.box, params.engine);
-    out.initial = initial_on_full_box(*base, params, observer, &out.initial_relax);
+    out.initial_relax = relax_at_rest(*base, params, observer);
+    out.initial = snapshot(*base);
     // the source again on the relaxed state
     const Particles& p = base->particles();
     out.c0 = centre_particle(p, packing.box);

@@ -90,11 +90,18 @@ std::uint64_t estimated_disk(const Config& c) {
   return std::uint64_t(bytes);
 }
 
+namespace {
+
+// the trajectory frames greenpack simulate writes: the first state and one every dump_every steps
+std::int64_t trajectory_frames(const Config& c) {
+  return c.simulate.dump_every > 0 ? c.simulate.steps / c.simulate.dump_every + 1 : 0;
+}
+
+}  // namespace
+
 std::uint64_t estimated_simulate_disk(const Config& c, double particles) {
   const double n = particles >= 0 ? particles : particle_count(c);
-  const std::int64_t dump = c.simulate.dump_every;
-  const double frames = dump > 0 ? double(c.simulate.steps / dump + 1) : 0.0;
-  return std::uint64_t(1e5 + 420 * n + frames * 165 * n);
+  return std::uint64_t(1e5 + 420 * n + double(trajectory_frames(c)) * 165 * n);
 }
 
 std::string point_plan(const Config& c, bool field) {
@@ -114,9 +121,9 @@ std::string point_plan(const Config& c, bool field) {
   if (field) {
     std::snprintf(b, sizeof b, "  disk: about %.3g GB per run directory\n", double(estimated_disk(c)) / 1e9);
   } else {
-    const std::int64_t dump = c.simulate.dump_every;
+    const std::int64_t frames = trajectory_frames(c);
     std::snprintf(b, sizeof b, "  disk: about %.3g GB (the checkpoint%s)\n", double(estimated_simulate_disk(c)) / 1e9,
-                  dump > 0 ? (" and " + std::to_string(c.simulate.steps / dump + 1) + " trajectory frames").c_str() : "");
+                  frames > 0 ? (" and " + std::to_string(frames) + " trajectory frames").c_str() : "");
   }
   out += b;
   return out;

@@ -1,6 +1,7 @@
 // Paper Figs. 13 and 14: the phase diagrams of xi_mu / L, theta_mu and ell_mu over friction and F_app, with the anisotropic/isotropic boundary.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,20 +27,19 @@ void Report::find_phase_boundary() {
       if (std::isfinite(p->row.xi_mu)) s2.push_back(p);
     if (s2.empty()) continue;
     const std::string at = " at F_app = " + fmt(F2);
+    auto aniso = [](const Point* p) { return p->row.xi_mu > 0; };
     // the first step from xi_mu > 0 to xi_mu = 0, in order of friction
-    std::size_t k = 1;
-    while (k < s2.size() && !(s2[k - 1]->row.xi_mu > 0 && !(s2[k]->row.xi_mu > 0))) ++k;
-    const bool all_aniso = std::all_of(s2.begin(), s2.end(), [](const Point* p) { return p->row.xi_mu > 0; });
-    const bool all_iso = std::none_of(s2.begin(), s2.end(), [](const Point* p) { return p->row.xi_mu > 0; });
+    const auto step = std::adjacent_find(s2.begin(), s2.end(), [&](const Point* a, const Point* b) { return aniso(a) && !aniso(b); });
+    const bool all_aniso = std::all_of(s2.begin(), s2.end(), aniso), all_iso = std::none_of(s2.begin(), s2.end(), aniso);
     if (all_aniso) {
       texts.push_back("above mu = " + fmt(s2.back()->mu) + at + " (every friction anisotropic)");
     } else if (all_iso) {
       texts.push_back(s2.front()->mu > 0 ? "below mu = " + fmt(s2.front()->mu) + at + " (every friction isotropic)"
                                          : "nowhere" + at + " (every friction isotropic, mu = 0 included)");
-    } else if (k == s2.size()) {  // isotropic below, anisotropic above: no step from > 0 to 0
+    } else if (step == s2.end()) {  // isotropic below, anisotropic above: no step from > 0 to 0
       texts.push_back("not bracketed" + at + " (xi_mu = 0 at low friction, > 0 above it)");
     } else {
-      const PhaseBracket b{F2, s2[k - 1]->mu, s2[k]->mu};
+      const PhaseBracket b{F2, (*step)->mu, (*std::next(step))->mu};
       boundary_.push_back(b);
       const bool wide = b.mu_aniso == 0 || b.mu_iso / b.mu_aniso > 10;
       texts.push_back("between mu = " + fmt(b.mu_aniso) + " and " + fmt(b.mu_iso) + at +
