@@ -62,6 +62,7 @@ add_library(greenpack
   io/field_npy_read.cpp
   io/csv.cpp
   io/staged_directory.cpp
+  io/work_lock.cpp
   io/thermo_log.cpp
   io/run_record.cpp
   io/summary_record.cpp

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
+#include "io/csv.hpp"
 #include "io/checkpoint.hpp"
 #include "io/lammps.hpp"
 #include "io/config.hpp"
@@ -227,9 +228,17 @@ TEST(RunCli, OutputKeysChooseTheFilesARunKeeps) {
   const test::Cli cg = test::run_cli("cg " + lean);
   EXPECT_EQ(cg.rc, 2) << cg.out;
   EXPECT_NE(cg.out.find("output.contacts = false"), std::string::npos) << cg.out;
+  // analyze reads the field (npy with zz), as the guide says: without the contact lists only
+  // shells.csv's slid_fraction is missing (NaN), and the estimates are those of the run
+  const std::string xi_before = nlohmann::json::parse(test::slurp(lean + "/run.json"))["xi_mu"].dump();
   const test::Cli an = test::run_cli("analyze " + lean);
-  EXPECT_EQ(an.rc, 2) << an.out;
+  EXPECT_EQ(an.rc, 0) << an.out;
   EXPECT_NE(an.out.find("output.contacts = false"), std::string::npos) << an.out;
+  EXPECT_NE(an.out.find("slid_fraction is NaN"), std::string::npos) << an.out;
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(lean + "/run.json"))["xi_mu"].dump(), xi_before);
+  const CsvTable shells = read_csv(lean + "/analysis/shells.csv");
+  ASSERT_GT(shells.rows(), 0u);
+  for (double v : shells["slid_fraction"]) EXPECT_TRUE(std::isnan(v));
   EXPECT_EQ(test::run_cli("analyze " + keep).rc, 0);
 
   // the estimate follows the keys: 2 x 6N contacts of 89 B, 2 x 130 B per particle

@@ -1,6 +1,8 @@
 #include "io/contacts_file.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -79,9 +81,41 @@ std::vector<ContactRecord> read_contacts(const std::string& path, Box* box, bool
     c.normal_force = d * (dot(c.force, d) / dot(d, d));
   }
   if (!in) throw Error("contacts " + path + ": read failed");
+  check_contact_records(out, Box{L}, "contacts " + path);
   if (box) box->length = L;
   if (has_slid) *has_slid = v >= 2;
   return out;
+}
+
+namespace {
+std::string vec_text(Vec3 v) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.17g, %.17g, %.17g)", v.x, v.y, v.z);
+  return b;
+}
+bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+}  // namespace
+
+void check_contact_records(const std::vector<ContactRecord>& contacts, const Box& box, const std::string& file) {
+  const double L = box.length;
+  if (!(std::isfinite(L) && L > 0)) throw Error(file + ": the box length " + std::to_string(L) + " is not a finite positive number");
+  // positions are stored wrapped into [0, L) (LAMMPS: within a skin of it), so one box length either
+  // side is generous; anything beyond is corrupt and would overflow the grid and shell indices
+  auto inside = [&](Vec3 x) { return x.x >= -L && x.x <= 2 * L && x.y >= -L && x.y <= 2 * L && x.z >= -L && x.z <= 2 * L; };
+  const double longest = 0.5 * std::sqrt(3.0) * L * (1 + 1e-9);
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const ContactRecord& c = contacts[k];
+    const std::string which = file + ": record " + std::to_string(k) + " (particles " + std::to_string(c.id_i) + " and " +
+                              std::to_string(c.id_j) + ")";
+    if (!finite(c.xi) || !finite(c.xj)) throw Error(which + " has a non-finite position " + vec_text(finite(c.xi) ? c.xj : c.xi));
+    if (!finite(c.force)) throw Error(which + " has a non-finite force " + vec_text(c.force));
+    if (!inside(c.xi) || !inside(c.xj))
+      throw Error(which + " has the position " + vec_text(inside(c.xi) ? c.xj : c.xi) + ", more than a box length (L = " +
+                  std::to_string(L) + ") outside the box: the file is corrupt");
+    if (norm(c.xi - c.xj) > longest)
+      throw Error(which + " has a branch of length " + std::to_string(norm(c.xi - c.xj)) +
+                  ", longer than half the box's diagonal: the file is corrupt");
+  }
 }
 
 }  // namespace greenpack

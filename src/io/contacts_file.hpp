@@ -19,4 +19,10 @@ namespace greenpack {
 void write_contacts(const std::string& path, const std::vector<ContactRecord>& contacts, const Box& box);
 std::vector<ContactRecord> read_contacts(const std::string& path, Box* box = nullptr, bool* has_slid = nullptr);
 
+// What every contact reader checks before a record is used: a finite, positive box length, and
+// for each record finite positions and force, xi within a box length of the box [0, L) and a
+// branch xi - xj no longer than the box's half diagonal (xj is j's image nearest i). Throws an
+// Error naming FILE, the first bad record (0-based) and its value.
+void check_contact_records(const std::vector<ContactRecord>& contacts, const Box& box, const std::string& file);
+
 }  // namespace greenpack

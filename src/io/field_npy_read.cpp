@@ -3,6 +3,7 @@
 #include "io/field_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -174,6 +175,22 @@ std::vector<double> read_field_npy(const std::string& path, std::vector<std::siz
       std::memcpy(&file[i], data + 8 * i, 8);
     }
   }
+  // a field is a measurement: one NaN or infinity makes every estimate from it meaningless
+  for (std::size_t i = 0; i < count; ++i)
+    if (!std::isfinite(file[i])) {
+      // the numpy index a[i0, i1, ...] of the i-th value in file order
+      std::vector<std::size_t> idx(h.shape.size());
+      std::size_t rest = i;
+      if (h.fortran)
+        for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = rest % h.shape[k], rest /= h.shape[k];
+      else
+        for (std::size_t k = idx.size(); k-- > 0;) idx[k] = rest % h.shape[k], rest /= h.shape[k];
+      std::string at;
+      for (std::size_t k = 0; k < idx.size(); ++k) at += (k ? ", " : "") + std::to_string(idx[k]);
+      throw Error(path + ": the value at index [" + at + "] is " + (std::isnan(file[i]) ? "NaN" : "infinite") +
+                  " (the first non-finite value in file order): a field with non-finite values cannot be analysed; "
+                  "coarse-grain it again (greenpack cg)");
+    }
   if (shape) *shape = h.shape;
   if (h.fortran || h.shape.size() < 2) return file;
   // C order (last index fastest) to first index fastest: walk the file in order with an

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "io/contacts_file.hpp"
 #include "io/atomic_file.hpp"
 
 namespace greenpack {
@@ -245,6 +246,7 @@ std::vector<ContactRecord> read_lammps_contacts(const std::string& atoms_dump, c
     const Vec3 fn = b * (dot(total, b) / dot(b, b));
     out.push_back({a - 1, b_id - 1, xi, xj, total, fn});
   }
+  check_contact_records(out, box, "LAMMPS dumps " + atoms_dump + " + " + contacts_dump);
   if (box_out) *box_out = box;
   return out;
 }

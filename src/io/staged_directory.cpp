@@ -32,6 +32,25 @@ bool stale(const fs::path& staging) {
   return free;
 }
 
+// FROM's files and folders into TO (which exists): hard links, so nothing is copied, and a file
+// that the command then writes anew (a new name renamed over the link) leaves FROM's as it was
+void copy_tree(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(from); it != fs::recursive_directory_iterator(); ++it) {
+    const fs::path rel = fs::relative(it->path(), from), dest = to / rel;
+    if (it->is_symlink()) {
+      fs::copy_symlink(it->path(), dest, ec);
+    } else if (it->is_directory()) {
+      fs::create_directory(dest);
+    } else {
+      fs::create_hard_link(it->path(), dest, ec);
+      if (ec) fs::copy_file(it->path(), dest);  // a file system without hard links
+    }
+    if (ec && it->is_symlink()) throw Error("cannot copy the link " + it->path().string() + ": " + ec.message());
+    ec.clear();
+  }
+}
+
 }  // namespace
 
 void StagedDirectory::remove_leftovers(const std::string& parent, const std::string& name) {
@@ -67,7 +86,7 @@ void StagedDirectory::remove_leftovers(const std::string& parent, const std::str
   }
 }
 
-StagedDirectory::StagedDirectory(const std::string& target) {
+StagedDirectory::StagedDirectory(const std::string& target, Start start) {
   fs::path t = fs::absolute(fs::path(target)).lexically_normal();
   if (!t.has_filename()) t = t.parent_path();  // "dir/" names dir
   target_ = t.string();
@@ -76,6 +95,7 @@ StagedDirectory::StagedDirectory(const std::string& target) {
   fs::create_directories(parent, ec);
   if (ec) throw Error("cannot create the directory " + parent.string() + ": " + ec.message());
   if (fs::exists(t) && !fs::is_directory(t)) throw Error(target + " exists and is not a directory");
+  target_lock_ = std::make_unique<WorkLock>((parent / ("." + t.filename().string() + ".lock")).string(), "the directory " + target);
   const std::string prefix = "." + t.filename().string() + staging_tag;
   staging_ = (parent / (prefix + std::to_string(getpid()))).string();
   const std::string lock = staging_ + ".lock";
@@ -87,6 +107,7 @@ StagedDirectory::StagedDirectory(const std::string& target) {
   if (!fs::create_directory(staging_, ec) || ec)
     throw Error("cannot write in " + parent.string() + " (creating " + staging_ + ": " +
                 (ec ? ec.message() : std::string("it already exists")) + ")");
+  if (start == Start::copy_of_target && fs::is_directory(t)) copy_tree(t, staging_);
 }
 
 StagedDirectory::~StagedDirectory() {

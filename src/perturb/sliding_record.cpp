@@ -67,7 +67,11 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width) {
   // contacts and slid contacts per shell index floor(radius / width), as the angular scan bins
   std::vector<std::size_t> all, slid;
+  // a radius is a minimum-image distance (at most the half diagonal); the guard keeps a corrupt
+  // one from becoming an index beyond any vector
+  const double longest = 1e9 * width;
   for (std::size_t k = 0; k < r.radius.size(); ++k) {
+    if (!(r.radius[k] >= 0 && r.radius[k] < longest)) continue;
     const std::size_t i = std::size_t(r.radius[k] / width);
     if (i >= all.size()) all.resize(i + 1, 0), slid.resize(i + 1, 0);
     ++all[i];

@@ -245,6 +245,8 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
   const double t1 = omp_get_wtime();
   AnalysisTables tables{std::filesystem::path(run_dir) / "analysis",
                         p.subtract_background ? " (background <sigma_zz> subtracted)" : " (background kept)"};
+  // a fresh analysis/: tables of an earlier analysis (other layer names) and their metadata go
+  std::filesystem::remove_all(tables.dir);
   std::filesystem::create_directories(tables.dir);
   const nlohmann::json layers = write_layer_tables(tables, in, r, p);
   write_reference_tables(tables, r);

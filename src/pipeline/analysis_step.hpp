@@ -30,9 +30,10 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
                              const SlidingRecord* sliding = nullptr);
 
 // `greenpack analyze`'s work: the run directory's response field analysed with
-// CFG's analysis.* settings; RUN (its run.json) updated and written back; the
+// CFG's analysis.* settings; the tables and RUN (its run.json, updated) written
+// into WRITE_DIR (the run directory's staging copy, or RUN_DIR itself); the
 // analysis returned.
-AnalysisRecord analyze_run_directory(const std::string& run_dir, RunRecord& run, const Config& cfg);
+AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::string& write_dir, RunRecord& run, const Config& cfg);
 // After greenpack cg rewrote a run's response field: the analysis again, with
 // the settings the run was last analysed with.
 int reanalyze_after_cg(const std::string& run_dir);

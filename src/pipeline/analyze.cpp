@@ -2,6 +2,7 @@
 // directory's response field, with other analysis.* settings; rewrites the
 // analysis part of run.json and the CSV tables in RUN_DIR/analysis/.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,10 +12,12 @@
 
 #include "pipeline/commands.hpp"
 #include "pipeline/analysis_step.hpp"
+#include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "io/contacts_file.hpp"
 #include "io/field_file.hpp"
 #include "io/json_file.hpp"
+#include "io/staged_directory.hpp"
 
 namespace greenpack {
 
@@ -38,37 +41,90 @@ Config analysis_config(const RunRecord& run, const std::string& run_dir, const s
   return Config::load(config, overrides, base);
 }
 
+bool same_number(double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(std::fabs(a), std::fabs(b)); }
+
+// A run directory states some facts twice (run.json, the field's record response.json, the
+// field's own header response.npy.json): each pair must agree, or the field would be read on
+// the wrong grid or with its components swapped. RECORD names where CG came from.
+void check_field_records(const std::filesystem::path& d, const RunRecord& j, const nlohmann::json& cg, const std::string& record,
+                         const std::vector<std::string>& comps, int n) {
+  namespace fs = std::filesystem;
+  const std::string run_json = (d / "run.json").string();
+  auto refuse = [&](const std::string& what, const std::string& a_where, const std::string& a, const std::string& b_where,
+                    const std::string& b) {
+    throw Error(d.string() + ": " + a_where + " and " + b_where + " disagree on " + what + " (" + a + " against " + b +
+                "): one of them was edited or comes from another run, and the field cannot be read safely (greenpack cg RUN_DIR writes them anew)");
+  };
+  auto list = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const auto& x : v) t += (t.empty() ? "" : " ") + x;
+    return "\"" + t + "\"";
+  };
+  const double L = cg["grid"]["box_length"].get<double>();
+  if (j.box_length > 0 && !same_number(j.box_length, L))
+    refuse("the box length", run_json + " (box_length)", shortest_decimal(j.box_length), record + " (grid.box_length)", shortest_decimal(L));
+  const Vec3 c = j.centre_position;
+  if (!(c.x >= 0 && c.x <= L && c.y >= 0 && c.y <= L && c.z >= 0 && c.z <= L))
+    throw Error(run_json + ": centre_position lies outside the box [0, " + shortest_decimal(L) + "]^3");
+  // response.json's record against run.json's, when greenpack cg rewrote the field
+  if (record != run_json + " (its \"cg\" record)" && j.cg.is_object() && j.cg.contains("components") && j.cg["components"].is_array()) {
+    std::vector<std::string> rc;
+    for (const auto& x : j.cg["components"]) rc.push_back(x.is_string() ? x.get<std::string>() : x.dump());
+    if (rc != comps) refuse("the field's components", run_json + " (cg.components)", list(rc), record, list(comps));
+    if (j.cg.contains("grid") && j.cg["grid"].is_object() && j.cg["grid"].value("points_per_side", n) != n)
+      refuse("the field's grid", run_json + " (cg.grid.points_per_side)", std::to_string(j.cg["grid"].value("points_per_side", n)), record,
+             std::to_string(n));
+  }
+  // the field file's own header
+  const fs::path meta = d / "response.npy.json";
+  if (!fs::exists(meta)) return;
+  const nlohmann::json h = read_json_file(meta.string(), "cannot read " + meta.string());
+  const std::string where = meta.string();
+  if (!h.is_object() || !h.contains("components") || !h["components"].is_array() || !h.contains("shape") || !h["shape"].is_array() ||
+      !h.contains("box_length") || !h["box_length"].is_number())
+    throw Error(where + ": not the header greenpack writes (components, shape, box_length)");
+  std::vector<std::string> hc;
+  for (const auto& x : h["components"]) hc.push_back(x.is_string() ? x.get<std::string>() : x.dump());
+  if (hc != comps) refuse("the field's components", record, list(comps), where, list(hc));
+  const nlohmann::json shape = {n, n, n, comps.size()};
+  if (h["shape"] != shape) refuse("the field's shape", record, shape.dump(), where, h["shape"].dump());
+  if (!same_number(h["box_length"].get<double>(), L))
+    refuse("the box length", record + " (grid.box_length)", shortest_decimal(L), where, shortest_decimal(h["box_length"].get<double>()));
+}
+
 }  // namespace
 
 int analyze_command(const std::string& run_dir, const std::string& config, const std::vector<std::string>& overrides) {
   Config::load(config, overrides)
       .only({"analysis", "integration.threads"}, "analyze",
             "cg.* keys change the field: greenpack cg RUN_DIR --set ... rewrites it (and re-analyses); other keys need greenpack run");
+  // the analysis goes into a copy of the run directory that replaces it whole: a kill or a full
+  // disk leaves the run as it was, and no table of an earlier analysis stays behind
+  StagedDirectory staged(run_dir, StagedDirectory::Start::copy_of_target);
   RunRecord j = finished_record(run_dir);
-  const AnalysisRecord a = analyze_run_directory(run_dir, j, analysis_config(j, run_dir, config, overrides));
+  const AnalysisRecord a = analyze_run_directory(run_dir, staged.path(), j, analysis_config(j, run_dir, config, overrides));
+  staged.commit();
   std::printf("greenpack analyze: %s, theta_mu = %.1f deg (theta_first %.1f), xi_mu = %.2f d%s%s, xi_half = %.2f d, xi_cross = %.2f d%s; "
               "tables in %s\n",
               a.response.c_str(), a.theta_mu, a.theta_first, a.xi_mu, a.spans_domain ? " (spans the domain)" : "",
               a.box_limited ? " (box-limited)" : "", a.xi_half, a.xi_cross, a.xi_estimators_disagree ? " (the estimators disagree)" : "",
               std::filesystem::absolute(std::filesystem::path(run_dir) / "analysis").string().c_str());
+  if (!std::filesystem::exists(std::filesystem::path(run_dir) / "final.contacts"))
+    std::printf("  the run kept no contact lists (output.contacts = false): shells.csv's slid_fraction is NaN; "
+                "run.json keeps the run's own sliding record (R_s, slid contacts)\n");
   return 0;
 }
 
 int reanalyze_after_cg(const std::string& run_dir) {
   RunRecord j = finished_record(run_dir);
-  analyze_run_directory(run_dir, j, analysis_config(j, run_dir, "", {}));
+  analyze_run_directory(run_dir, run_dir, j, analysis_config(j, run_dir, "", {}));
   return 0;
 }
 
-AnalysisRecord analyze_run_directory(const std::string& run_dir, RunRecord& j, const Config& cfg) {
+AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::string& write_dir, RunRecord& j, const Config& cfg) {
   namespace fs = std::filesystem;
   const AnalysisParams p = analysis_settings(cfg);
   const fs::path d(run_dir);
-  // a run made with output.contacts = false kept no contact lists: the sliding record cannot be made again
-  if (j.config.contains("output") && j.config["output"].is_object() && j.config["output"].value("contacts", true) == false &&
-      !(fs::exists(d / "initial.contacts") && fs::exists(d / "final.contacts")))
-    throw Error("run directory " + run_dir + " has no initial.contacts / final.contacts: the run was made with "
-                "output.contacts = false, and greenpack analyze RUN_DIR needs them; rerun the point with output.contacts = true");
   // the field's record: response.json when greenpack cg rewrote the field, else the run's own
   nlohmann::json cg = j.cg;
   std::string record = (d / "run.json").string() + " (its \"cg\" record)";
@@ -99,6 +155,7 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, RunRecord& j, c
     throw Error(run_dir + " has no response.npy (cg.save_field did not include npy); run greenpack cg on it first");
   const int n = cg["grid"]["points_per_side"].get<int>();
   const std::size_t un = std::size_t(n);
+  check_field_records(d, j, cg, record, comps, n);
   const std::vector<double> all = read_field_npy((d / "response.npy").string(), {un, un, un, comps.size()},
                                                  "the grid of " + std::to_string(n) + " points per side and the " +
                                                      std::to_string(comps.size()) + " components recorded in " + record);
@@ -110,16 +167,21 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, RunRecord& j, c
   if (fs::exists(d / "initial.contacts") && fs::exists(d / "final.contacts")) {
     bool flags_i = false, flags_f = false;
     Box box;
+    Box box_f;
     const auto ini = read_contacts((d / "initial.contacts").string(), &box, &flags_i);
-    const auto fin = read_contacts((d / "final.contacts").string(), nullptr, &flags_f);
+    const auto fin = read_contacts((d / "final.contacts").string(), &box_f, &flags_f);
+    for (const auto& [name, b] : {std::pair{"initial.contacts", box.length}, {"final.contacts", box_f.length}})
+      if (!same_number(b, j.box_length))
+        throw Error(run_dir + ": " + name + " has the box length " + shortest_decimal(b) + ", run.json's box_length is " +
+                    shortest_decimal(j.box_length) + ": the files are of different runs, or one was edited");
     if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box);
   }
   AnalysisInput in{grid, sigma_zz, {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
   set_reference_inputs(in, j.config, grid.length, j.swelling, j.cluster_size, cg.contains("width") && cg["width"].is_number() ? cg["width"].get<double>() : 0.0,
                        j.hemisphere_force.radius, j.hemisphere_force.force, j.hemisphere_force.full_shell_radial_force);
-  j.analysis = analysis_step(in, p, run_dir, sliding ? &*sliding : nullptr);
+  j.analysis = analysis_step(in, p, write_dir, sliding ? &*sliding : nullptr);
   j.analysis_config = cfg.to_json()["analysis"];
-  write_run_record(run_dir, j);
+  write_run_record(write_dir, j);
   return *j.analysis;
 }
 

@@ -17,6 +17,7 @@
 #include "io/contacts_file.hpp"
 #include "io/json_file.hpp"
 #include "io/run_record.hpp"
+#include "io/staged_directory.hpp"
 #include "io/lammps.hpp"
 #include "dem/symmetry.hpp"
 
@@ -26,7 +27,8 @@ namespace {
 
 // After greenpack cg rewrote a run's own response field: run.json's field record follows, and
 // the analysis is made again (or removed, when the new field has no sigma_zz in response.npy).
-void update_run_record(const std::string& run_dir, RunRecord run, const nlohmann::json& j, const CgSettings& s) {
+// RUN_DIR: where the record is written (the staging copy); SHOWN: the run directory, for the message
+void update_run_record(const std::string& run_dir, const std::string& shown, RunRecord run, const nlohmann::json& j, const CgSettings& s) {
   namespace fs = std::filesystem;
   std::error_code ec;
   run.cg = j;
@@ -35,7 +37,7 @@ void update_run_record(const std::string& run_dir, RunRecord run, const nlohmann
   if (zz && s.npy) {
     write_run_record(run_dir, run);
     reanalyze_after_cg(run_dir);
-    std::printf("  re-analysed with the run's analysis settings: %s\n", fs::absolute(fs::path(run_dir) / "run.json").string().c_str());
+    std::printf("  re-analysed with the run's analysis settings: %s\n", fs::absolute(fs::path(shown) / "run.json").string().c_str());
   } else {
     run.analysis.reset();
     fs::remove_all(fs::path(run_dir) / "analysis", ec);
@@ -108,7 +110,17 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
     }
     if (out_dir.empty()) out_dir = "out/cg";
   }
-  fs::create_directories(out_dir);
+  // into the run directory itself: written into a copy of it that replaces it whole at the end
+  // (a kill or a full disk leaves the run as it was); into another place: never another run
+  std::error_code ec;
+  const bool in_place = !run_dir.empty() && (out_dir == run_dir || fs::equivalent(out_dir, run_dir, ec));
+  if (!in_place && fs::exists(fs::path(out_dir) / "run.json"))
+    throw Error("-o " + out_dir + " is a run directory of its own (run.json): greenpack cg writes a field beside its inputs or "
+                "into a new directory, never into another run");
+  std::optional<StagedDirectory> staged;
+  if (in_place) staged.emplace(run_dir, StagedDirectory::Start::copy_of_target);
+  const std::string write_dir = in_place ? staged->path() : out_dir;
+  fs::create_directories(write_dir);
   std::vector<SignedContacts> states;
   if (state == "initial" && !run_dir.empty()) {
     states = {{&initial, +1.0}};
@@ -120,17 +132,17 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
   std::optional<RunRecord> run;
   if (!run_dir.empty() && fs::exists(fs::path(run_dir) / "run.json")) run = read_run_record(run_dir);
   const std::optional<WedgeGeometry> group = recorded_group(run, box);
-  nlohmann::json j = coarse_grain_step(states, box, s, out_dir, stem, nullptr, group ? &*group : nullptr);
+  nlohmann::json j = coarse_grain_step(states, box, s, write_dir, stem, nullptr, group ? &*group : nullptr);
   j["version"] = version;
   j["commit"] = build_commit();
   j["inputs"] = inputs;
   j["field"] = stem == "response" ? "sigma_f - sigma_i" : "sigma";
   j["contacts"] = {{"final", final_.size()}, {"initial", initial.size()}};
   j["config"] = cfg.to_json()["cg"];
-  write_json_file((fs::path(out_dir) / (stem + ".json")).string(), j);
-  std::error_code ec;
-  if (run && stem == "response" && fs::equivalent(out_dir, run_dir, ec))
-    update_run_record(run_dir, std::move(*run), j, s);  // the run's own field was replaced: its record and its analysis follow, never stale
+  write_json_file((fs::path(write_dir) / (stem + ".json")).string(), j);
+  if (run && stem == "response" && in_place)
+    update_run_record(write_dir, run_dir, std::move(*run), j, s);  // the run's own field was replaced: its record and its analysis follow, never stale
+  if (staged) staged->commit();
   std::printf("greenpack cg: %s on a %d^3 grid (spacing %.4g, w = %g), %zu components, %.2f s\n  record: %s\n",
               j["field"].get<std::string>().c_str(), j["grid"]["points_per_side"].get<int>(),
               j["grid"]["spacing"].get<double>(), s.fft.width, s.components.size(),

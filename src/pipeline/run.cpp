@@ -21,6 +21,7 @@
 #include "io/config.hpp"
 #include "io/contacts_file.hpp"
 #include "io/csv.hpp"
+#include "io/json_file.hpp"
 #include "io/run_record.hpp"
 #include "io/staged_directory.hpp"
 #include "io/vtk.hpp"
@@ -40,16 +41,41 @@ nlohmann::json relax_json(const RelaxRecord& r) {
           {"threshold", r.threshold}, {"residual", r.residual}, {"history", h}};
 }
 
-// DIR must be new, empty, or (with --overwrite) a finished run
+// DIR must be new, empty, or (with --overwrite) a run directory holding nothing but what a run
+// writes: --overwrite replaces a run, never a sweep or files of other commands put beside it
 void check_run_directory(const std::string& out_dir, bool overwrite) {
   namespace fs = std::filesystem;
-  if (fs::exists(fs::path(out_dir) / "run.json")) {
-    if (!overwrite)
-      throw Error("run directory " + out_dir + " already holds a finished run (run.json); pass --overwrite to replace it");
-  } else if (fs::exists(out_dir) && !(fs::is_directory(out_dir) && fs::is_empty(out_dir))) {
-    throw Error(out_dir + " exists and is not a greenpack run directory (no run.json); refusing to replace it: "
-                "give a new or empty directory");
+  const fs::path d(out_dir);
+  if (!fs::exists(d / "run.json")) {
+    if (fs::exists(d) && !(fs::is_directory(d) && fs::is_empty(d)))
+      throw Error(out_dir + " exists and is not a greenpack run directory (no run.json)" +
+                  (fs::exists(d / "sweep.json") || fs::is_directory(d / "points") ? std::string(": it is a sweep directory") : "") +
+                  "; refusing to replace it: give a new or empty directory");
+    return;
   }
+  if (!overwrite) throw Error("run directory " + out_dir + " already holds a finished run (run.json); pass --overwrite to replace it");
+  // what greenpack run writes: its recorded files, and the names every run (or its report) may add
+  std::vector<std::string> own = {"run.json", "log.txt", "run.log", "csv-metadata.json", "analysis", "lammps", "report", "response.json"};
+  try {
+    const nlohmann::json j = read_json_file((d / "run.json").string(), "");
+    if (j.is_object() && j.contains("files") && j["files"].is_array())
+      for (const auto& f : j["files"])
+        if (f.is_string()) own.push_back(fs::path(f.get<std::string>()).begin()->string());
+  } catch (const Error&) {
+    // an unreadable record: only the fixed names count as the run's
+  }
+  std::string foreign;
+  for (const auto& e : fs::directory_iterator(d)) {
+    const std::string name = e.path().filename().string();
+    if (std::find(own.begin(), own.end(), name) != own.end()) continue;
+    // the other states' fields that greenpack cg RUN_DIR --state final|initial derived in place
+    if (name.rfind("stress_final.", 0) == 0 || name.rfind("stress_initial.", 0) == 0) continue;
+    foreign += (foreign.empty() ? "" : ", ") + name + (e.is_directory() ? "/" : "");
+  }
+  if (!foreign.empty())
+    throw Error("run directory " + out_dir + " also holds " + foreign + ", which greenpack run did not write" +
+                (fs::exists(d / "sweep.json") || fs::is_directory(d / "points") ? " (a sweep's files)" : "") +
+                "; --overwrite replaces only a run: move them out, or give another directory");
 }
 
 // the first line of log.txt after the command: what is run
@@ -189,9 +215,11 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   const Config cfg = Config::load(config_path, overrides);
   namespace fs = std::filesystem;
   check_memory(cfg, true);  // before any work
-  check_run_directory(out_dir, overwrite);
-  // every file goes to a staging directory that replaces DIR in one rename at the end
+  check_run_directory(out_dir, overwrite);  // said before any directory is made
+  // every file goes to a staging directory that replaces DIR in one rename at the end; it holds
+  // DIR's lock from now on, so the check is made again under it (another process may have written DIR)
   StagedDirectory staged(out_dir);
+  check_run_directory(out_dir, overwrite);
   const fs::path dir(staged.path());
   RunSettings settings = run_settings(cfg);  // the field and analysis settings are checked now, used after the relaxation
   ProtocolParams& pp = settings.protocol;

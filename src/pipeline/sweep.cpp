@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,7 @@
 #include "core/progress.hpp"
 #include "io/json_file.hpp"
 #include "io/staged_directory.hpp"
+#include "io/work_lock.hpp"
 #include "report/report.hpp"
 #include "pipeline/setup.hpp"
 #include "sweep/grid.hpp"
@@ -39,6 +41,26 @@ namespace greenpack {
 namespace fs = std::filesystem;
 
 namespace {
+
+// the lock a sweep holds inside its directory while it runs (and the report while it writes)
+const char* sweep_lock_name = ".greenpack-sweep.lock";
+
+// a sweep goes into a new or empty directory or an earlier sweep's, never into a run directory
+// or a directory of other files (a later run --overwrite or --fresh could then delete them)
+void check_sweep_directory(const std::string& out_dir) {
+  const fs::path d(out_dir);
+  if (!fs::exists(d)) return;
+  if (!fs::is_directory(d)) throw Error("sweep directory " + out_dir + " exists and is not a directory");
+  if (fs::exists(d / "run.json"))
+    throw Error(out_dir + " is a run directory (run.json, from greenpack run): a sweep needs a new or empty directory, or an earlier sweep's");
+  if (fs::exists(d / "sweep.json") || fs::is_directory(d / "points") || fs::is_empty(d)) return;
+  std::string some;
+  int k = 0;
+  for (const auto& e : fs::directory_iterator(d))
+    if (k++ < 5) some += (some.empty() ? "" : ", ") + e.path().filename().string();
+  throw Error(out_dir + " exists and is not a sweep directory (no sweep.json or points/; it holds " + some + (k > 5 ? ", ..." : "") +
+              "): give a new or empty directory, or an earlier sweep's");
+}
 
 // "packing.cells 6 -> 8, contact.restitution 0 -> 0.5": the result keys (Config::result_keys_of)
 // in which two configuration echoes differ.
@@ -280,6 +302,12 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
     print_dry_run(cfg, plan, mus.size(), forces.size(), jobs, fresh, out_dir);
     return 0;
   }
+  check_sweep_directory(out_dir);
+  fs::create_directories(root);
+  // one sweep at a time in a directory (under mpirun the ranks share it: rank 0 holds the lock)
+  std::optional<WorkLock> lock;
+  if (ranks.rank == 0) lock.emplace((root / sweep_lock_name).string(), "the sweep directory " + out_dir);
+  if (ranks.size == 1) plan = plan_sweep(cfg, mus, forces, root);  // again, under the lock
   fs::create_directories(root / "points");
   fs::create_directories(root / "logs");
   if (ranks.size == 1) StagedDirectory::remove_leftovers((root / "points").string());  // of a killed sweep
@@ -329,6 +357,7 @@ int report_command(const std::string& dir) {
   const fs::path root(dir);
   ReportResult r;
   if (fs::exists(root / "sweep.json") || fs::is_directory(root / "points")) {
+    const WorkLock lock((root / sweep_lock_name).string(), "the sweep directory " + dir);  // not while a sweep writes it
     summarize_sweep(dir);  // the summary of whatever is finished now
     r = write_report(dir);
   } else if (fs::exists(root / "run.json")) {
