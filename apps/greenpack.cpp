@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -14,6 +15,17 @@
 #include "pipeline/cg_step.hpp"
 #include "pipeline/commands.hpp"
 #include "pipeline/setup.hpp"
+
+// "PATH: cannot create directories: Not a directory" from the library's
+// "filesystem error: cannot create directories: Not a directory [PATH]"
+std::string filesystem_message(const std::filesystem::filesystem_error& e) {
+  std::string op = e.what();
+  if (op.rfind("filesystem error: ", 0) == 0) op.erase(0, 18);
+  if (const auto k = op.find(" ["); k != std::string::npos) op.erase(k);
+  if (op.rfind("status: ", 0) == 0) op = "cannot be looked at: " + op.substr(8);
+  const std::string p = e.path1().string();
+  return (p.empty() ? std::string() : p + ": ") + op;
+}
 
 // Long because it is the command line's table: each command's options declared one after the
 // other, then one dispatch; it holds no logic of its own.
@@ -33,7 +45,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   auto* sim = app.add_subcommand("simulate", "build a packing (optionally swell its centre) and run N steps of the engine");
   sim->add_option("config", config, "TOML configuration (default: the built-in defaults listed below)")->check(CLI::ExistingFile);
-  sim->add_option("--set", sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  sim->add_option("--set", sets, "override one key, KEY=VALUE (repeatable: one --set per key)")->take_all()->allow_extra_args(false);
   sim->add_option("-o,--output", out, "output directory")->capture_default_str()->check(non_empty);
   bool sim_overwrite = false;
   sim->add_flag("--overwrite", sim_overwrite, "replace the simulation already in the output directory");
@@ -42,7 +54,8 @@ int main(int argc, char** argv) {
   sim->add_flag("--print-config", print_config, print_help);
   sim->add_flag("--dry-run", dry_run, "say what would run (N, box, memory) and exit");
   const std::string globals = "Global flags (before or after the command): --progress (progress on stderr even when it is not a terminal), "
-                              "--quiet (no progress).\nExit status: 0 done, 2 usage or input error, 3 internal error, 6 the simulation diverged.\n";
+                              "--quiet (no progress).\nExit status: 0 done, 2 usage or input error, 3 internal error, 6 the simulation diverged, "
+                              "7 the field holds no response (zero or below round-off: nothing to analyse).\n";
   sim->footer(globals + "Configuration keys (defaults):\n" + greenpack::Config::describe_keys());
 
   std::string run_config, run_out = "out/run";
@@ -51,7 +64,7 @@ int main(int argc, char** argv) {
   std::string packing_cache;
   auto* run = app.add_subcommand("run", "one (mu, F_app) point: packing, swelling, relaxation to equilibrium, F_app; writes a run directory");
   run->add_option("config", run_config, "TOML configuration (default: the built-in defaults listed below)")->check(CLI::ExistingFile);
-  run->add_option("--set", run_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  run->add_option("--set", run_sets, "override one key, KEY=VALUE (repeatable: one --set per key)")->take_all()->allow_extra_args(false);
   run->add_option("-o,--output", run_out, "run directory")->capture_default_str()->check(non_empty);
   run->add_flag("--overwrite", overwrite, "replace a finished run directory");
   run->add_option("--packing-cache", packing_cache, "keep/reuse the compressed unperturbed packing in this directory (packing.protocol = compress)");
@@ -68,7 +81,7 @@ int main(int argc, char** argv) {
   cg->add_option("--lammps-initial", cg_lammps_initial, "the unperturbed LAMMPS state: the field is then the response")->expected(2);
   cg->add_option("--state", cg_state, "for a run directory: response (sigma_f - sigma_i), final or initial")->capture_default_str();
   cg->add_option("--config", cg_config, "TOML file with cg.* keys")->check(CLI::ExistingFile);
-  cg->add_option("--set", cg_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  cg->add_option("--set", cg_sets, "override one key, KEY=VALUE (repeatable: one --set per key)")->take_all()->allow_extra_args(false);
   cg->add_option("-o,--output", cg_out, "output directory (default: the run directory; out/cg for LAMMPS input)")->check(non_empty);
   cg->footer(globals + "Keys (defaults):\n" + greenpack::Config::describe_keys({"cg", "integration.threads"}));
 
@@ -77,7 +90,7 @@ int main(int argc, char** argv) {
   auto* an = app.add_subcommand("analyze", "analyse a run directory's response field: profiles, maps, angular scan, theta_mu, xi_mu, Boussinesq");
   an->add_option("run_dir", an_run, "a finished run directory with response.npy")->required()->check(CLI::ExistingDirectory);
   an->add_option("--config", an_config, "TOML file with analysis.* keys")->check(CLI::ExistingFile);
-  an->add_option("--set", an_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  an->add_option("--set", an_sets, "override one key, KEY=VALUE (repeatable: one --set per key)")->take_all()->allow_extra_args(false);
   an->footer(globals + "Keys (defaults; the run's recorded settings are kept for keys not given):\n" +
              greenpack::Config::describe_keys({"analysis", "integration.threads"}));
 
@@ -86,7 +99,7 @@ int main(int argc, char** argv) {
   int sw_jobs = 1;
   auto* sw = app.add_subcommand("sweep", "run the mu x F_app grid (sweep.friction, sweep.force): one run directory per point, resumable, then the summary and power laws");
   sw->add_option("config", sw_config, "TOML configuration (default: built-in)")->check(CLI::ExistingFile);
-  sw->add_option("--set", sw_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  sw->add_option("--set", sw_sets, "override one key, KEY=VALUE (repeatable: one --set per key)")->take_all()->allow_extra_args(false);
   sw->add_option("-o,--output", sw_out, "sweep directory")->capture_default_str()->check(non_empty);
   sw->add_option("--jobs", sw_jobs, "points run side by side (the cores are shared out)")->capture_default_str();
   bool sw_fresh = false;
@@ -106,6 +119,8 @@ int main(int argc, char** argv) {
   auto* cv = app.add_subcommand("convert", "write a checkpoint's state as a .vtu (ParaView) or a LAMMPS data file (.data)");
   cv->add_option("checkpoint", cv_in, "a checkpoint (final.ckpt of greenpack simulate)")->required()->check(CLI::ExistingFile);
   cv->add_option("-o,--output", cv_out, "FILE.vtu or FILE.data: the extension picks the format")->required()->check(non_empty);
+  bool cv_overwrite = false;
+  cv->add_flag("--overwrite", cv_overwrite, "replace FILE when it exists");
   cv->footer(globals);
 
   std::string ex_format, ex_config, ex_out;
@@ -113,7 +128,7 @@ int main(int argc, char** argv) {
   auto* ex = app.add_subcommand("export", "write one point (fixed swelling) as a LAMMPS input to run elsewhere: data file, deck, README.txt");
   ex->add_option("format", ex_format, "the format: lammps")->required();
   ex->add_option("config", ex_config, "TOML configuration (default: the built-in defaults listed below)")->check(CLI::ExistingFile);
-  ex->add_option("--set", ex_sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  ex->add_option("--set", ex_sets, "override one key, KEY=VALUE (repeatable: one --set per key)")->take_all()->allow_extra_args(false);
   ex->add_option("-o,--output", ex_out, "output directory (new or empty)")->required()->check(non_empty);
   ex->footer(globals + "Run the deck with `mpirun -np R lmp -in relax.in` in DIR; import it with greenpack cg --lammps (DIR/README.txt).\n"
              "Configuration keys (defaults; packing.*, contact.*, integration.dt and skin, perturbation.* and relaxation.* go into the deck):\n" +
@@ -150,7 +165,7 @@ int main(int argc, char** argv) {
     }
     if (dry_run && (*sim || *run)) {
       const greenpack::Config c = *sim ? greenpack::Config::load(config, sets) : greenpack::Config::load(run_config, run_sets);
-      if (*run) greenpack::cg_settings(c), greenpack::analysis_settings(c);  // the checks a run makes first
+      if (*run) greenpack::run_settings(c);  // the checks a run makes first
       std::printf("greenpack %s (dry run): nothing is computed or written\n%s  output: %s\n", *sim ? "simulate" : "run",
                   greenpack::point_plan(c, bool(*run)).c_str(), (*sim ? out : run_out).c_str());
       return 0;
@@ -158,7 +173,7 @@ int main(int argc, char** argv) {
     if (*sim) return greenpack::simulate_command(config, sets, out, sim_overwrite);
     if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite, packing_cache);
     if (*rp) return greenpack::report_command(rp_dir);
-    if (*cv) return greenpack::convert_command(cv_in, cv_out);
+    if (*cv) return greenpack::convert_command(cv_in, cv_out, cv_overwrite);
     if (*ex) return greenpack::export_command(ex_format, ex_config, ex_sets, ex_out);
     if (*sw) return greenpack::sweep_command(sw_config, sw_sets, sw_out, sw_jobs, sw_fresh, dry_run);
     if (*an) return greenpack::analyze_command(an_run, an_config, an_sets);
@@ -166,8 +181,15 @@ int main(int argc, char** argv) {
   } catch (const greenpack::DivergenceError& e) {
     std::fprintf(stderr, "greenpack: error: %s\n", e.what());
     return 6;
+  } catch (const greenpack::NoResponseError& e) {
+    std::fprintf(stderr, "greenpack: error: %s\n", e.what());
+    return 7;
   } catch (const greenpack::Error& e) {
     std::fprintf(stderr, "greenpack: error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // a path given (or one made from it) that the file system refuses: the user's to mend, said plainly
+    std::fprintf(stderr, "greenpack: error: %s\n", filesystem_message(e).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "greenpack: error: %s\n", e.what());

@@ -63,6 +63,7 @@ add_library(greenpack
   io/csv.cpp
   io/staged_directory.cpp
   io/work_lock.cpp
+  io/input_file.cpp
   io/thermo_log.cpp
   io/run_record.cpp
   io/summary_record.cpp

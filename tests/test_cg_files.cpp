@@ -197,7 +197,7 @@ TEST(CgCli, BadInputIsAClearError) {
                         Case{"cg " + d + " --set cg.precision=half", "cg.precision"},
                         Case{"cg " + d + " --set cg.spline_order=5", "cg.spline_order"},
                         Case{"cg", "give either a run directory or --lammps"},
-                        Case{"cg --lammps " + d + "/a.dump " + d + "/c.dump", "cannot read LAMMPS dump"}}) {
+                        Case{"cg --lammps " + d + "/a.dump " + d + "/c.dump", "a.dump does not exist"}}) {
     const test::Cli r = test::run_cli(k.args);
     EXPECT_NE(r.rc, 0) << k.args;
     EXPECT_NE(r.out.find(k.expect), std::string::npos) << k.args << "\n" << r.out;

@@ -227,7 +227,7 @@ TEST(LammpsEngine, SweepWarnsWhenJobsTimesRanksExceedTheCores) {
   fs::permissions(fake, fs::perms::owner_all);
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   const test::Cli r = test::run_cli("sweep --quiet --set packing.cells=6 --set perturbation.cluster_radius=1 --set sweep.friction=0.05"
-                                    " --set sweep.force=0.01 --set engine.name=lammps --set engine.executable=" + fake +
+                                    " --set 'sweep.force=0.01 0.02' --set engine.name=lammps --set engine.executable=" + fake +
                                     " --set engine.launcher=" + fake + " --set engine.ranks=" + std::to_string(cores) +
                                     " --jobs 2 -o " + base + "/sweep");
   EXPECT_NE(r.rc, 0);  // the fake LAMMPS fails every point

@@ -49,6 +49,7 @@ struct AnalysisInput {
   std::string reference_note{};       // why there is no reference (shear_modulus = 0), or a caveat
   std::vector<double> hemisphere_radius{}, hemisphere_force{};  // F_hemi(R) over the F_app window
   std::vector<double> radial_force{}; // F_rad(R) at the same R (empty: not recorded)
+  double unperturbed_stress = 0;      // sigma_zz of the unperturbed packing: the response's round-off scale (0: unknown)
 };
 
 struct Profile {                      // a binned 1D profile

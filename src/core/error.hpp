@@ -17,4 +17,11 @@ struct DivergenceError : Error {
   using Error::Error;
 };
 
+// The response field holds no response: zero, or below the round-off of the stresses it is the
+// difference of. There is nothing to classify, and any theta_mu or xi_mu from it would be noise
+// said as a result. Exit status 7 on the command line.
+struct NoResponseError : Error {
+  using Error::Error;
+};
+
 }  // namespace greenpack

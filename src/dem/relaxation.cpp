@@ -1,6 +1,10 @@
 #include "dem/relaxation.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
 #include <string>
 
 #include "core/error.hpp"
@@ -10,13 +14,13 @@ namespace greenpack {
 double residual_force(const System& s) { return std::max(s.max_force(), s.max_torque_over_radius()); }
 
 void check_divergence(const System& s, double initial_overlap) {
-  s.check_finite();
+  s.check_finite(initial_overlap);
   const double limit = std::max(0.5, 0.5 * (1.0 + initial_overlap));
   const double m = s.max_overlap_ratio();
   if (m > limit)
     throw DivergenceError("the simulation diverged at step " + std::to_string(s.step_count()) + ": a contact overlaps by " +
-                          std::to_string(m) + " of the sum of its radii (limit " + std::to_string(limit) +
-                          "; integration.dt = " + std::to_string(s.params().contact.dt) + " is likely too large)");
+                          std::to_string(m) + " of the sum of its radii (limit " + std::to_string(limit) + "); " +
+                          s.divergence_causes(initial_overlap));
 }
 
 RelaxRecord begin_relaxation(System& s, const RelaxParams& params) {

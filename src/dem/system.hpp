@@ -3,7 +3,9 @@
 // the Hooke-history contact law and the nve/sphere integrator. No files, no
 // analysis: callers own I/O.
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/box.hpp"
@@ -89,9 +91,14 @@ class System {
   double kinetic_energy() const;          // translational + rotational
   double elastic_energy() const;          // sum kn delta^2 / 2 + kt |s|^2 / 2
   Vec3 momentum() const;
-  // Throws DivergenceError naming the step and particle when any position,
-  // velocity, angular velocity, force or torque is not finite.
-  void check_finite() const;
+  // Throws DivergenceError naming the step and the first particle whose position, velocity,
+  // angular velocity, force or torque is not finite, and the likely causes (divergence_causes;
+  // INITIAL_OVERLAP: the largest overlap when the run began, NaN: unknown).
+  void check_finite(double initial_overlap = std::numeric_limits<double>::quiet_NaN()) const;
+  // The likely causes of a divergence, most likely first, each with its own number: the time step
+  // against the stiffness and against the damping (for the lightest particle), and the overlaps the
+  // run started from (when INITIAL_OVERLAP is known).
+  std::string divergence_causes(double initial_overlap) const;
   // Largest overlap of a listed pair, (R_i + R_j - r) / (R_i + R_j); 0 when none touch.
   double max_overlap_ratio() const;
 

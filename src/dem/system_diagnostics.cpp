@@ -5,6 +5,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <vector>
 #include <cmath>
 #include <string>
 
@@ -12,7 +15,41 @@
 
 namespace greenpack {
 
-void System::check_finite() const {
+std::string System::divergence_causes(double initial_overlap) const {
+  const ContactParams& c = params_.contact;
+  double m_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p_.size(); ++i) m_min = std::min(m_min, p_.mass[i]);
+  const double m_eff = 0.5 * m_min;  // two of the lightest particles in contact
+  const double spring = c.dt * std::sqrt(c.kn / m_eff), damping = c.dt * c.gamman / m_eff;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  // each cause with how far its own number is past where it starts to break the integration
+  struct Cause {
+    double severity;
+    std::string text;
+  };
+  std::vector<Cause> causes = {
+      {spring, "the time step against the stiffness: integration.dt * sqrt(kn / m_eff) = " + num(spring) +
+                   " (stable well below 1; integration.dt = " + num(c.dt) + ", contact.kn = " + num(c.kn) +
+                   ", the lightest particle's mass " + num(m_min) + " from contact.density and its radius)"},
+      {0.5 * damping, "the time step against the damping: integration.dt * gamma_n / m_eff = " + num(damping) +
+                          " (stable below 2; gamma_n = " + num(c.gamman) + " from contact.restitution, against the lightest mass " +
+                          num(m_min) + ")"},
+      {std::isnan(initial_overlap) ? -1.0 : initial_overlap / 0.2, "the starting overlaps: the largest was " + num(initial_overlap) +
+                                  " of the sum of the radii when the run began (a large perturbation.swelling or packing.phi "
+                                  "pushes particles apart faster than the damping takes the energy out)"},
+  };
+  if (std::isnan(initial_overlap)) causes.pop_back();  // not known here
+  std::stable_sort(causes.begin(), causes.end(), [](const Cause& a, const Cause& b) { return a.severity > b.severity; });
+  std::string out = "likely causes, most likely first: ";
+  for (std::size_t k = 0; k < causes.size(); ++k) out += (k ? "; " : "") + std::to_string(k + 1) + ") " + causes[k].text;
+  return out;
+}
+
+void System::check_finite(double initial_overlap) const {
   const std::size_t n = p_.size();
   std::size_t bad = n;
 #pragma omp parallel for schedule(static) reduction(min : bad) num_threads(nthreads())
@@ -24,9 +61,8 @@ void System::check_finite() const {
   }
   if (bad < n)
     throw DivergenceError("the simulation diverged at step " + std::to_string(step_) + ": particle " +
-                          std::to_string(p_.id[bad]) + " has a non-finite position, velocity or force (integration.dt = " +
-                          std::to_string(params_.contact.dt) + " is likely too large for contact.kn = " +
-                          std::to_string(params_.contact.kn) + ")");
+                          std::to_string(p_.id[bad]) + " has a non-finite position, velocity or force; " +
+                          divergence_causes(initial_overlap));
 }
 
 double System::max_overlap_ratio() const {

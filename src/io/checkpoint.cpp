@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "core/hash.hpp"
 #include "io/atomic_file.hpp"
 
@@ -215,6 +216,7 @@ WedgeSpec read_wedge(Reader& r, std::uint64_t n, const Box& box) {
 }  // namespace
 
 Checkpoint read_checkpoint(const std::string& path) {
+  check_input_file(path, "the checkpoint");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("checkpoint " + path + ": cannot open for reading");
   std::vector<unsigned char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

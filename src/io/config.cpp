@@ -102,7 +102,7 @@ void assign(const Key& k, const toml::node& node, const std::string& where) {
     const bool ok = (k.lo_open ? v > k.lo : v >= k.lo) && (k.hi_open ? v < k.hi : v <= k.hi);
     if (!ok || !std::isfinite(v)) {  // an "inf" bound means "unbounded", never infinity itself
       std::ostringstream o;
-      o << pre << "value " << v << " is out of range; allowed: " << range_text(k);
+      o << pre << "value " << v << " is out of range; allowed: " << range_text(k) << " (" << k.help << ")";
       throw Error(o.str());
     }
   };
@@ -119,6 +119,9 @@ void assign(const Key& k, const toml::node& node, const std::string& where) {
     **b = *bv;
   } else if (auto* i = std::get_if<std::int64_t*>(&k.target)) {
     auto iv = node.value_exact<std::int64_t>();
+    // an integral number written with a point (cells = 6.0) is that integer
+    if (auto f = node.value_exact<double>(); !iv && f && std::isfinite(*f) && *f == std::floor(*f) && std::fabs(*f) < 9.0e15)
+      iv = std::int64_t(*f);
     if (!iv) throw Error(pre + "expected " + range_text(k) + ", " + got(node));
     check_range(double(*iv));
     **i = *iv;

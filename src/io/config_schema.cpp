@@ -19,7 +19,7 @@ std::vector<Key> schema(Config& c) {
       {"packing.compression_stages", &c.packing.compression_stages, 1, 10000, false, false, {}, "affine compression stages"},
       {"packing.symmetry", &c.packing.symmetry, 0, 0, false, false, {"auto", "full", "cubic", "octant"}, "simulate the 1/48 wedge (cubic), the 1/8 octant, or the full box; auto: cubic when the setup is symmetric"},
       {"contact.kn", &c.contact.kn, 0, inf, true, false, {}, "normal stiffness k_n, in k (the unit of stiffness: forces are in k d, stresses in k/d)"},
-      {"contact.kt_over_kn", &c.contact.kt_over_kn, 0, inf, false, false, {}, "kt / kn"},
+      {"contact.kt_over_kn", &c.contact.kt_over_kn, 0, inf, true, false, {}, "kt / kn (> 0: at the Coulomb limit the tangential history is rescaled by 1/kt; for no friction set contact.friction = 0)"},
       {"contact.restitution", &c.contact.restitution, 0, 1, false, true, {}, "normal restitution e (0: critical damping)"},
       {"contact.gammat_over_gamman", &c.contact.gammat_over_gamman, 0, inf, false, false, {}, "gamma_t / gamma_n"},
       {"contact.friction", &c.contact.friction, 0, 10000, false, false, {}, "friction coefficient mu"},

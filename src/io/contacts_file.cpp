@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/atomic_file.hpp"
 
 namespace greenpack {
@@ -40,6 +41,7 @@ void write_contacts(const std::string& path, const std::vector<ContactRecord>& c
 }
 
 std::vector<ContactRecord> read_contacts(const std::string& path, Box* box, bool* has_slid) {
+  check_input_file(path, "the contact list");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("contacts " + path + ": cannot open for reading");
   char m[8];

@@ -9,6 +9,7 @@
 
 #include "core/decimal.hpp"
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_file.hpp"
 
@@ -81,6 +82,7 @@ const std::vector<double>& CsvTable::operator[](const std::string& name) const {
 }
 
 CsvTable read_csv(const std::string& path) {
+  check_input_file(path, "the table");
   std::ifstream in(path);
   if (!in) throw Error("cannot read " + path);
   CsvTable t;

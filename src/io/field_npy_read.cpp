@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/atomic_file.hpp"
 
 namespace greenpack {
@@ -130,6 +131,7 @@ std::string shape_text(const std::vector<std::size_t>& d) {
 }  // namespace
 
 std::vector<double> read_field_npy(const std::string& path, std::vector<std::size_t>* shape) {
+  check_input_file(path, "the field file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read " + path);
   const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

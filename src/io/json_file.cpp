@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/atomic_file.hpp"
 
 namespace greenpack {
@@ -14,6 +15,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 nlohmann::json read_json_file(const std::string& path, const std::string& missing) {
   std::ifstream in(path);
   if (!in) throw Error(missing);
+  check_input_file(path, "the JSON file");
   nlohmann::json j;
   try {
     in >> j;

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/contacts_file.hpp"
 #include "io/atomic_file.hpp"
 
@@ -64,7 +65,7 @@ struct DumpSnapshot {
 // A LAMMPS text dump read line by line, counting lines for the messages.
 class DumpLines {
  public:
-  explicit DumpLines(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+  explicit DumpLines(const std::string& path) : path_((check_input_file(path, "the LAMMPS dump"), path)), in_(path, std::ios::binary) {
     if (!in_) throw Error("cannot read LAMMPS dump " + path);
     in_.seekg(0, std::ios::end);
     bytes_ = std::uint64_t(in_.tellg());

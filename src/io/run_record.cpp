@@ -119,6 +119,9 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
   x.apparent_force = r.number("apparent_force");
   x.apparent_force_target = r.number_or_null("apparent_force_target");
   x.calibrated = r.flag("calibrated");
+  // optional within schema 1 (added later): why the calibration stopped short, why auto ran the full box
+  for (auto [key, field] : {std::pair{"calibration_note", &x.calibration_note}, {"symmetry_note", &x.symmetry_note}})
+    if (j.contains(key) && !j[key].is_null()) *field = r.text(key);
   x.radial_force_per_contact = r.number("radial_force_per_contact");
   x.full_shell_radial_force = r.number("full_shell_radial_force");
   {
@@ -189,6 +192,8 @@ nlohmann::json RunRecord::to_json() const {
   j["apparent_force"] = apparent_force;
   j["apparent_force_target"] = optional_number(apparent_force_target);
   j["calibrated"] = calibrated;
+  if (!calibration_note.empty()) j["calibration_note"] = calibration_note;
+  if (!symmetry_note.empty()) j["symmetry_note"] = symmetry_note;
   j["radial_force_per_contact"] = radial_force_per_contact;
   j["full_shell_radial_force"] = full_shell_radial_force;  // mean F_rad(R) over the F_app window
   j["hemisphere_force"] = {{"radius", nan_as_null(hemisphere_force.radius)},

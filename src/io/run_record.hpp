@@ -67,6 +67,8 @@ struct RunRecord {
   double swelling = 0, cluster_radius = 0, apparent_force = 0;
   std::optional<double> apparent_force_target;  // null for a fixed swelling
   bool calibrated = false;
+  std::string calibration_note;  // why the calibration stopped short of its target ("": it did not)
+  std::string symmetry_note;     // why packing.symmetry = auto ran the full box after trying the wedge
   std::size_t cluster_size = 0, particles = 0, simulated_particles = 0, contacts_initial = 0, contacts_final = 0;
   std::int64_t centre_id = 0;
   double radial_force_per_contact = 0, full_shell_radial_force = 0, friction = 0, background_stress = 0, box_length = 0;

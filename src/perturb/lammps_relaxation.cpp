@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -50,6 +52,27 @@ std::string find_program(const std::string& name) {
     if (access(f.c_str(), X_OK) == 0 && !fs::is_directory(f)) return f.string();
   }
   return "";
+}
+
+// the first N lines of a program's output that say something (banner rules left out), indented
+std::string first_lines(const std::string& path, int n) {
+  std::ifstream in(path);
+  std::string out, line;
+  for (int k = 0; k < n && std::getline(in, line);) {
+    if (line.find_first_not_of("- \t") == std::string::npos) continue;
+    out += "    " + line + "\n";
+    ++k;
+  }
+  return out.empty() ? "    (nothing)\n" : out;
+}
+
+// Open MPI refuses to start as root: the launcher that works there
+std::string launcher_hint(const std::string& screen) {
+  std::ifstream in(screen);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (all.find("run as root") == std::string::npos && all.find("allow-run-as-root") == std::string::npos) return "";
+  return "  As root, Open MPI's mpirun needs --allow-run-as-root: --set 'engine.launcher=mpirun --allow-run-as-root -np {ranks}' "
+         "(or run greenpack as another user).";
 }
 
 StateSnapshot import_state(const std::string& dir, const std::string& atoms, const std::string& contacts,
@@ -155,7 +178,9 @@ ExternalRelaxationFn lammps_relaxation(const LammpsEngine& engine, const Packing
     if (log.error.empty() && fs::exists(screen)) log.error = read_lammps_point_log(screen).error;
     if (!log.error.empty()) throw Error("LAMMPS failed (" + cmd + "): " + log.error);
     if (rc == 127) throw Error("could not start LAMMPS (" + cmd + ")");
-    if (rc != 0) throw Error("LAMMPS exited with status " + std::to_string(rc) + " (" + cmd + "); its output: lammps/run_" + std::to_string(k) + "/screen.txt");
+    if (rc != 0)
+      throw Error("LAMMPS exited with status " + std::to_string(rc) + " (" + cmd + "); the first lines of its output (lammps/run_" +
+                  std::to_string(k) + "/screen.txt):\n" + first_lines(screen, 8) + launcher_hint(screen));
     if (!log.initial.found || !log.relax.found)
       throw Error("the LAMMPS log " + logf + " does not record the " + std::string(log.initial.found ? "swollen" : "unperturbed") +
                   " relaxation (a deck other than greenpack's, or a cut run)");

@@ -5,6 +5,7 @@
 #include <optional>
 #include <utility>
 
+#include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "dem/symmetry.hpp"
 #include "dem/unfold.hpp"
@@ -88,6 +89,19 @@ struct SymmetryChoice {
   std::optional<WedgeSetup> wedge;
 };
 
+// The wedge's engine needs a box longer than four list cutoffs (the largest particle's diameter
+// plus the skin): a swelling that grows the source past it cannot run on the wedge.
+struct WedgeTooSmall : SymmetryError {
+  using SymmetryError::SymmetryError;
+};
+void check_wedge_holds(const Particles& q, const Box& box, double skin, const std::string& name, double s) {
+  double rmax = 0;
+  for (double r : q.radius) rmax = std::max(rmax, r);
+  if (2 * rmax + skin >= 0.25 * box.length)
+    throw WedgeTooSmall(name + ": the box is too small for the wedge at swelling s = " + shortest_decimal(s) +
+                        " (L must exceed four times the list cutoff, the largest diameter plus the skin)");
+}
+
 SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_t>& cluster, const Box& box, Vec3 centre,
                                const ProtocolParams& params) {
   SymmetryChoice out;
@@ -97,11 +111,9 @@ SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_
   const std::string name = "packing.symmetry = " + std::string(symmetry_name(asked));
   try {
     Particles q = p0;
-    swell(q, cluster, params.swelling != 0 ? params.swelling : 0.01, params.density);
-    double rmax = 0;
-    for (double r : q.radius) rmax = std::max(rmax, r);
-    if (2 * rmax + params.engine.skin >= 0.25 * box.length)
-      throw SymmetryError(name + ": the box is too small for the wedge (L must exceed four times the list cutoff)");
+    const double s = params.swelling != 0 ? params.swelling : 0.01;
+    swell(q, cluster, s, params.density);
+    check_wedge_holds(q, box, params.engine.skin, name, s);
     out.wedge = make_wedge_setup(q, box, centre, asked);  // throws naming what breaks the symmetry
     out.kind = asked;
   } catch (const SymmetryError&) {
@@ -175,6 +187,7 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
   {
     Particles q = p0;
     swell(q, cluster, s, params.density);
+    check_wedge_holds(q, box, params.engine.skin, "packing.symmetry = " + params.symmetry, s);
     take_sizes(ws, q);
   }
   System sys(ws.owned, box, params.engine, ws.spec);
@@ -182,29 +195,64 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
   return {std::move(rec), unfolded_snapshot(sys, ws, p0)};
 }
 
+// The largest swelling the calibration tries: perturbation.swelling's own maximum.
+constexpr double largest_swelling = 10;
+
 // The calibration of the swelling to the target F_app: secant steps on F_app(s) from the first
 // relaxation, F_app(0) = 0 as the point before it; RELAX relaxes at s and keeps the result in OUT.
+// A target out of reach ends the calibration, not the run: when the next iterate would pass the
+// largest swelling, or a swelling the calibration chose fails to relax (it diverges, or the
+// source outgrows the box), OUT keeps the last relaxation, is not calibrated, and says why.
 void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::function<void(double)>& relax) {
   const double T = params.force_target;
   out.calibrated = false;
+  auto reached = [&] {
+    double best = 0;
+    for (const auto& c : out.calibration) best = std::max(best, c.apparent_force);
+    return "the largest F_app reached is " + shortest_decimal(best) + " k d";
+  };
   double s_prev = 0, f_prev = 0;  // F_app(0) = 0: the first secant step is the linear estimate
   for (int it = 0; it < params.max_calibration; ++it) {
     const double s = out.swelling, f = out.apparent.apparent_force;
     if (std::fabs(f - T) <= params.force_tolerance * T) { out.calibrated = true; break; }
-    if (f == f_prev) break;  // no information: stop, recorded as not calibrated
+    if (f == f_prev) {  // no information: stop, recorded as not calibrated
+      out.calibration_note = "F_app did not change between s = " + shortest_decimal(s_prev) + " and s = " + shortest_decimal(s) +
+                             "; " + reached();
+      break;
+    }
     double s_next = s - (f - T) * (s - s_prev) / (f - f_prev);
     if (!(s_next > 0)) s_next = 0.5 * s;
+    if (s_next > largest_swelling) {
+      if (s >= largest_swelling) {
+        out.calibration_note = "the target F_app = " + shortest_decimal(T) + " k d needs a swelling beyond the largest, s = " +
+                               shortest_decimal(largest_swelling) + "; " + reached();
+        break;
+      }
+      s_next = largest_swelling;
+    }
     s_prev = s;
     f_prev = f;
-    relax(s_next);
+    try {
+      relax(s_next);  // OUT changes only when the relaxation succeeds
+    } catch (const WedgeTooSmall&) {
+      throw;  // `auto` runs the point again on the full box
+    } catch (const Error& e) {
+      out.calibration_note = "the target F_app = " + shortest_decimal(T) + " k d is out of reach: the swelling s = " +
+                             shortest_decimal(s_next) + " it called for failed (" + e.what() + "); " + reached() +
+                             " (at s = " + shortest_decimal(out.swelling) + ", the state kept)";
+      break;
+    }
   }
   const double f = out.apparent.apparent_force;
-  if (std::fabs(f - T) <= params.force_tolerance * T) out.calibrated = true;
+  if (std::fabs(f - T) <= params.force_tolerance * T) out.calibrated = true, out.calibration_note.clear();
+  else if (out.calibration_note.empty())
+    out.calibration_note = "no iterate within " + std::to_string(params.max_calibration) + " relaxations came within " +
+                           shortest_decimal(100 * params.force_tolerance) + " % of the target; " + reached();
 }
 
 }  // namespace
 
-ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
+static ProtocolResult run_protocol_under(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
   ProtocolResult out;
   out.box = packing.box;
   // the source and the group, found on the packing (another engine simulates the full box)
@@ -229,6 +277,9 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
     cluster = swelling_cluster(p, packing.box, out.c0, params.cluster_radius, params.cluster_fraction);
     centre = p.position[out.c0];
   }
+  if (out.initial.contact_count() == 0)
+    throw Error("the unperturbed packing has no contacts: nothing carries a force, so a perturbation has no response "
+                "(raise packing.phi, or use a packing whose particles touch)");
   const Particles& p0 = sym.wedge ? packing.particles : base->particles();
   out.c0_id = p0.id[out.c0];
   out.cluster_radius = cluster_radius(p0, packing.box, out.c0, cluster);
@@ -272,6 +323,21 @@ ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params
   keep(params.swelling, one(params.swelling));
   if (params.force_target > 0) calibrate(out, params, [&](double s) { keep(s, one(s)); });
   return out;
+}
+
+ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
+  try {
+    return run_protocol_under(packing, params, observer);
+  } catch (const WedgeTooSmall& e) {
+    // the group is chosen on the first swelling; a calibration that grows the source past what
+    // the wedge holds runs the point again on the full box (the same result, to round-off)
+    if (params.symmetry != "auto") throw;
+    ProtocolParams full = params;
+    full.symmetry = "full";
+    ProtocolResult out = run_protocol_under(packing, full, observer);
+    out.symmetry_note = std::string(e.what()) + "; packing.symmetry = auto ran the point on the full box";
+    return out;
+  }
 }
 
 }  // namespace greenpack

@@ -98,7 +98,9 @@ struct ProtocolResult {
   ApparentForce apparent;
   std::vector<CalibrationIterate> calibration;
   bool calibrated = true;          // target reached within tolerance (true when not calibrating)
+  std::string calibration_note;    // why the calibration stopped short of the target ("" when it did not)
   std::string symmetry = "full";   // the group the relaxations ran under
+  std::string symmetry_note;       // why `auto` ran the full box after trying the wedge ("" otherwise)
   int symmetry_order = 1;          // its order (48: cubic, 8: octant, 1: full)
   std::size_t owned_particles = 0; // particles simulated (the wedge's representatives; N when full)
   double background_stress_zz() const { return (final_state.virial_zz - initial.virial_zz) / box.volume(); }

@@ -4,6 +4,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <sstream>
@@ -235,11 +237,39 @@ nlohmann::json dilatation_record(const DilatationResult& dref, const AnalysisRes
   return dil;
 }
 
+// Throws NoResponseError when the field holds no response: zero everywhere, so small that the
+// analysis's squares (variances, L2 errors) underflow, or no larger than the round-off of the
+// unperturbed stress that the response sigma_f - sigma_i is the difference of.
+void check_response_present(const AnalysisInput& in) {
+  const std::size_t n = in.grid.points();
+  double mean = 0;
+  for (std::size_t i = 0; i < n; ++i) mean += in.sigma_zz[i];
+  mean /= double(n);
+  double dev = 0, top = 0;
+  for (std::size_t i = 0; i < n; ++i) dev = std::max(dev, std::fabs(in.sigma_zz[i] - mean)), top = std::max(top, std::fabs(in.sigma_zz[i]));
+  char what[160];
+  std::snprintf(what, sizeof what, "its largest deviation from its mean is %.3g k/d", dev);
+  if (dev == 0)
+    throw NoResponseError("no response: the response field sigma_zz is " + std::string(top == 0 ? "zero everywhere" : "uniform") +
+                          " (nothing in the packing carried the perturbation: no contacts, or a perturbation too small to move "
+                          "any contact); nothing to analyse");
+  if (dev < 1e-150)
+    throw NoResponseError(std::string("no response: the response field is below the range where its analysis holds (") + what +
+                          ", under 1e-150, where its squares underflow): check contact.kn and the perturbation");
+  if (in.unperturbed_stress != 0 && dev <= 1e-12 * std::fabs(in.unperturbed_stress)) {
+    char bg[96];
+    std::snprintf(bg, sizeof bg, "%.3g k/d", in.unperturbed_stress);
+    throw NoResponseError(std::string("no response: the response field is at the round-off of the unperturbed stress (") + what +
+                          ", against sigma_zz = " + bg + " before the perturbation): the perturbation moved nothing measurable");
+  }
+}
+
 }  // namespace
 
 AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, const std::string& run_dir,
                              const SlidingRecord* sliding) {
   const double t0 = omp_get_wtime();
+  check_response_present(in);
   const AnalysisResult r = analyze_response(in, p);
   const DilatationResult dref = analyze_dilatation(in, r, p);
   const double t1 = omp_get_wtime();

@@ -110,6 +110,8 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
     }
     if (out_dir.empty()) out_dir = "out/cg";
   }
+  check_cg_width(s, box.length);
+  if (fs::exists(out_dir) && !fs::is_directory(out_dir)) throw Error("-o " + out_dir + " exists and is not a directory");
   // into the run directory itself: written into a copy of it that replaces it whole at the end
   // (a kill or a full disk leaves the run as it was); into another place: never another run
   std::error_code ec;

@@ -8,11 +8,21 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "io/json_file.hpp"
 
 namespace greenpack {
 
+
+void check_cg_width(const CgSettings& s, double box_length) {
+  // the field is periodic: a kernel wider than a quarter of the box overlaps its own images
+  // (exp(-(L/2)^2 / w^2) = 2 % at w = L/4) and smears the response over the whole box
+  if (s.method != "none" && s.fft.width > 0.25 * box_length)
+    throw Error("cg.width = " + shortest_decimal(s.fft.width) + " is above a quarter of the box length (L = " +
+                shortest_decimal(box_length) + " d): the kernel would overlap its periodic images (allowed: cg.width <= L/4 = " +
+                shortest_decimal(0.25 * box_length) + ")");
+}
 
 CgSettings cg_settings(const Config& cfg) {
   CgSettings s;
@@ -23,6 +33,11 @@ CgSettings cg_settings(const Config& cfg) {
   s.fft.line_points = int(cfg.cg.line_points);
   s.fft.threads = int(cfg.integration.threads);
   if (s.fft.spline_order % 2) throw Error("cg.spline_order must be even (got " + std::to_string(s.fft.spline_order) + ")");
+  // a Gaussian narrower than the grid spacing falls between the nodes: sampled at spacing h, its
+  // aliasing error is about exp(-pi^2 w^2 / h^2), 5e-5 at w = h and 8 % at w = h/2
+  if (s.method != "none" && cfg.cg.width < cfg.cg.spacing)
+    throw Error("cg.width = " + shortest_decimal(cfg.cg.width) + " is below cg.spacing = " + shortest_decimal(cfg.cg.spacing) +
+                ": the kernel would fall between the grid nodes (allowed: cg.width >= cg.spacing; the paper's w is 1 d)");
   s.direct = {cfg.cg.width, cfg.cg.cutoff};
   const auto names = split_list(cfg.cg.components);
   if (names.empty()) throw Error("cg.components is empty (allowed: all, or some of xx yy zz xy yz xz)");

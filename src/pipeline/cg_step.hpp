@@ -26,6 +26,8 @@ struct CgSettings {
 
 // Errors name the cg.* key at fault.
 CgSettings cg_settings(const Config& cfg);
+// Refuses a kernel wider than a quarter of the box (it overlaps its periodic images).
+void check_cg_width(const CgSettings& s, double box_length);
 
 // The components the field deposits: the asked ones, and on a wedge with the FFT method those
 // the group mixes them with (its fill needs them; they are dropped after the transform).

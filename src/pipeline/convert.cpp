@@ -12,11 +12,15 @@
 
 namespace greenpack {
 
-int convert_command(const std::string& checkpoint, const std::string& out) {
+int convert_command(const std::string& checkpoint, const std::string& out, bool overwrite) {
   namespace fs = std::filesystem;
   const std::string ext = fs::path(out).extension().string();
   if (ext != ".vtu" && ext != ".data")
     throw Error("-o " + out + ": the output's extension says its format; allowed: .vtu (ParaView) or .data (LAMMPS data file)");
+  if (fs::exists(out) && !overwrite)
+    throw Error("-o " + out + " already exists" + (fs::is_directory(out) ? " and is a directory" : "") +
+                "; pass --overwrite to replace it, or give another name");
+  if (fs::is_directory(out)) throw Error("-o " + out + " is a directory: give a file name ending in .vtu or .data");
   const Checkpoint ck = read_checkpoint(checkpoint);
   if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
   if (ext == ".vtu") {

@@ -131,6 +131,7 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
   out.sliding = sliding_record(r.initial.contact_source(), r.final_state.contact_source(), c0, r.box);
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force};
+    ain.unperturbed_stress = r.background_stress_zz();
     set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
                          r.apparent.hemisphere_force, r.apparent.full_shell_radial_force);
     out.analysis = analysis_step(ain, settings.analysis, dir.string(), &out.sliding);
@@ -156,6 +157,8 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   rec.apparent_force = r.apparent.apparent_force;
   if (pp.force_target > 0) rec.apparent_force_target = pp.force_target;
   rec.calibrated = r.calibrated;
+  rec.calibration_note = r.calibration_note;
+  rec.symmetry_note = r.symmetry_note;
   rec.radial_force_per_contact = r.apparent.radial_force_per_contact;
   rec.full_shell_radial_force = r.apparent.radial_force;  // mean F_rad(R) over the F_app window
   rec.hemisphere_force = {r.apparent.radius, r.apparent.hemisphere_force, r.apparent.full_shell_radial_force};
@@ -196,6 +199,8 @@ void print_result(const RunRecord& rec, const LammpsRunInfo& lammps_info, const 
   std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n", rec.particles, rec.friction,
               rec.swelling, rec.apparent_force, rec.steps, rec.converged ? "converged" : "NOT CONVERGED (step limit reached)",
               rec.calibrated ? "" : ", F_app NOT CALIBRATED to target");
+  if (!rec.calibration_note.empty()) std::printf("  calibration: %s\n", rec.calibration_note.c_str());
+  if (!rec.symmetry_note.empty()) std::printf("  symmetry: %s\n", rec.symmetry_note.c_str());
   if (const auto& a = rec.analysis)
     std::printf("  response: %s, theta_mu = %.1f deg, xi_mu = %.2f d%s, Delta/Delta_B = %s\n", a->response.c_str(), a->theta_mu,
                 a->xi_mu, a->spans_domain ? " (spans the domain)" : "",
@@ -267,7 +272,13 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   const auto t_relax = clock::now();
   std::vector<std::string> files = write_state_files(cfg, r, dir);
   const auto t_out = clock::now();
-  ResponseStages st = response_stages(cfg, settings, r, dir);
+  ResponseStages st;
+  try {
+    st = response_stages(cfg, settings, r, dir);
+  } catch (const NoResponseError& e) {
+    record_failure("no_response", e.what());  // the states and the field are kept for a look
+    throw;
+  }
   const double cg_s = st.cg_s;
   const auto t_an = clock::now();
 

@@ -151,6 +151,28 @@ RunSettings run_settings(const Config& c) {
   if (s.swelling_guessed) s.protocol.swelling = c.perturbation.swelling_guess;
   if (s.protocol.force_target == 0 && s.protocol.swelling == 0)
     throw Error("perturbation.swelling = 0 and perturbation.force = 0: nothing perturbs the packing");
+  const double L = box_length(c);
+  check_cg_width(s.cg, L);
+  // the perfect lattice's spheres touch only from phi = pi / (3 sqrt 2) on: below, nothing carries a force
+  const double touching = pi / (3 * std::sqrt(2.0));
+  if (c.packing.protocol == "lattice" && c.packing.jitter == 0 && c.packing.polydispersity == 0 && c.packing.phi < touching)
+    throw Error("packing.phi = " + shortest_decimal(c.packing.phi) + ": the FCC lattice's spheres touch only from phi = " +
+                shortest_decimal(touching) + " (pi / (3 sqrt 2)) on; below it the packing has no contacts and no response "
+                "(the paper's phi is 0.742)");
+  // the scan runs from r_min = R_c + analysis.r_min_offset to the scan limit (L/2 by default):
+  // a source that is most of the box leaves no layer to scan
+  const double cluster = c.perturbation.cluster_radius > 0
+                             ? c.perturbation.cluster_radius
+                             : std::cbrt(3.0 * c.perturbation.cluster_fraction * L * L * L / (4 * pi));
+  const double limit = c.analysis.scan_limit > 0 ? std::min(c.analysis.scan_limit, 0.5 * L) : 0.5 * L;
+  if (cluster + c.analysis.r_min_offset + c.analysis.shell_width > limit)
+    throw Error(std::string(c.perturbation.cluster_radius > 0 ? "perturbation.cluster_radius = " + shortest_decimal(cluster)
+                                                              : "perturbation.cluster_fraction = " + shortest_decimal(c.perturbation.cluster_fraction) +
+                                                                    " (a cluster of radius ~" + shortest_decimal(std::round(cluster * 100) / 100) + " d)") +
+                ": the source is most of the box (L = " + shortest_decimal(L) + " d); the scan from r_min = R_c + analysis.r_min_offset = " +
+                shortest_decimal(cluster + c.analysis.r_min_offset) + " d to the scan limit " + shortest_decimal(limit) +
+                " d holds no layer of analysis.shell_width = " + shortest_decimal(c.analysis.shell_width) +
+                " d (allowed: R_c + r_min_offset + shell_width <= the scan limit; use a larger packing.cells or a smaller cluster)");
   return s;
 }
 
@@ -196,6 +218,9 @@ ProtocolParams protocol_params(const Config& cfg) {
                   " simulates the full box (use packing.symmetry = auto or full)");
   }
   if (cfg.engine.name != "native") pp.symmetry = "full";  // another engine simulates the full box
+  // one rule for auto and an explicit group: any jitter, polydispersity or vacancy breaks the
+  // symmetry, however small (auto runs the full box; a group named is refused above)
+  if (pp.symmetry == "auto" && !runs_on_wedge(cfg)) pp.symmetry = "full";
   return pp;
 }
 

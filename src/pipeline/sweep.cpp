@@ -287,17 +287,30 @@ bool gather_ranks(const Ranks& ranks, const fs::path& root, std::size_t points, 
 int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs,
                   bool fresh, bool dry_run) {
   const Config cfg = Config::load(config, overrides);
-  cg_settings(cfg);  // every setting is checked before the first point starts
-  analysis_settings(cfg);
   const auto mus = parse_number_list(cfg.sweep.friction, "sweep.friction", false);
   const auto forces = parse_number_list(cfg.sweep.force, "sweep.force", true);
+  {
+    // every setting is checked before the first point starts, as each point's run checks it
+    Config first = cfg;
+    first.set("contact.friction=" + shortest_decimal(mus.front()));
+    first.set("perturbation.force=" + shortest_decimal(forces.front()));
+    run_settings(first);
+  }
   if (jobs < 1) throw Error("--jobs must be >= 1 (got " + std::to_string(jobs) + ")");  // before any work
   const Ranks ranks = mpi_ranks();
-  if (!dry_run) check_memory(cfg, true, jobs * ranks.local_size);
   const fs::path root(out_dir);
   SweepPlan plan = plan_sweep(cfg, mus, forces, root);  // each point's configuration, identity and state, read once
   std::vector<SweepPoint>& all = plan.all;
   std::vector<PointState>& state = plan.state;
+  {
+    // never more points side by side than there are to run (the memory check counts those)
+    const std::size_t to_run = std::max<std::size_t>(1, all.size() - plan.finished_before);
+    if (std::size_t(jobs) > to_run) {
+      std::fprintf(stderr, "greenpack sweep: --jobs %d is more than the %zu point(s) to run: %zu at a time\n", jobs, to_run, to_run);
+      jobs = int(to_run);
+    }
+  }
+  if (!dry_run) check_memory(cfg, true, jobs * ranks.local_size);
   if (dry_run) {
     print_dry_run(cfg, plan, mus.size(), forces.size(), jobs, fresh, out_dir);
     return 0;
