@@ -17,6 +17,7 @@ add_executable(greenpack_tests
   test_sweep.cpp
   test_report.cpp
   test_hostile_io.cpp
+  test_hostile_table.cpp
   test_sliding.cpp
   test_reliability.cpp
   test_dilatation.cpp
@@ -37,7 +38,7 @@ string(CONCAT GP_TESTS_E2E "RunCli.*:CgCli.*:Cli.*:Sweep.*:AnalysisRuns.*:Report
     ":Symmetry.RunRecordsTheSymmetry*:Symmetry.RunOnTheWedge*:Sliding.RunDirectoryHoldsTheRecord"
     ":Sliding.SimulateReportsTheRecord*:Dilatation.NoSlipRunMatchesTheReference:Analysis.BadParametersNameTheKey"
     ":HostileIo.NpyInCAndFortranOrder*:HostileIo.HostileSweepPath*:HostileIo.SummaryAndReport*"
-    ":HostileIo.TwoHundredRandomCorruptions*:HostileIo.CorruptPackingCache*")
+    ":HostileIo.TwoHundredRandomCorruptions*:HostileIo.CorruptPackingCache*:HostileTable.*")
 foreach(label lammps chromium e2e unit)
   if(label STREQUAL "unit")
     set(filter "*-${GP_TESTS_LAMMPS}:${GP_TESTS_CHROMIUM}:${GP_TESTS_E2E}")

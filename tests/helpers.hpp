@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -81,8 +82,15 @@ inline Cli run_shell(const std::string& cmd) {
   return {WEXITSTATUS(status), out};
 }
 
+// The greenpack binary the end-to-end tests run: this build's, or GREENPACK_TEST_CLI's (to show
+// that a test fails against an older binary).
+inline std::string cli_path() {
+  const char* other = std::getenv("GREENPACK_TEST_CLI");
+  return other && *other ? other : GREENPACK_CLI;
+}
+
 // Runs the greenpack binary with these arguments.
-inline Cli run_cli(const std::string& args) { return run_shell(std::string(GREENPACK_CLI) + " " + args + " 2>&1"); }
+inline Cli run_cli(const std::string& args) { return run_shell(cli_path() + " " + args + " 2>&1"); }
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
