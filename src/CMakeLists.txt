@@ -35,6 +35,7 @@ add_library(greenpack
   analysis/response_scan.cpp
   analysis/dilatation_reference.cpp
   sweep/power_law.cpp
+  sweep/collapse.cpp
   sweep/grid.cpp
   sweep/summary.cpp
   sweep/scheduler.cpp

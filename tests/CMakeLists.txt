@@ -18,6 +18,7 @@ add_executable(greenpack_tests
   test_report.cpp
   test_hostile_io.cpp
   test_hostile_table.cpp
+  test_collapse.cpp
   test_sliding.cpp
   test_reliability.cpp
   test_dilatation.cpp

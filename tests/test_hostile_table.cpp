@@ -185,10 +185,14 @@ TEST(HostileTable, ASecondSweepOrRunIntoADirectoryBeingWrittenIsRefusedWithTheHo
   EXPECT_NE(test::slurp(base + "/a.log").find("6 of 6 points of this grid finished"), std::string::npos) << test::slurp(base + "/a.log");
   // a run into a directory that another run is writing
   const std::string rd = base + "/run";
-  const test::Cli bgr = test::run_shell("(" + test::cli_path() + " run --quiet --set packing.cells=12 --set contact.friction=0.01 -o " +
-                                        rd + " > " + base + "/r.log 2>&1 & echo $!)");
+  // (the full box and a calibration: several seconds, past the 2 s a refused writer waits for a holder)
+  const test::Cli bgr = test::run_shell("(" + test::cli_path() + " run --quiet --set packing.cells=12 --set packing.symmetry=full "
+                                        "--set contact.friction=0.01 --set perturbation.force=0.02 -o " + rd + " > " + base +
+                                        "/r.log 2>&1 & echo $!)");
   const std::string rpid = bgr.out.substr(0, bgr.out.find('\n'));
   ASSERT_TRUE(wait_for(base + "/.run.lock"));
+  const test::Cli rp2 = test::run_cli("report " + pristine_run());  // another run's report is not held up
+  EXPECT_EQ(rp2.rc, 0) << rp2.out;
   const test::Cli r2 = test::run_cli("run -o " + rd + small + " --overwrite");
   EXPECT_EQ(r2.rc, 2) << r2.out;
   EXPECT_NE(r2.out.find("(PID " + rpid + ","), std::string::npos) << r2.out;
@@ -419,7 +423,7 @@ TEST(HostileTable, ASourceThatFillsTheBoxIsRefusedAndJobsAreCappedAtThePoints) {
   const std::string d = test::temp_dir("hostile_table_cluster");
   const test::Cli c = test::run_cli("run -o " + d + "/c" + small + " --set perturbation.cluster_radius=100");
   EXPECT_EQ(c.rc, 2) << c.out;
-  EXPECT_NE(c.out.find("the source is most of the box"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("holds no layer"), std::string::npos) << c.out;
   EXPECT_FALSE(fs::exists(d + "/c"));
 
   const std::string grid = " --set packing.cells=6 --set sweep.friction=0 --set 'sweep.force=0.01 0.02' --jobs 100000";
@@ -455,4 +459,88 @@ TEST(HostileTable, AnyJitterRunsTheFullBoxUnderAutoAsAnExplicitGroupRefusesIt) {
   const test::Cli c = test::run_cli("run -o " + d + "/c" + small + " --set packing.jitter=1e-12 --set packing.symmetry=cubic");
   EXPECT_EQ(c.rc, 2) << c.out;
   EXPECT_NE(c.out.find("packing.jitter = 1e-12 breaks the symmetry"), std::string::npos) << c.out;
+}
+
+// The review of the fixes above found these; each is covered here.
+// - report RUN_DIR wrote into a run directory that analyze was about to swap (its report lost);
+// - a run directory the user cannot write was replaced by a copy, its old contents left behind;
+// - a link inside a run directory made analyze fail and leave its staging copy;
+// - a run directory named through a link had the link replaced, and was locked by the link's name;
+// - run --overwrite deleted files of the user's inside analysis/, report/ and lammps/;
+// - sweep, cg and run wrote inside another run's directory;
+// - analyze took settings that leave no layer to scan, and reported zeros;
+// - a finite but huge contact force gave an infinite field, written to the file.
+TEST(HostileTable, ReviewFindingsOnTheFixes) {
+  const std::string d = test::temp_dir("hostile_table_review");
+  {  // a link inside a run directory is kept as a link, and nothing is left behind
+    const std::string r = copy_of_run("with_link");
+    fs::create_directory(r + "/notes");
+    fs::create_directory_symlink("notes", r + "/notes_link");
+    const test::Cli an = test::run_cli("analyze " + r);
+    EXPECT_EQ(an.rc, 0) << an.out;
+    EXPECT_TRUE(fs::is_symlink(r + "/notes_link"));
+    EXPECT_TRUE(leftovers_beside(r).empty());
+  }
+  {  // through a link: the directory it names is analysed and locked, the link stays a link
+    const std::string r = copy_of_run("linked");
+    fs::remove(d + "/link");
+    fs::create_directory_symlink(r, d + "/link");
+    const test::Cli an = test::run_cli("analyze " + d + "/link --set analysis.angle_bin=2");
+    EXPECT_EQ(an.rc, 0) << an.out;
+    EXPECT_TRUE(fs::is_symlink(d + "/link"));
+    EXPECT_EQ(json_of(r + "/run.json")["analysis"]["settings"]["angle_bin"], 2.0);
+  }
+  {  // --overwrite refuses files of the user's inside the run's own folders
+    const std::string r = copy_of_run("inner_files");
+    fs::create_directories(r + "/report");
+    std::ofstream(r + "/report/precious.txt") << "mine";
+    std::ofstream(r + "/analysis/my_table.csv") << "mine";
+    const test::Cli o = test::run_cli("run --overwrite -o " + r + small);
+    EXPECT_EQ(o.rc, 2) << o.out;
+    EXPECT_NE(o.out.find("report/precious.txt"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("analysis/my_table.csv"), std::string::npos) << o.out;
+    EXPECT_EQ(test::slurp(r + "/report/precious.txt"), "mine");
+  }
+  {  // nothing goes inside another run's directory
+    const std::string r = copy_of_run("host");
+    const auto before = tree(r);
+    for (const std::string cmd : {"sweep --set packing.cells=6 --set sweep.friction=0 --set sweep.force=0.01 -o " + r + "/points",
+                                  "cg " + pristine_run() + " -o " + r + "/analysis/mine", "run -o " + r + "/sub" + small}) {
+      const test::Cli x = test::run_cli(cmd);
+      EXPECT_EQ(x.rc, 2) << cmd << "\n" << x.out;
+      EXPECT_NE(x.out.find("lies inside the run directory"), std::string::npos) << cmd << "\n" << x.out;
+    }
+    EXPECT_EQ(tree(r), before);
+  }
+  {  // analyze refuses settings that leave nothing to scan, and a scan without bins each side
+    const std::string r = copy_of_run("no_room");
+    const test::Cli off = test::run_cli("analyze " + r + " --set analysis.r_min_offset=5");
+    EXPECT_EQ(off.rc, 2) << off.out;
+    EXPECT_NE(off.out.find("holds no layer"), std::string::npos) << off.out;
+    EXPECT_EQ(test::run_cli("analyze " + r + " --set analysis.angle_bin=45").rc, 2);
+  }
+  {  // a huge finite force: the field would overflow, so it is not written
+    const std::string r = copy_of_run("huge_force");
+    Box box;
+    std::vector<ContactRecord> fin = read_contacts(r + "/final.contacts", &box);
+    fin[3].force = {1e300, 0, 0};
+    write_contacts(r + "/final.contacts", fin, box);
+    const test::Cli c = test::run_cli("cg " + r + " -o " + d + "/huge");
+    EXPECT_EQ(c.rc, 2) << c.out;
+    EXPECT_NE(c.out.find("the coarse-grained field overflows"), std::string::npos) << c.out;
+    EXPECT_FALSE(fs::exists(d + "/huge/response.npy"));
+  }
+  if (::geteuid() == 0) {  // a run directory its user cannot write is refused, not replaced
+    const std::string parent = d + "/owned";
+    fs::remove_all(parent);
+    fs::create_directories(parent);
+    fs::copy(pristine_run(), parent + "/r", fs::copy_options::recursive);
+    test::run_shell("chown -R nobody " + parent + " && chmod 555 " + parent + "/r && chmod a+rx " + d);
+    const test::Cli an = test::run_shell("setpriv --reuid=nobody --regid=nogroup --clear-groups " + test::cli_path() + " analyze " +
+                                         parent + "/r 2>&1");
+    EXPECT_EQ(an.rc, 2) << an.out;
+    EXPECT_NE(an.out.find("cannot write in"), std::string::npos) << an.out;
+    EXPECT_TRUE(leftovers_beside(parent + "/r").empty());
+    test::run_shell("chmod -R u+w " + parent);
+  }
 }

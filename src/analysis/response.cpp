@@ -21,7 +21,8 @@ void validate(const AnalysisParams& p) {
     if (!(f > 0 && f < 1)) throw Error("analysis.layers: depths are fractions of L/2 in (0, 1), got " + std::to_string(f));
   if (p.halves != "fold" && p.halves != "upper" && p.halves != "lower")
     throw Error("analysis.halves: '" + p.halves + "' is not one of fold, upper, lower");
-  if (!(p.angle_bin > 0 && p.angle_bin <= 45)) throw Error("analysis.angle_bin must be in (0, 45] degrees");
+  if (!(p.angle_bin > 0 && p.angle_bin <= 15))
+    throw Error("analysis.angle_bin must be in (0, 15] degrees (at least five bins on each side of the axis, between which a peak is found)");
   if (!(p.shell_width > 0)) throw Error("analysis.shell_width must be > 0");
   if (!(p.profile_bin >= 0)) throw Error("analysis.profile_bin must be >= 0");
   if (!(p.tolerance_errors >= 0) || !(p.tolerance_fraction >= 0))

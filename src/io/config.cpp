@@ -88,7 +88,15 @@ std::string got(const toml::node& node) {
   }
   switch (node.type()) {
     case toml::node_type::integer: return "got an integer";
-    case toml::node_type::floating_point: return "got a number with a fraction";
+    case toml::node_type::floating_point: {
+      const double v = *node.value_exact<double>();
+      std::ostringstream o;
+      o << "got " << v;
+      if (std::isnan(v)) return o.str() + ", which is not a number";
+      if (!std::isfinite(v)) return o.str() + ", which is not finite";
+      if (v == std::floor(v)) return o.str() + ", a whole number beyond the range of the integers read here";
+      return o.str() + ", a number with a fraction";
+    }
     case toml::node_type::boolean: return "got true/false";
     case toml::node_type::array: return "got a list";
     case toml::node_type::table: return "got a table";

@@ -48,7 +48,7 @@ std::vector<Key> schema(Config& c) {
       {"analysis.halves", &c.analysis.halves, 0, 0, false, false, {"fold", "upper", "lower"}, "fold the +z and -z halves together, or use one"},
       {"analysis.background", &c.analysis.background, 0, 0, false, false, {"subtract", "keep"}, "profiles, fits and classification use sigma - <sigma> (subtract) or sigma"},
       {"analysis.profile_bin", &c.analysis.profile_bin, 0, 100, false, false, {}, "bin width of circular profiles and (rho, z) maps, d (0: grid spacing)"},
-      {"analysis.angle_bin", &c.analysis.angle_bin, 0, 45, true, false, {}, "angular bin of the scan, degrees (an odd number of bins in 180)"},
+      {"analysis.angle_bin", &c.analysis.angle_bin, 0, 15, true, false, {}, "angular bin of the scan, degrees (bins centred on k * angle_bin, one on the axis; at most 15, so that at least five lie on each side of the axis, between which a peak is found)"},
       {"analysis.shell_width", &c.analysis.shell_width, 0, 100, true, false, {}, "radial layers of the angular scan, d"},
       {"analysis.r_min_offset", &c.analysis.r_min_offset, 0, 1000, false, false, {}, "the scan starts at R_c + this, d"},
       {"analysis.scan_limit", &c.analysis.scan_limit, 0, 1e6, false, false, {}, "the scan ends here, d (0: L/2)"},

@@ -243,6 +243,17 @@ double RunRecord::force_setting() const {
   return f->get<double>();
 }
 
+std::string enclosing_run_directory(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::weakly_canonical(fs::absolute(fs::path(path)), ec);
+  if (ec) p = fs::absolute(fs::path(path)).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();
+  for (fs::path a = p.parent_path(); !a.empty() && a != a.root_path(); a = a.parent_path())
+    if (fs::exists(a / "run.json", ec)) return a.string();
+  return "";
+}
+
 RunRecord read_run_record(const std::string& run_dir) {
   const std::string file = (std::filesystem::path(run_dir) / "run.json").string();
   return RunRecord::from_json(

@@ -54,6 +54,11 @@ struct RunFailure {
   std::string kind, message;  // kind: "diverged" or "engine_failed"
 };
 
+// The run directory (a directory with a run.json) that PATH lies inside, strictly below it; ""
+// when none does. Output paths of the commands are refused there: a run directory holds only
+// its run's files (run --overwrite and analyze replace what is inside).
+std::string enclosing_run_directory(const std::string& path);
+
 struct RunRecord {
   int schema = run_record_schema;
   std::string version, point_hash;

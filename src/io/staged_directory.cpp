@@ -37,16 +37,17 @@ bool stale(const fs::path& staging) {
 void copy_tree(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(from); it != fs::recursive_directory_iterator(); ++it) {
-    const fs::path rel = fs::relative(it->path(), from), dest = to / rel;
+    const fs::path rel = it->path().lexically_relative(from), dest = to / rel;  // (fs::relative would follow links)
     if (it->is_symlink()) {
-      fs::copy_symlink(it->path(), dest, ec);
+      // the link as it is (to a directory, a file, nothing or a loop), never followed
+      fs::create_symlink(fs::read_symlink(it->path()), dest, ec);
+      if (ec) throw Error("cannot copy the link " + it->path().string() + ": " + ec.message());
     } else if (it->is_directory()) {
       fs::create_directory(dest);
     } else {
       fs::create_hard_link(it->path(), dest, ec);
       if (ec) fs::copy_file(it->path(), dest);  // a file system without hard links
     }
-    if (ec && it->is_symlink()) throw Error("cannot copy the link " + it->path().string() + ": " + ec.message());
     ec.clear();
   }
 }
@@ -86,16 +87,36 @@ void StagedDirectory::remove_leftovers(const std::string& parent, const std::str
   }
 }
 
-StagedDirectory::StagedDirectory(const std::string& target, Start start) {
+namespace {
+// TARGET as an absolute path with its links resolved (a run directory named through a link is
+// the directory it points to: staged, locked and replaced there, the link left as it is)
+fs::path resolved(const std::string& target) {
   fs::path t = fs::absolute(fs::path(target)).lexically_normal();
   if (!t.has_filename()) t = t.parent_path();  // "dir/" names dir
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(t, ec);
+  return ec ? t : c;
+}
+}  // namespace
+
+std::string StagedDirectory::lock_path(const std::string& target) {
+  const fs::path t = resolved(target);
+  return (t.parent_path() / ("." + t.filename().string() + ".lock")).string();
+}
+
+StagedDirectory::StagedDirectory(const std::string& target, Start start) {
+  const fs::path t = resolved(target);
   target_ = t.string();
   const fs::path parent = t.parent_path();
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw Error("cannot create the directory " + parent.string() + ": " + ec.message());
   if (fs::exists(t) && !fs::is_directory(t)) throw Error(target + " exists and is not a directory");
-  target_lock_ = std::make_unique<WorkLock>((parent / ("." + t.filename().string() + ".lock")).string(), "the directory " + target);
+  target_lock_ = std::make_unique<WorkLock>(lock_path(target), "the directory " + target);
+  // a directory the user cannot write is not replaced behind its back (the swap needs only the
+  // parent's permission, but the old contents could then not be removed)
+  if (start == Start::copy_of_target && fs::is_directory(t) && ::access(t.c_str(), W_OK) != 0)
+    throw Error("cannot write in " + target + " (" + std::strerror(errno) + "): nothing was changed");
   const std::string prefix = "." + t.filename().string() + staging_tag;
   staging_ = (parent / (prefix + std::to_string(getpid()))).string();
   const std::string lock = staging_ + ".lock";
@@ -107,7 +128,17 @@ StagedDirectory::StagedDirectory(const std::string& target, Start start) {
   if (!fs::create_directory(staging_, ec) || ec)
     throw Error("cannot write in " + parent.string() + " (creating " + staging_ + ": " +
                 (ec ? ec.message() : std::string("it already exists")) + ")");
-  if (start == Start::copy_of_target && fs::is_directory(t)) copy_tree(t, staging_);
+  if (start == Start::copy_of_target && fs::is_directory(t)) {
+    try {
+      copy_tree(t, staging_);
+    } catch (...) {
+      // the destructor does not run for a constructor that throws
+      fs::remove_all(staging_, ec);
+      fs::remove(staging_ + ".lock", ec);
+      ::close(lock_fd_);
+      throw;
+    }
+  }
 }
 
 StagedDirectory::~StagedDirectory() {

@@ -35,6 +35,10 @@ class StagedDirectory {
   // target is missing).
   static void remove_leftovers(const std::string& parent, const std::string& name = "");
 
+  // The lock file that guards TARGET (".NAME.lock" beside it, after links are resolved): what
+  // another command that writes into a run directory (the report) takes too.
+  static std::string lock_path(const std::string& target);
+
   const std::string& path() const { return staging_; }
   const std::string& target() const { return target_; }
   void commit();

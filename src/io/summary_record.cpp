@@ -24,7 +24,8 @@ struct FlagField {
 };
 constexpr NumberField number_fields[] = {
     {"friction", &SummaryPoint::friction}, {"force_target", &SummaryPoint::force_target},
-    {"apparent_force", &SummaryPoint::apparent_force}, {"swelling", &SummaryPoint::swelling},
+    {"apparent_force", &SummaryPoint::apparent_force}, {"mu_over_force", &SummaryPoint::mu_over_force},
+    {"swelling", &SummaryPoint::swelling},
     {"xi_mu", &SummaryPoint::xi_mu}, {"xi_mu_over_L", &SummaryPoint::xi_mu_over_L}, {"xi_half", &SummaryPoint::xi_half},
     {"xi_cross", &SummaryPoint::xi_cross}, {"theta_mu", &SummaryPoint::theta_mu}, {"theta_first", &SummaryPoint::theta_first},
     {"ell_mu", &SummaryPoint::ell_mu}, {"fwhm_ratio", &SummaryPoint::fwhm_ratio}, {"slid_contacts", &SummaryPoint::slid_contacts, true},
@@ -36,7 +37,8 @@ constexpr FlagField flag_fields[] = {{"spans_domain", &SummaryPoint::spans_domai
                                      {"box_limited", &SummaryPoint::box_limited},
                                      {"xi_half_box_limited", &SummaryPoint::xi_half_box_limited},
                                      {"xi_cross_box_limited", &SummaryPoint::xi_cross_box_limited},
-                                     {"xi_estimators_disagree", &SummaryPoint::xi_estimators_disagree}};
+                                     {"xi_estimators_disagree", &SummaryPoint::xi_estimators_disagree},
+                                     {"in_collapse_window", &SummaryPoint::in_collapse_window}};
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -107,7 +109,7 @@ nlohmann::json FitRecord::to_json() const {
 
 const std::vector<std::string>& SweepSummary::csv_names() {
   static const std::vector<std::string> names = {
-      "friction", "force_target", "apparent_force", "swelling", "converged", "calibrated", "twin_peak", "xi_mu", "xi_mu_over_L",
+      "friction", "force_target", "apparent_force", "mu_over_force", "in_collapse_window", "swelling", "converged", "calibrated", "twin_peak", "xi_mu", "xi_mu_over_L",
       "spans_domain", "box_limited", "xi_half", "xi_half_box_limited", "xi_cross", "xi_cross_box_limited",
       "xi_estimators_disagree", "theta_mu", "theta_first", "ell_mu", "fwhm_ratio", "slid_contacts", "opened_contacts",
       "closed_contacts", "R_s", "R_s50", "dilatation_l2", "full_shell_radial_force", "particles", "relaxations", "wall_s"};
@@ -142,6 +144,22 @@ nlohmann::json SweepSummary::to_json() const {
   nlohmann::json fj;
   for (const auto& [k, f] : fits) fj[k] = f.to_json();
   fj["per_force"] = per;
+  {
+    nlohmann::json c = {{"force_max", collapse.force_max}, {"x_group", collapse.x_group}, {"fits", nlohmann::json::object()},
+                        {"windows", nlohmann::json::object()}, {"scatter", nlohmann::json::object()},
+                        {"local_exponents", nlohmann::json::object()}};
+    for (const auto& [k, f] : collapse.fits) c["fits"][k] = f.to_json();
+    for (const auto& [k, f] : collapse.windows) c["windows"][k] = f.to_json();
+    for (const auto& [k, v] : collapse.scatter) c["scatter"][k] = number_or_null(v);
+    for (const auto& [k, list] : collapse.local) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& e : list)
+        a.push_back({{"x_lo", e.x_lo}, {"x_hi", e.x_hi}, {"x_mid", e.x_mid}, {"exponent", number_or_null(e.exponent)},
+                     {"error", number_or_null(e.error)}, {"points_lo", e.points_lo}, {"points_hi", e.points_hi}});
+      c["local_exponents"][k] = a;
+    }
+    fj["collapse"] = c;
+  }
   fj["rules"] = {{"min_points", rules.min_points}, {"min_mu_ratio", rules.min_mu_ratio},
                  {"bootstrap_resamples", rules.bootstrap_resamples}, {"bootstrap_seed", rules.bootstrap_seed}};
   return {{"schema", schema}, {"points", pts}, {"fits", fj}, {"paper", {{"alpha", "0.5 +- 0.06"}, {"beta", "0.37 +- 0.07"}}},
@@ -163,9 +181,11 @@ SweepSummary SweepSummary::from_json(const nlohmann::json& j, const std::string&
     p.converged = pr.flag("converged");
     p.calibrated = pr.flag("calibrated");
     if (!pj.contains("response") || !pj["response"].is_null()) p.response = pr.text("response");
-    for (const auto& f : number_fields) p.*f.member = pr.number_or_null(f.name).value_or(NAN);
+    for (const auto& f : number_fields)  // mu_over_force and in_collapse_window were added within schema 1
+      p.*f.member = std::string(f.name) == "mu_over_force" && !pj.contains(f.name) ? NAN : pr.number_or_null(f.name).value_or(NAN);
     for (const auto& f : flag_fields)
-      if (!pj.contains(f.name) || !pj[f.name].is_null()) p.*f.member = pr.flag(f.name);
+      if (std::string(f.name) == "in_collapse_window" && !pj.contains(f.name)) continue;
+      else if (!pj.contains(f.name) || !pj[f.name].is_null()) p.*f.member = pr.flag(f.name);
     for (const auto& [k, v] : pr.object("in_fit").json().items())
       if (v.is_boolean()) p.in_fit[k] = v.get<bool>();
     s.points.push_back(std::move(p));
@@ -177,6 +197,24 @@ SweepSummary SweepSummary::from_json(const nlohmann::json& j, const std::string&
     s.per_force.push_back({sr.number("force"), fits_of(sr, estimators)});
   }
   s.fits = fits_of(fr, {"xi_mu_joint", "xi_half_joint", "xi_cross_joint", "theta_mu_all", "theta_first_all"});
+  if (fr.json().contains("collapse")) {
+    const JsonReader cr = fr.object("collapse");
+    s.collapse.force_max = cr.number("force_max");
+    s.collapse.x_group = cr.number("x_group");
+    for (const auto& [k, v] : cr.object("fits").json().items()) s.collapse.fits[k] = FitRecord::from_json(v, where + ": fits.collapse.fits." + k);
+    for (const auto& [k, v] : cr.object("windows").json().items())
+      s.collapse.windows[k] = FitRecord::from_json(v, where + ": fits.collapse.windows." + k);
+    for (const auto& [k, v] : cr.object("scatter").json().items()) s.collapse.scatter[k] = v.is_number() ? v.get<double>() : NAN;
+    for (const auto& [k, v] : cr.object("local_exponents").json().items()) {
+      auto& list = s.collapse.local[k];
+      if (!v.is_array()) throw Error(where + ": fits.collapse.local_exponents." + k + " is not a list");
+      for (const auto& e : v) {
+        const JsonReader er(e, where + ": an entry of fits.collapse.local_exponents." + k);
+        list.push_back({er.number("x_lo"), er.number("x_hi"), er.number("x_mid"), er.number_or_null("exponent").value_or(NAN),
+                        er.number_or_null("error").value_or(NAN), int(er.integer("points_lo")), int(er.integer("points_hi"))});
+      }
+    }
+  }
   const JsonReader rr = fr.object("rules");
   s.rules = {int(rr.integer("min_points")), int(rr.integer("bootstrap_resamples")), rr.number("min_mu_ratio"),
              (unsigned long long)rr.count("bootstrap_seed")};

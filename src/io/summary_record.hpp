@@ -32,6 +32,8 @@ struct FitRecord {
 struct SummaryPoint {
   std::string dir;  // its directory under points/
   double friction = 0, force_target = 0, apparent_force = 0, swelling = 0;
+  double mu_over_force = 0;  // x = mu / F_app, the measured F_app (the collapse's variable)
+  std::optional<bool> in_collapse_window;  // F_app within the collapse's window (its fits use only these)
   bool converged = false, calibrated = false;
   std::optional<std::string> response;  // "twin-peak" or "single-peak"; none without an analysis
   double xi_mu = 0, xi_mu_over_L = 0, xi_half = 0, xi_cross = 0, theta_mu = 0, theta_first = 0, ell_mu = 0, fwhm_ratio = 0;
@@ -60,6 +62,18 @@ struct SweepSummary {
   std::vector<SummaryPoint> points;  // by F_app, then friction
   std::vector<Series> per_force;
   std::map<std::string, FitRecord> fits;  // over all F_app: xi_*_joint, theta_*_all
+  // The collapse on x = mu / F_app over the points with F_app <= collapse_force_max (sweep/collapse.hpp):
+  struct LocalExponent {
+    double x_lo = 0, x_hi = 0, x_mid = 0, exponent = 0, error = 0;
+    int points_lo = 0, points_hi = 0;
+  };
+  struct Collapse {
+    double force_max = 0, x_group = 0;
+    std::map<std::string, FitRecord> fits;                          // per estimator: y = C x^-a
+    std::map<std::string, FitRecord> windows;                       // per estimator and decade of x ("theta_mu x in [0.1, 1)")
+    std::map<std::string, double> scatter;                          // ln y about each fit (NaN: no fit)
+    std::map<std::string, std::vector<LocalExponent>> local;        // per estimator, by x
+  } collapse;
   Rules rules;
   std::string notes;
 

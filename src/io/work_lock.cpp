@@ -14,11 +14,21 @@
 namespace greenpack {
 
 WorkLock::WorkLock(const std::string& lock_file, const std::string& what) : path_(lock_file) {
-  for (int attempt = 0; attempt < 100; ++attempt) {
+  // a holder that is on its way out (the point of a sweep just killed, which dies with it) lets go
+  // within moments: the lock is asked for again for up to this long before the refusal
+  constexpr int patience_ms = 2000, poll_ms = 50;
+  int waited_ms = 0;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
     // O_CLOEXEC: the programs this process starts (a sweep's points, LAMMPS) do not hold it
     const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) throw Error("cannot write in the directory of " + path_ + " (creating the lock file: " + std::strerror(errno) + ")");
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      if (waited_ms < patience_ms) {
+        ::close(fd);
+        ::usleep(poll_ms * 1000);
+        waited_ms += poll_ms;
+        continue;
+      }
       char buf[32] = {};
       const ssize_t got = ::pread(fd, buf, sizeof buf - 1, 0);
       ::close(fd);

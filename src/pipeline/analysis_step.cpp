@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "analysis/dilatation_reference.hpp"
+#include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "io/csv.hpp"
 
@@ -50,6 +51,17 @@ AnalysisParams analysis_settings(const Config& cfg) {
   p.threads = int(cfg.integration.threads);
   validate(p);  // before any work
   return p;
+}
+
+void check_room_to_scan(double r_c, double box_length, const AnalysisParams& p, const std::string& source) {
+  if (!(std::isfinite(r_c) && r_c >= 0)) throw Error(source + ": the source radius must be a finite number >= 0");
+  const double limit = p.scan_limit > 0 ? std::min(p.scan_limit, 0.5 * box_length) : 0.5 * box_length;
+  if (r_c + p.r_min_offset + p.shell_width > limit)
+    throw Error(source + " with analysis.r_min_offset = " + shortest_decimal(p.r_min_offset) + ", analysis.shell_width = " +
+                shortest_decimal(p.shell_width) + " and the scan limit " + shortest_decimal(limit) + " d (analysis.scan_limit, at most L/2; L = " +
+                shortest_decimal(box_length) + " d): the scan from r_min = R_c + r_min_offset = " + shortest_decimal(r_c + p.r_min_offset) +
+                " d holds no layer (allowed: R_c + r_min_offset + shell_width <= the scan limit: a larger box, a smaller source, "
+                "or other analysis settings)");
 }
 
 void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, double box_length, double swelling,

@@ -16,6 +16,11 @@ namespace greenpack {
 
 AnalysisParams analysis_settings(const Config& cfg);
 
+// The scan runs from r_min = R_c + analysis.r_min_offset to the scan limit (analysis.scan_limit,
+// or L/2): refuses a source of radius R_C in a box of length L, or settings, that leave no layer
+// of analysis.shell_width to scan. SOURCE names where R_c comes from, for the message.
+void check_room_to_scan(double r_c, double box_length, const AnalysisParams& p, const std::string& source);
+
 // The dilatation reference's inputs (DESIGN.md section 6) from a run's record:
 // the Gaussian width, G of its FCC lattice (G = 2 kn / a, a = box_length /
 // packing.cells; only for kt = kn, the isotropic case), A from the swelling

@@ -160,6 +160,7 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::stri
                                                  "the grid of " + std::to_string(n) + " points per side and the " +
                                                      std::to_string(comps.size()) + " components recorded in " + record);
   const CgGrid grid{n, cg["grid"]["box_length"].get<double>()};
+  check_room_to_scan(j.cluster_radius, grid.length, p, (d / "run.json").string() + ": cluster_radius = " + shortest_decimal(j.cluster_radius));
   const std::vector<double> c0 = {j.centre_position.x, j.centre_position.y, j.centre_position.z};
   const double* sigma_zz = all.data() + std::size_t(zz - comps.begin()) * grid.points();
   // the sliding record again from the contact files, for shells.csv (files written before it: none)

@@ -119,6 +119,15 @@ int cg_command(const std::string& run_dir, const std::vector<std::string>& lammp
   if (!in_place && fs::exists(fs::path(out_dir) / "run.json"))
     throw Error("-o " + out_dir + " is a run directory of its own (run.json): greenpack cg writes a field beside its inputs or "
                 "into a new directory, never into another run");
+  // a field beside a run (RUN_DIR/cg) is the user's; inside the run's own folders it would be
+  // deleted by the next analyze, run --overwrite or report
+  if (const std::string run = enclosing_run_directory(out_dir); !in_place && !run.empty()) {
+    const fs::path rel = fs::weakly_canonical(fs::absolute(out_dir), ec).lexically_relative(run);
+    const std::string top = rel.empty() ? "" : rel.begin()->string();
+    if (top == "analysis" || top == "lammps" || top == "report")
+      throw Error("-o " + out_dir + " lies inside the run directory " + run + "'s own " + top + "/ folder, which the next "
+                  "analyze, report or run --overwrite replaces; give a directory of its own");
+  }
   std::optional<StagedDirectory> staged;
   if (in_place) staged.emplace(run_dir, StagedDirectory::Start::copy_of_target);
   const std::string write_dir = in_place ? staged->path() : out_dir;

@@ -5,6 +5,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 #include <filesystem>
 #include <sstream>
 
@@ -102,6 +105,36 @@ StressField fft_field(const std::vector<SignedContacts>& states, const Box& box,
 
 }  // namespace
 
+namespace {
+
+// A field that overflowed (its own arithmetic, or float32 on the way to the file) is never
+// written: the contacts that made it are named instead, by their largest force.
+void check_field_finite(const StressField& f, const std::vector<SignedContacts>& states, FieldPrecision precision) {
+  const double limit = precision == FieldPrecision::float32 ? 3.4e38 : std::numeric_limits<double>::max();
+  std::size_t bad_c = f.components.size();
+  for (std::size_t k = 0; k < f.components.size() && bad_c == f.components.size(); ++k)
+    for (double v : f.data[k])
+      if (!(std::fabs(v) <= limit)) {
+        bad_c = k;
+        break;
+      }
+  if (bad_c == f.components.size()) return;
+  double fmax = 0;
+  const ContactRecord* worst = nullptr;
+  for (const auto& st : states)
+    for (const auto& c : *st.contacts)
+      if (norm(c.force) >= fmax) fmax = norm(c.force), worst = &c;
+  char b[128];
+  std::snprintf(b, sizeof b, "%.3g", fmax);
+  throw Error(std::string("the coarse-grained field overflows (") + component_name(f.components[bad_c]) + " is not finite" +
+              (precision == FieldPrecision::float32 ? " in float32, cg.precision" : "") + "): the contacts' forces are too large " +
+              "for it; the largest is " + b + " k d" +
+              (worst ? " (particles " + std::to_string(worst->id_i) + " and " + std::to_string(worst->id_j) + ")" : std::string()) +
+              ", where the packing's forces are of order kn times an overlap");
+}
+
+}  // namespace
+
 nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s,
                                  const std::string& dir, const std::string& stem, StressField* out,
                                  const WedgeGeometry* symmetry) {
@@ -117,6 +150,7 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
     f = direct_field(st, box, s.components, s.direct, s.fft.spacing, s.fft.threads);
   }
   const double t1 = omp_get_wtime();
+  check_field_finite(f, states, s.precision);
   nlohmann::json files = nlohmann::json::array();
   namespace fs = std::filesystem;
   bool response = false;  // a signed pair of states: sigma_f - sigma_i

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -46,6 +47,8 @@ nlohmann::json relax_json(const RelaxRecord& r) {
 void check_run_directory(const std::string& out_dir, bool overwrite) {
   namespace fs = std::filesystem;
   const fs::path d(out_dir);
+  if (const std::string run = enclosing_run_directory(out_dir); !run.empty())
+    throw Error("run directory " + out_dir + " lies inside the run directory " + run + ": a run goes into a directory of its own");
   if (!fs::exists(d / "run.json")) {
     if (fs::exists(d) && !(fs::is_directory(d) && fs::is_empty(d)))
       throw Error(out_dir + " exists and is not a greenpack run directory (no run.json)" +
@@ -56,22 +59,49 @@ void check_run_directory(const std::string& out_dir, bool overwrite) {
   if (!overwrite) throw Error("run directory " + out_dir + " already holds a finished run (run.json); pass --overwrite to replace it");
   // what greenpack run writes: its recorded files, and the names every run (or its report) may add
   std::vector<std::string> own = {"run.json", "log.txt", "run.log", "csv-metadata.json", "analysis", "lammps", "report", "response.json"};
+  std::vector<std::string> own_files;  // run.json's "files", by path
   try {
     const nlohmann::json j = read_json_file((d / "run.json").string(), "");
     if (j.is_object() && j.contains("files") && j["files"].is_array())
       for (const auto& f : j["files"])
-        if (f.is_string()) own.push_back(fs::path(f.get<std::string>()).begin()->string());
+        if (f.is_string()) own_files.push_back(f.get<std::string>()), own.push_back(fs::path(f.get<std::string>()).begin()->string());
   } catch (const Error&) {
     // an unreadable record: only the fixed names count as the run's
   }
   std::string foreign;
+  auto add = [&](const fs::path& rel, bool dir) { foreign += (foreign.empty() ? "" : ", ") + rel.string() + (dir ? "/" : ""); };
+  auto has = [](const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); };
   for (const auto& e : fs::directory_iterator(d)) {
     const std::string name = e.path().filename().string();
-    if (std::find(own.begin(), own.end(), name) != own.end()) continue;
-    // the other states' fields that greenpack cg RUN_DIR --state final|initial derived in place
-    if (name.rfind("stress_final.", 0) == 0 || name.rfind("stress_initial.", 0) == 0) continue;
-    foreign += (foreign.empty() ? "" : ", ") + name + (e.is_directory() ? "/" : "");
+    // (stress_final.* and stress_initial.*: the other states' fields greenpack cg RUN_DIR --state derived in place)
+    if (!has(own, name) && name.rfind("stress_final.", 0) != 0 && name.rfind("stress_initial.", 0) != 0) add(name, e.is_directory());
   }
+  // inside the run's own folders too, only what the run, its analysis and its report write
+  std::error_code ec;
+  auto walk = [&](const char* folder, const std::function<bool(const fs::path&, bool)>& ours) {
+    for (auto it = fs::recursive_directory_iterator(d / folder, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      const fs::path rel = fs::relative(it->path(), d / folder);
+      if (!ours(rel, it->is_directory())) add(fs::path(folder) / rel, it->is_directory());
+    }
+    ec.clear();
+  };
+  walk("analysis", [&](const fs::path& rel, bool dir) {
+    return !dir && (has(own_files, "analysis/" + rel.string()) || rel == "csv-metadata.json");
+  });
+  static const std::vector<std::string> lammps_files = {"relax.in", "packing.data", "log.lammps", "screen.txt", "README.txt",
+                                                        "initial_atoms.dump", "initial_contacts.dump", "final_atoms.dump",
+                                                        "final_contacts.dump"};
+  walk("lammps", [&](const fs::path& rel, bool dir) {
+    const auto depth = std::distance(rel.begin(), rel.end());
+    const bool run_k = rel.begin()->string().rfind("run_", 0) == 0;
+    return run_k && (depth == 1 ? dir : depth == 2 && !dir && has(lammps_files, rel.filename().string()));
+  });
+  // the report: its page and, per figure, a gnuplot script, its data and its images
+  walk("report", [&](const fs::path& rel, bool dir) {
+    const std::string x = rel.extension().string();
+    return !dir && std::distance(rel.begin(), rel.end()) == 1 &&
+           (rel == "index.html" || rel == "phase_boundary.dat" || ((x == ".gp" || x == ".dat" || x == ".png" || x == ".svg") && rel.string().rfind("fig", 0) == 0));
+  });
   if (!foreign.empty())
     throw Error("run directory " + out_dir + " also holds " + foreign + ", which greenpack run did not write" +
                 (fs::exists(d / "sweep.json") || fs::is_directory(d / "points") ? " (a sweep's files)" : "") +

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/analysis_step.hpp"
 #include "pipeline/cg_step.hpp"
 #include "core/decimal.hpp"
 #include "core/error.hpp"
@@ -159,20 +160,15 @@ RunSettings run_settings(const Config& c) {
     throw Error("packing.phi = " + shortest_decimal(c.packing.phi) + ": the FCC lattice's spheres touch only from phi = " +
                 shortest_decimal(touching) + " (pi / (3 sqrt 2)) on; below it the packing has no contacts and no response "
                 "(the paper's phi is 0.742)");
-  // the scan runs from r_min = R_c + analysis.r_min_offset to the scan limit (L/2 by default):
   // a source that is most of the box leaves no layer to scan
   const double cluster = c.perturbation.cluster_radius > 0
                              ? c.perturbation.cluster_radius
                              : std::cbrt(3.0 * c.perturbation.cluster_fraction * L * L * L / (4 * pi));
-  const double limit = c.analysis.scan_limit > 0 ? std::min(c.analysis.scan_limit, 0.5 * L) : 0.5 * L;
-  if (cluster + c.analysis.r_min_offset + c.analysis.shell_width > limit)
-    throw Error(std::string(c.perturbation.cluster_radius > 0 ? "perturbation.cluster_radius = " + shortest_decimal(cluster)
-                                                              : "perturbation.cluster_fraction = " + shortest_decimal(c.perturbation.cluster_fraction) +
-                                                                    " (a cluster of radius ~" + shortest_decimal(std::round(cluster * 100) / 100) + " d)") +
-                ": the source is most of the box (L = " + shortest_decimal(L) + " d); the scan from r_min = R_c + analysis.r_min_offset = " +
-                shortest_decimal(cluster + c.analysis.r_min_offset) + " d to the scan limit " + shortest_decimal(limit) +
-                " d holds no layer of analysis.shell_width = " + shortest_decimal(c.analysis.shell_width) +
-                " d (allowed: R_c + r_min_offset + shell_width <= the scan limit; use a larger packing.cells or a smaller cluster)");
+  check_room_to_scan(cluster, L, s.analysis,
+                     c.perturbation.cluster_radius > 0
+                         ? "perturbation.cluster_radius = " + shortest_decimal(cluster)
+                         : "perturbation.cluster_fraction = " + shortest_decimal(c.perturbation.cluster_fraction) +
+                               " (a cluster of radius ~" + shortest_decimal(std::round(cluster * 100) / 100) + " d)");
   return s;
 }
 

@@ -49,6 +49,9 @@ const char* sweep_lock_name = ".greenpack-sweep.lock";
 // or a directory of other files (a later run --overwrite or --fresh could then delete them)
 void check_sweep_directory(const std::string& out_dir) {
   const fs::path d(out_dir);
+  if (const std::string run = enclosing_run_directory(out_dir); !run.empty())
+    throw Error("sweep directory " + out_dir + " lies inside the run directory " + run +
+                " (its run.json): a sweep goes into a directory of its own");
   if (!fs::exists(d)) return;
   if (!fs::is_directory(d)) throw Error("sweep directory " + out_dir + " exists and is not a directory");
   if (fs::exists(d / "run.json"))
@@ -374,6 +377,7 @@ int report_command(const std::string& dir) {
     summarize_sweep(dir);  // the summary of whatever is finished now
     r = write_report(dir);
   } else if (fs::exists(root / "run.json")) {
+    const WorkLock lock(StagedDirectory::lock_path(dir), "the run directory " + dir);  // not while cg or analyze swap it
     const RunRecord run = read_run_record(dir);
     if (run.error) throw Error((root / "run.json").string() + " records a failed run (" + run.error->kind + "): nothing to report");
     if (!run.analysis) throw Error((root / "run.json").string() + " has no analysis: run `greenpack analyze " + dir + "` first");

@@ -175,10 +175,11 @@ ReportResult Report::write_index() {
        "img{max-width:100%}figcaption{font-size:0.95em}.missing{color:#a33}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;font-size:0.85em}"
        ".paper{font-weight:bold}code{background:#f4f4f4}</style>\n</head><body>\n<h1>greenpack report</h1>\n";
   write_header(h);
-  h << "<table><tr><th>mu</th><th>F_app target</th><th>F_app</th><th>response</th><th>xi_mu (d)</th><th>theta_mu (deg)</th><th>Delta/Delta_B</th></tr>\n";
+  h << "<table><tr><th>mu</th><th>F_app target</th><th>F_app</th><th>x = mu/F_app</th><th>response</th><th>xi_mu (d)</th><th>theta_mu (deg)</th><th>Delta/Delta_B</th></tr>\n";
   for (const auto& p : points_) {
     auto cell = [](double v) { return std::isfinite(v) ? fmt(v, 4) : std::string("&ndash;"); };
     h << "<tr><td>" << fmt(p.mu) << "</td><td>" << fmt(p.force) << "</td><td>" << cell(p.row.apparent_force) << "</td><td>"
+      << cell(p.row.mu_over_force) << (p.row.in_collapse_window.value_or(true) ? "" : " (outside the collapse window)") << "</td><td>"
       << (p.row.response ? html_escape(*p.row.response) : "") << (p.row.spans_domain.value_or(false) ? " (spans the domain)" : "")
       << "</td><td>" << cell(p.row.xi_mu) << "</td><td>" << cell(p.row.theta_mu) << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
   }

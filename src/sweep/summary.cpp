@@ -13,6 +13,7 @@
 #include "io/run_record.hpp"
 #include "io/summary_record.hpp"
 #include "sweep/grid.hpp"
+#include "sweep/collapse.hpp"
 #include "sweep/power_law.hpp"
 
 namespace greenpack {
@@ -56,6 +57,7 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
   v.friction = j.friction;
   v.force_target = j.force_setting();
   v.apparent_force = j.apparent_force;
+  v.mu_over_force = j.apparent_force > 0 ? j.friction / j.apparent_force : std::nan("");
   v.swelling = j.swelling;
   v.converged = j.converged;
   v.calibrated = j.calibrated;
@@ -88,14 +90,16 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
 namespace {
 
 // one line of fits.txt
-std::string fit_line(const std::string& what, const std::string& symbol, const PowerLaw& f, bool joint = false) {
+// VAR names the fitted variable's window (mu, or x for the collapse)
+std::string fit_line(const std::string& what, const std::string& symbol, const PowerLaw& f, bool joint = false,
+                     const char* var = "mu") {
   char b[512];
   if (!f.valid) {
     std::snprintf(b, sizeof b, "%-36s %s: no fit (%s)\n", what.c_str(), symbol.c_str(), f.reason.c_str());
     return b;
   }
-  std::snprintf(b, sizeof b, "%-36s %s = %.3f +- %.3f (bootstrap +- %.3f), %d points, mu in [%g, %g]", what.c_str(), symbol.c_str(),
-                f.exponent, f.exponent_error, f.bootstrap_error, f.points, f.mu_lo, f.mu_hi);
+  std::snprintf(b, sizeof b, "%-36s %s = %.3f +- %.3f (bootstrap +- %.3f), %d points, %s in [%g, %g]", what.c_str(), symbol.c_str(),
+                f.exponent, f.exponent_error, f.bootstrap_error, f.points, var, f.mu_lo, f.mu_hi);
   std::string line = b;
   if (joint) {
     std::snprintf(b, sizeof b, ", gamma = %.3f +- %.3f (bootstrap +- %.3f)", f.force_exponent, f.force_exponent_error,
@@ -196,6 +200,100 @@ std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
   return lines;
 }
 
+// The collapse on x = mu / F_app (sweep/collapse.hpp) into SUM: every estimator, and R_s, fitted
+// against x over the points with F_app <= the window's edge (the others flagged
+// in_collapse_window = false, and left out of these fits only), in decades of x, and the local
+// exponents between neighbouring x values; returns the lines of fits.txt.
+std::string fit_collapse_estimators(SweepSummary& sum, const FitRules& rules, const CollapseRules& crules) {
+  auto& rows = sum.points;
+  struct Estimator {
+    std::string name, symbol;
+    double SummaryPoint::*value;
+    std::optional<bool> SummaryPoint::*box;  // nullptr: no box flag (R_s)
+  };
+  using P = SummaryPoint;
+  const std::vector<Estimator> estimators = {{"xi_mu", "alpha", &P::xi_mu, &P::box_limited},
+                                             {"xi_half", "alpha", &P::xi_half, &P::xi_half_box_limited},
+                                             {"xi_cross", "alpha", &P::xi_cross, &P::xi_cross_box_limited},
+                                             {"theta_mu", "beta", &P::theta_mu, &P::box_limited},
+                                             {"theta_first", "beta", &P::theta_first, &P::box_limited},
+                                             {"R_s", "a_R", &P::R_s, nullptr}};
+  for (auto& p : rows) p.in_collapse_window = std::isfinite(p.apparent_force) && p.apparent_force <= crules.force_max * (1 + 1e-9);
+  auto usable = [&](const SummaryPoint& p, const Estimator& e) {
+    const double y = p.*e.value;
+    const bool box_ok = !e.box || ((p.*e.box).has_value() && !*(p.*e.box));
+    return *p.in_collapse_window && p.friction > 0 && p.converged && p.calibrated && std::isfinite(p.mu_over_force) &&
+           std::isfinite(y) && y > 0 && box_ok;
+  };
+  SweepSummary::Collapse& c = sum.collapse;
+  c = {};
+  c.force_max = crules.force_max;
+  c.x_group = crules.x_group;
+  std::string lines;
+  for (const auto& e : estimators) {
+    std::vector<double> x, y;
+    for (const auto& p : rows)
+      if (usable(p, e)) x.push_back(p.mu_over_force), y.push_back(p.*e.value);
+    const PowerLaw f = fit_collapse(x, y, rules);
+    c.fits[e.name] = fit_record(f);
+    for (auto& p : rows) p.in_fit[e.name + "_x"] = f.valid && usable(p, e);
+    const double s = collapse_scatter(x, y, f);
+    c.scatter[e.name] = s;
+    char what[128];
+    std::snprintf(what, sizeof what, "%s against x = mu/F_app (F_app <= %g):", e.name.c_str(), crules.force_max);
+    std::string line = fit_line(what, e.symbol, f, false, "x");
+    if (f.valid) {
+      char b[96];
+      std::snprintf(b, sizeof b, ", scatter of ln %s about it %.3f", e.name.c_str(), s);
+      line.insert(line.size() - 1, b);
+    }
+    lines += line;
+    // the decades of x, each fitted alone where it has the points (theta levels off at small x)
+    if (!x.empty()) {
+      const double lo = std::floor(std::log10(*std::min_element(x.begin(), x.end())));
+      const double hi = std::floor(std::log10(*std::max_element(x.begin(), x.end())));
+      for (double k = lo; k <= hi; ++k) {
+        const double a = std::pow(10.0, k), b = std::pow(10.0, k + 1);
+        std::vector<double> xw, yw;
+        for (std::size_t i = 0; i < x.size(); ++i)
+          if (x[i] >= a && x[i] < b) xw.push_back(x[i]), yw.push_back(y[i]);
+        const PowerLaw fw = fit_collapse(xw, yw, rules);
+        char key[96];
+        std::snprintf(key, sizeof key, "%s x in [%g, %g)", e.name.c_str(), a, b);
+        if (fw.valid || xw.size() >= 2) {
+          c.windows[key] = fit_record(fw);
+          lines += "  " + fit_line(std::string(key) + ":", e.symbol, fw, false, "x");
+        }
+      }
+    }
+    const auto local = local_exponents(x, y, s, crules);
+    auto& out = c.local[e.name];
+    for (const auto& l : local) out.push_back({l.x_lo, l.x_hi, l.x_mid, l.exponent, l.error, l.points_lo, l.points_hi});
+  }
+  return lines;
+}
+
+// local_exponents.csv: every estimator's local exponents, one row per pair of neighbouring x values
+void write_local_exponents(const fs::path& root, const SweepSummary& sum) {
+  std::vector<double> est, xlo, xhi, xmid, a, err, nlo, nhi;
+  const std::vector<std::string> order = {"xi_mu", "xi_half", "xi_cross", "theta_mu", "theta_first", "R_s"};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto it = sum.collapse.local.find(order[k]);
+    if (it == sum.collapse.local.end()) continue;
+    for (const auto& l : it->second) {
+      est.push_back(double(k)), xlo.push_back(l.x_lo), xhi.push_back(l.x_hi), xmid.push_back(l.x_mid);
+      a.push_back(l.exponent), err.push_back(l.error), nlo.push_back(l.points_lo), nhi.push_back(l.points_hi);
+    }
+  }
+  write_csv((root / "local_exponents.csv").string(),
+            "local exponents -d ln y / d ln x between neighbouring values of x = mu / F_app (F_app measured, F_app <= " +
+                fmt_number(sum.collapse.force_max) + " k d; points within a factor " + fmt_number(sum.collapse.x_group) +
+                " of each other are one x value); estimator: 0 xi_mu, 1 xi_half, 2 xi_cross, 3 theta_mu, 4 theta_first, 5 R_s; "
+                "error: the scatter of ln y about the collapse's fit times sqrt(1/n_lo + 1/n_hi), over the log-distance",
+            {{"estimator", &est}, {"x_lo", &xlo}, {"x_hi", &xhi}, {"x_mid", &xmid}, {"exponent", &a}, {"error", &err},
+             {"points_lo", &nlo}, {"points_hi", &nhi}});
+}
+
 }  // namespace
 
 SweepSummary summarize_sweep(const std::string& sweep_dir) {
@@ -206,7 +304,7 @@ SweepSummary summarize_sweep(const std::string& sweep_dir) {
     return a.force_target != b.force_target ? a.force_target < b.force_target : a.friction < b.friction;
   });
   const FitRules rules;
-  const std::string lines = fit_estimators(sum, rules);
+  const std::string lines = fit_estimators(sum, rules) + fit_collapse_estimators(sum, rules, CollapseRules{});
   sum.notes = "power laws by least squares in log-log, one per estimator, with bootstrap standard errors "
               "beside the least-squares ones; a fit uses the points with mu > 0 that converged, whose value "
               "is finite and > 0 and that are not box_limited (xi_half and xi_cross by their own flags, "
@@ -223,9 +321,11 @@ SweepSummary summarize_sweep(const std::string& sweep_dir) {
             "R_c + 2 d; full_shell_radial_force: F_rad over the F_app window",
             csv_columns);
   write_file_atomically((root / "fits.txt").string(), [&](std::ostream& o) {
-    o << "# greenpack sweep fits: xi ~ mu^-alpha, theta ~ mu^-beta (least-squares error, bootstrap error, window of mu used)\n"
+    o << "# greenpack sweep fits: xi ~ mu^-alpha, theta ~ mu^-beta (least-squares error, bootstrap error, window of mu used); "
+         "then the collapse, y ~ x^-a with x = mu / F_app, over the F_app window, whole and by decades of x\n"
       << lines;
   });
+  write_local_exponents(root, sum);
   write_json_file((root / "summary.json").string(), sum.to_json());
   return sum;
 }
