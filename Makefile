@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test bench asan clean
 
 all: build
 
@@ -18,6 +18,15 @@ demo: build
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# the unit tests and the hostile-input tests under AddressSanitizer and UBSan (a separate build
+# in build-asan; about 15 min on 2 cores, so not part of `make test`)
+asan: deps
+	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" >/dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && export ASAN_OPTIONS=detect_leaks=0 && ctest --output-on-failure -j $(JOBS) -L unit && \
+	  ctest --output-on-failure -j $(JOBS) -R "HostileTable"
 
 bench: build
 	@./bench/run_bench.sh $(BUILD)

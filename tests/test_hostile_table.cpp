@@ -287,13 +287,14 @@ TEST(HostileTable, FieldsThatHoldNoResponseAreSaidToAndImpossibleKernelsAreRefus
 }
 
 // Case 7: a full disk during analyze replaced 8 of 13 tables and said "nothing was replaced".
-// Here the disk fills at 20 kB a file (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail as on a full
-// disk): the run directory is left exactly as it was.
+// Here a file may not pass 245 kB (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail as on a full disk):
+// the layer tables of the new settings fit, the angular scan at 0.25 deg does not (the binary
+// before the fix replaced 7 files this way); the run directory is left exactly as it was.
 TEST(HostileTable, AFullDiskDuringAnalyzeLeavesTheRunDirectoryAsItWas) {
   const std::string r = copy_of_run("full_disk");
   const auto before = tree(r);
-  const test::Cli x = test::run_shell("sh -c \"trap '' XFSZ; ulimit -f 40; exec " + test::cli_path() + " analyze " + r +
-                                      " --set analysis.angle_bin=2\" 2>&1");
+  const test::Cli x = test::run_shell("sh -c \"trap '' XFSZ; ulimit -f 490; exec " + test::cli_path() + " analyze " + r +
+                                      " --set analysis.angle_bin=0.25 --set analysis.halves=upper\" 2>&1");
   EXPECT_NE(x.rc, 0) << x.out;
   EXPECT_NE(x.out.find("write failed"), std::string::npos) << x.out;
   EXPECT_EQ(tree(r), before);
