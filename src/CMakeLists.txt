@@ -48,6 +48,7 @@ add_library(greenpack
   report/fig_power_laws.cpp
   report/fig_phase.cpp
   report/fig_sliding.cpp
+  report/fig_collapse.cpp
   report/escape.cpp
   perturb/swelling.cpp
   io/config.cpp

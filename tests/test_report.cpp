@@ -62,6 +62,17 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
   EXPECT_EQ(log.find("Failed to load resource"), std::string::npos) << log;
 
+  // Fig. 17: the collapse on x = mu / F_app, x from summary.csv (mu / measured F_app, row by row)
+  EXPECT_TRUE(std::filesystem::exists(d + "/report/fig17_collapse.png"));
+  EXPECT_NE(html.find("against x = mu / F_app"), std::string::npos);
+  {
+    const CsvTable sum = read_csv(d + "/summary.csv");
+    ASSERT_GT(sum.rows(), 0u);
+    for (std::size_t i = 0; i < sum.rows(); ++i)
+      EXPECT_DOUBLE_EQ(sum["mu_over_force"][i], sum["friction"][i] / sum["apparent_force"][i]) << i;
+    EXPECT_TRUE(std::filesystem::exists(d + "/local_exponents.csv"));
+  }
+
   // Fig. 11's caption is built from the recorded settings (the defaults here), not fixed numbers
   const auto fig11 = html.find("<h2>Figure 11:");
   ASSERT_NE(fig11, std::string::npos);

@@ -233,6 +233,7 @@ ReportResult Report::build() {
                  "ℓ_{/Symbol m} = ({/Symbol x}_{/Symbol m}/L) sin {/Symbol q}_{/Symbol m} (dimensionless)", "ell_mu", true);
   fig15_xi_vs_sliding_radius();
   fig16_slid_fraction();
+  fig17_collapse();
   return write_index();
 }
 

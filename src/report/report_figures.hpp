@@ -124,6 +124,7 @@ class Report {
   void fig13_14_phase(Figure f, const std::string& column, const std::string& title_text, const std::string& plain_name, bool shows_xi);
   void fig15_xi_vs_sliding_radius();
   void fig16_slid_fraction();
+  void fig17_collapse();
   ReportResult write_index();
   void write_header(std::ostream& h) const;  // N, versions, date, the configuration, the sweep's name
   std::string sweep_name() const;            // the sweep directory as a relative path (its name)
