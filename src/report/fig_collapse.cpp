@@ -28,9 +28,12 @@ void Report::fig17_collapse() {
   for (const auto& p : points_)
     for (const auto& pn : panels) any = any || (x_of(p) > 0 && row_num(p, pn.key) > 0);
   if (!any) return missing(f, "no point has mu > 0 with a value to draw");
-  double xlo = 1e300, xhi = 0;
-  for (const auto& p : points_)
-    if (x_of(p) > 0) xlo = std::min(xlo, x_of(p)), xhi = std::max(xhi, x_of(p));
+  double xlo = 1e300, xhi = 0;  // over the points drawn (a single peak has no xi or theta to draw)
+  for (const auto& p : points_) {
+    bool drawn = false;
+    for (const auto& pn : panels) drawn = drawn || row_num(p, pn.key) > 0;
+    if (x_of(p) > 0 && drawn) xlo = std::min(xlo, x_of(p)), xhi = std::max(xhi, x_of(p));
+  }
   std::vector<std::string> files;
   std::string caption;
   std::string body = "set multiplot layout 2,3 spacing 0.09,0.16\nset logscale xy\nset xlabel 'x = {/Symbol m} / F_{app} (dimensionless)'\n"

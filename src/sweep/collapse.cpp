@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace greenpack {
 
@@ -11,7 +12,10 @@ bool usable(double x, double y) { return std::isfinite(x) && std::isfinite(y) &&
 }  // namespace
 
 PowerLaw fit_collapse(const std::vector<double>& x, const std::vector<double>& y, const FitRules& rules) {
-  return fit_mu_series(x, y, rules);  // the same law in another variable: y = C x^-a
+  PowerLaw f = fit_mu_series(x, y, rules);  // the same law in another variable: y = C x^-a
+  // its reasons speak of mu; here the variable is x
+  for (std::size_t k; (k = f.reason.find("mu = ")) != std::string::npos;) f.reason.replace(k, 5, "x = ");
+  return f;
 }
 
 double collapse_scatter(const std::vector<double>& x, const std::vector<double>& y, const PowerLaw& fit) {
