@@ -172,8 +172,8 @@ TEST(HostileTable, ASecondSweepOrRunIntoADirectoryBeingWrittenIsRefusedWithTheHo
   const std::string sw = base + "/sweep";
   fs::remove_all(sw);
   // a sweep that takes a few seconds, in the background; its PID from the shell
-  const test::Cli bg = test::run_shell("(" + test::cli_path() + " sweep --quiet --set packing.cells=10 --set 'sweep.friction=0 0.1 1' "
-                                       "--set 'sweep.force=0.01 0.02' -o " + sw + " > " + base + "/a.log 2>&1 & echo $!)");
+  const test::Cli bg = test::run_shell("(" + test::cli_path() + " sweep --quiet --set packing.cells=12 --set 'sweep.friction=0 0.1 1' "
+                                       "--set 'sweep.force=0.01 0.02 0.03' -o " + sw + " > " + base + "/a.log 2>&1 & echo $!)");
   const std::string pid = bg.out.substr(0, bg.out.find('\n'));
   ASSERT_TRUE(wait_for(sw + "/.greenpack-sweep.lock"));
   const test::Cli b = test::run_cli("sweep --set packing.cells=6 --set contact.restitution=0.5 -o " + sw);
@@ -182,22 +182,22 @@ TEST(HostileTable, ASecondSweepOrRunIntoADirectoryBeingWrittenIsRefusedWithTheHo
   const test::Cli rp = test::run_cli("report " + sw);
   EXPECT_EQ(rp.rc, 2) << rp.out;
   test::run_shell("while kill -0 " + pid + " 2>/dev/null; do sleep 0.1; done");
-  EXPECT_NE(test::slurp(base + "/a.log").find("6 of 6 points of this grid finished"), std::string::npos) << test::slurp(base + "/a.log");
-  // a run into a directory that another run is writing
-  const std::string rd = base + "/run";
-  // (the full box and a calibration: several seconds, past the 2 s a refused writer waits for a holder)
-  const test::Cli bgr = test::run_shell("(" + test::cli_path() + " run --quiet --set packing.cells=12 --set packing.symmetry=full "
-                                        "--set contact.friction=0.01 --set perturbation.force=0.02 -o " + rd + " > " + base +
-                                        "/r.log 2>&1 & echo $!)");
-  const std::string rpid = bgr.out.substr(0, bgr.out.find('\n'));
-  ASSERT_TRUE(wait_for(base + "/.run.lock"));
+  EXPECT_NE(test::slurp(base + "/a.log").find("9 of 9 points of this grid finished"), std::string::npos) << test::slurp(base + "/a.log");
+  // a run into a directory that another process is writing: the lock held, with its PID, by a
+  // stand-in that holds it until killed (a real run of a small packing ends too soon to race)
+  const std::string rd = base + "/run", lock = base + "/.run.lock";
+  const test::Cli holder = test::run_shell("sh -c 'echo $$ > " + lock + "; exec flock -o " + lock + " sleep 60' >/dev/null 2>&1 & echo $!");
+  const std::string hpid = holder.out.substr(0, holder.out.find('\n'));
+  for (int k = 0; k < 200 && test::run_shell("flock -n " + lock + " true").rc == 0; ++k) usleep(20000);  // until it is held
+  const test::Cli r2 = test::run_cli("run -o " + rd + small);
+  EXPECT_EQ(r2.rc, 2) << r2.out;
+  EXPECT_NE(r2.out.find("(PID " + hpid + ","), std::string::npos) << r2.out;
+  EXPECT_FALSE(fs::exists(rd));
   const test::Cli rp2 = test::run_cli("report " + pristine_run());  // another run's report is not held up
   EXPECT_EQ(rp2.rc, 0) << rp2.out;
-  const test::Cli r2 = test::run_cli("run -o " + rd + small + " --overwrite");
-  EXPECT_EQ(r2.rc, 2) << r2.out;
-  EXPECT_NE(r2.out.find("(PID " + rpid + ","), std::string::npos) << r2.out;
-  test::run_shell("while kill -0 " + rpid + " 2>/dev/null; do sleep 0.1; done");
-  EXPECT_EQ(json_of(rd + "/run.json")["particles"], 6912);  // the first run's, whole
+  test::run_shell("pkill -P " + hpid + "; kill " + hpid + "; while kill -0 " + hpid + " 2>/dev/null; do sleep 0.05; done");
+  const test::Cli r3 = test::run_cli("run -o " + rd + small);  // the lock goes with its holder
+  EXPECT_EQ(r3.rc, 0) << r3.out;
 }
 
 // Case 4: a sweep written into a run directory, and run --overwrite on a sweep directory,
@@ -312,7 +312,8 @@ TEST(HostileTable, ReanalysingWithNewLayerNamesLeavesNoTableOfTheOldOnes) {
     EXPECT_EQ(e.path().filename().string().find("layer_top"), std::string::npos) << e.path();
   EXPECT_EQ(test::slurp(r + "/analysis/csv-metadata.json").find("layer_top"), std::string::npos);
   // run.json lists exactly the tables that are there
-  for (const auto& f : json_of(r + "/run.json")["analysis"]["files"]) EXPECT_TRUE(fs::exists(r + "/" + f.get<std::string>())) << f;
+  const nlohmann::json run = json_of(r + "/run.json");  // held: a loop over a temporary's member would read freed memory
+  for (const auto& f : run["analysis"]["files"]) EXPECT_TRUE(fs::exists(r + "/" + f.get<std::string>())) << f;
 }
 
 // Case 10: packing.symmetry = auto stopped with status 2 ("symmetry-reduced run needs a box")

@@ -84,7 +84,8 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   EXPECT_NE(f11.find("xi_cross = "), std::string::npos) << f11;
   // the point shown has a finite xi_mu if the sweep has one (this box, 8.5 d wide, may not); the caption says which
   bool finite = false;
-  for (const auto& p : nlohmann::json::parse(test::slurp(d + "/summary.json"))["points"])
+  const nlohmann::json summary = nlohmann::json::parse(test::slurp(d + "/summary.json"));  // held for the loop
+  for (const auto& p : summary["points"])
     finite = finite || (p["xi_mu"].is_number() && p["xi_mu"].get<double>() > 0 && !p["spans_domain"].get<bool>());
   EXPECT_NE(f11.find(finite ? "the point with a finite xi_mu," : "no point of the sweep has a finite xi_mu"), std::string::npos) << f11;
 }
