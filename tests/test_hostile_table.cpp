@@ -264,6 +264,9 @@ TEST(HostileTable, FieldsThatHoldNoResponseAreSaidToAndImpossibleKernelsAreRefus
   EXPECT_NE(kn.out.find("no response"), std::string::npos) << kn.out;
   EXPECT_EQ(json_of(d + "/kn/run.json")["error"]["kind"], "no_response");  // recorded, the field kept for a look
   EXPECT_TRUE(fs::exists(d + "/kn/response.npy"));
+  // a failed point is rerun in place, its leftovers (states, field) replaced as a sweep's rerun does
+  const test::Cli again = test::run_cli("run -o " + d + "/kn" + small + " --overwrite");
+  EXPECT_EQ(again.rc, 0) << again.out;
 
   // a run's field set to zero: analyze says so, with its own status, and changes nothing
   const std::string z = copy_of_run("zero_field");

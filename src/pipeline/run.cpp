@@ -58,7 +58,10 @@ void check_run_directory(const std::string& out_dir, bool overwrite) {
   }
   if (!overwrite) throw Error("run directory " + out_dir + " already holds a finished run (run.json); pass --overwrite to replace it");
   // what greenpack run writes: its recorded files, and the names every run (or its report) may add
-  std::vector<std::string> own = {"run.json", "log.txt", "run.log", "csv-metadata.json", "analysis", "lammps", "report", "response.json"};
+  // (a failed run's record lists no files, but may have left the states and the field: a rerun replaces them)
+  std::vector<std::string> own = {"run.json", "log.txt", "run.log", "csv-metadata.json", "analysis", "lammps", "report", "response.json",
+                                  "initial.contacts", "final.contacts", "initial.vtu", "final.vtu", "states.pvd", "displacement_slab.csv",
+                                  "response.vti", "response.npy", "response.npy.json"};
   std::vector<std::string> own_files;  // run.json's "files", by path
   try {
     const nlohmann::json j = read_json_file((d / "run.json").string(), "");
