@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.hpp"
 #include "io/summary_record.hpp"
 #include "sweep/collapse.hpp"
 
@@ -93,4 +94,15 @@ TEST(Collapse, SummaryRecordKeepsTheCollapse) {
   EXPECT_EQ(r.collapse.local.at("xi_mu")[0].points_hi, 2);
   EXPECT_EQ(r.points[0].column("mu_over_force"), p.mu_over_force);
   EXPECT_EQ(r.points[0].column("in_collapse_window"), 1.0);
+  // a summary.json from before the two fields were added still reads: no x, no window flag
+  nlohmann::json old = s.to_json();
+  old["points"][0].erase("mu_over_force");
+  old["points"][0].erase("in_collapse_window");
+  const SweepSummary o = SweepSummary::from_json(old, "test");
+  EXPECT_TRUE(std::isnan(o.points[0].mu_over_force));
+  EXPECT_FALSE(o.points[0].in_collapse_window.has_value());
+  // while a field that was always there is still required
+  nlohmann::json broken = s.to_json();
+  broken["points"][0].erase("apparent_force");
+  EXPECT_THROW(SweepSummary::from_json(broken, "test"), Error);
 }

@@ -16,15 +16,17 @@ namespace {
 struct NumberField {
   const char* name;
   double SummaryPoint::*member;
-  bool count = false;  // written as an integer
+  bool count = false;        // written as an integer
+  bool added_later = false;  // added within schema 1: absent from older summaries (read as NaN)
 };
 struct FlagField {
   const char* name;
   std::optional<bool> SummaryPoint::*member;
+  bool added_later = false;  // absent from older summaries (read as no value)
 };
 constexpr NumberField number_fields[] = {
     {"friction", &SummaryPoint::friction}, {"force_target", &SummaryPoint::force_target},
-    {"apparent_force", &SummaryPoint::apparent_force}, {"mu_over_force", &SummaryPoint::mu_over_force},
+    {"apparent_force", &SummaryPoint::apparent_force}, {"mu_over_force", &SummaryPoint::mu_over_force, false, true},
     {"swelling", &SummaryPoint::swelling},
     {"xi_mu", &SummaryPoint::xi_mu}, {"xi_mu_over_L", &SummaryPoint::xi_mu_over_L}, {"xi_half", &SummaryPoint::xi_half},
     {"xi_cross", &SummaryPoint::xi_cross}, {"theta_mu", &SummaryPoint::theta_mu}, {"theta_first", &SummaryPoint::theta_first},
@@ -38,7 +40,7 @@ constexpr FlagField flag_fields[] = {{"spans_domain", &SummaryPoint::spans_domai
                                      {"xi_half_box_limited", &SummaryPoint::xi_half_box_limited},
                                      {"xi_cross_box_limited", &SummaryPoint::xi_cross_box_limited},
                                      {"xi_estimators_disagree", &SummaryPoint::xi_estimators_disagree},
-                                     {"in_collapse_window", &SummaryPoint::in_collapse_window}};
+                                     {"in_collapse_window", &SummaryPoint::in_collapse_window, true}};
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -181,10 +183,10 @@ SweepSummary SweepSummary::from_json(const nlohmann::json& j, const std::string&
     p.converged = pr.flag("converged");
     p.calibrated = pr.flag("calibrated");
     if (!pj.contains("response") || !pj["response"].is_null()) p.response = pr.text("response");
-    for (const auto& f : number_fields)  // mu_over_force and in_collapse_window were added within schema 1
-      p.*f.member = std::string(f.name) == "mu_over_force" && !pj.contains(f.name) ? NAN : pr.number_or_null(f.name).value_or(NAN);
+    for (const auto& f : number_fields)
+      p.*f.member = f.added_later && !pj.contains(f.name) ? NAN : pr.number_or_null(f.name).value_or(NAN);
     for (const auto& f : flag_fields)
-      if (std::string(f.name) == "in_collapse_window" && !pj.contains(f.name)) continue;
+      if (f.added_later && !pj.contains(f.name)) continue;
       else if (!pj.contains(f.name) || !pj[f.name].is_null()) p.*f.member = pr.flag(f.name);
     for (const auto& [k, v] : pr.object("in_fit").json().items())
       if (v.is_boolean()) p.in_fit[k] = v.get<bool>();

@@ -144,32 +144,43 @@ std::vector<SummaryPoint> collect_points(const std::string& sweep_dir) {
   return rows;
 }
 
+// An estimator a power law is fitted to: its summary value and the box-limited flag that admits
+// it (the xi estimators by their own, the angles by xi_mu's: their zone ends at the box as well;
+// none for R_s).
+struct Estimator {
+  std::string name, symbol;
+  double SummaryPoint::*value;
+  std::optional<bool> SummaryPoint::*box;  // nullptr: no box flag
+  bool length;                             // a xi (joint fit over F_app) or not (one fit over all points)
+};
+
+// the estimators fitted against mu
+const std::vector<Estimator>& mu_estimators() {
+  using P = SummaryPoint;
+  static const std::vector<Estimator> e = {{"xi_mu", "alpha", &P::xi_mu, &P::box_limited, true},
+                                           {"xi_half", "alpha", &P::xi_half, &P::xi_half_box_limited, true},
+                                           {"xi_cross", "alpha", &P::xi_cross, &P::xi_cross_box_limited, true},
+                                           {"theta_mu", "beta", &P::theta_mu, &P::box_limited, false},
+                                           {"theta_first", "beta", &P::theta_first, &P::box_limited, false}};
+  return e;
+}
+
+// What admits a point to a fit of E: mu > 0, converged, the value finite and > 0, not box-limited
+// (a point without the flag, an old run.json, is left out).
+bool admitted(const SummaryPoint& p, const Estimator& e) {
+  const double y = p.*e.value;
+  const bool box_ok = !e.box || ((p.*e.box).has_value() && !*(p.*e.box));
+  return p.friction > 0 && p.converged && std::isfinite(y) && y > 0 && box_ok;
+}
+
 // The power laws of every estimator, per F_app series and over all of them, into SUM; each
 // point's in_fit flags set; returns the lines of fits.txt.
 std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
   auto& rows = sum.points;
   std::map<double, std::vector<std::size_t>> series;
   for (std::size_t i = 0; i < rows.size(); ++i) series[rows[i].force_target].push_back(i);
-  // fits, one per estimator: mu > 0, converged, the value finite and > 0, not box-limited (the xi
-  // estimators by their own flag, the angles by xi_mu's: their zone ends at the box as well);
-  // a point without the flag (an old run.json) is left out
-  struct Estimator {
-    std::string name, symbol;
-    double SummaryPoint::*value;
-    std::optional<bool> SummaryPoint::*box;
-    bool length;  // a xi (joint fit over F_app) or an angle (one fit over all points)
-  };
-  using P = SummaryPoint;
-  const std::vector<Estimator> estimators = {{"xi_mu", "alpha", &P::xi_mu, &P::box_limited, true},
-                                             {"xi_half", "alpha", &P::xi_half, &P::xi_half_box_limited, true},
-                                             {"xi_cross", "alpha", &P::xi_cross, &P::xi_cross_box_limited, true},
-                                             {"theta_mu", "beta", &P::theta_mu, &P::box_limited, false},
-                                             {"theta_first", "beta", &P::theta_first, &P::box_limited, false}};
-  auto usable = [&](std::size_t i, const Estimator& e) {
-    const SummaryPoint& p = rows[i];
-    const double y = p.*e.value;
-    return p.friction > 0 && p.converged && std::isfinite(y) && y > 0 && (p.*e.box).has_value() && !*(p.*e.box);
-  };
+  const std::vector<Estimator>& estimators = mu_estimators();
+  auto usable = [&](std::size_t i, const Estimator& e) { return admitted(rows[i], e); };
   std::string lines;
   for (const auto& [force, idx] : series) {
     SweepSummary::Series s{force, {}};
@@ -206,24 +217,12 @@ std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
 // exponents between neighbouring x values; returns the lines of fits.txt.
 std::string fit_collapse_estimators(SweepSummary& sum, const FitRules& rules, const CollapseRules& crules) {
   auto& rows = sum.points;
-  struct Estimator {
-    std::string name, symbol;
-    double SummaryPoint::*value;
-    std::optional<bool> SummaryPoint::*box;  // nullptr: no box flag (R_s)
-  };
-  using P = SummaryPoint;
-  const std::vector<Estimator> estimators = {{"xi_mu", "alpha", &P::xi_mu, &P::box_limited},
-                                             {"xi_half", "alpha", &P::xi_half, &P::xi_half_box_limited},
-                                             {"xi_cross", "alpha", &P::xi_cross, &P::xi_cross_box_limited},
-                                             {"theta_mu", "beta", &P::theta_mu, &P::box_limited},
-                                             {"theta_first", "beta", &P::theta_first, &P::box_limited},
-                                             {"R_s", "a_R", &P::R_s, nullptr}};
+  std::vector<Estimator> estimators = mu_estimators();
+  estimators.push_back({"R_s", "a_R", &SummaryPoint::R_s, nullptr, false});
   for (auto& p : rows) p.in_collapse_window = std::isfinite(p.apparent_force) && p.apparent_force <= crules.force_max * (1 + 1e-9);
+  // the mu fits' admission, inside the F_app window, calibrated, with a finite x
   auto usable = [&](const SummaryPoint& p, const Estimator& e) {
-    const double y = p.*e.value;
-    const bool box_ok = !e.box || ((p.*e.box).has_value() && !*(p.*e.box));
-    return *p.in_collapse_window && p.friction > 0 && p.converged && p.calibrated && std::isfinite(p.mu_over_force) &&
-           std::isfinite(y) && y > 0 && box_ok;
+    return admitted(p, e) && *p.in_collapse_window && p.calibrated && std::isfinite(p.mu_over_force);
   };
   SweepSummary::Collapse& c = sum.collapse;
   c = {};
