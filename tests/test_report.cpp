@@ -34,6 +34,10 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // every figure 2..16 is there, drawn or explained
   for (int k = 2; k <= 16; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no power-law fit qualifies"), std::string::npos);  // Fig. 12 on 2 mu > 0
+  // the headline exponents' table: one row for x and one per F_app, each saying why it has no fit here
+  EXPECT_NE(html.find("<caption>Headline exponents"), std::string::npos);
+  EXPECT_NE(html.find("<td>against mu at F_app = 0.05</td><td>no fit</td>"), std::string::npos) << html.substr(html.find("Headline"), 2000);
+  EXPECT_NE(html.find("<td>against x = mu/F_app (F_app &le; 0.05)</td>"), std::string::npos);
   EXPECT_EQ(html.find("{/Symbol"), std::string::npos) << "gnuplot markup in the page's text";
   // every referenced file exists and is not empty
   const std::regex ref(R"((?:src|href)=\"([^\"]+)\")");

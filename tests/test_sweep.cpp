@@ -234,6 +234,56 @@ TEST(Summary, FitsLeaveOutBoxLimitedPointsAndRecordTheirWindow) {
   EXPECT_NE(txt.find("no fit (3 usable points, at least 4 needed)"), std::string::npos) << txt;
 }
 
+// The headline exponents: xi_cross's alpha and theta_mu's beta, each with the other estimators
+// refitted over the headline's own window (a point the headline leaves out does not move them)
+// and the spread between them; per F_app series, against x, in summary.json and fits.txt.
+TEST(Summary, HeadlineIsXiCrossAndThetaMuWithTheOthersOverTheirWindow) {
+  const std::string root = test::temp_dir("summary_headline") + "/s";
+  std::filesystem::remove_all(root);
+  auto set = [&](double mu, const nlohmann::json& analysis) {
+    char dir[64];
+    std::snprintf(dir, sizeof dir, "mu_%g_F_%g", mu, 0.05);
+    const std::string name = root + "/points/" + dir + "/run.json";
+    auto j = nlohmann::json::parse(test::slurp(name));
+    j["analysis"].update(analysis);
+    std::ofstream(name) << j.dump();
+  };
+  for (double m : {0.005, 0.01, 0.02, 0.05, 0.1, 0.2}) {
+    fake_point(root, m, 0.05, 3 * std::pow(m, -0.6), false, 20 * std::pow(m, -0.3));
+    set(m, {{"xi_half", 3 * std::pow(m, -0.4)}, {"xi_cross", 3 * std::pow(m, -0.5)}, {"theta_first", 20 * std::pow(m, -0.35)}});
+  }
+  // mu = 0.005: xi_cross box-limited, while the others there are admitted and far off their laws
+  set(0.005, {{"xi_cross_box_limited", true}, {"xi_mu", 1000.0}, {"xi_half", 1000.0}});
+  const nlohmann::json s = summarize_sweep(root).to_json();
+  for (const nlohmann::json* h : {&s["fits"]["per_force"][0]["headline"], &s["fits"]["collapse"]["headline"]}) {
+    const auto& a = (*h)["alpha"];
+    EXPECT_EQ(a["estimator"], "xi_cross");
+    ASSERT_TRUE(a["fit"]["valid"].get<bool>()) << a.dump();
+    EXPECT_NEAR(a["fit"]["exponent"].get<double>(), 0.5, 1e-9);
+    EXPECT_EQ(a["fit"]["points"], 5);
+    EXPECT_NEAR(a["systematics"]["xi_mu"]["exponent"].get<double>(), 0.6, 1e-9) << a.dump();
+    EXPECT_NEAR(a["systematics"]["xi_half"]["exponent"].get<double>(), 0.4, 1e-9);
+    EXPECT_EQ(a["systematics"]["xi_mu"]["points"], 5);
+    EXPECT_NEAR(a["spread"].get<double>(), 0.1, 1e-9);
+    EXPECT_EQ(a["particles_lo"], 32000);
+    const auto& b = (*h)["beta"];
+    EXPECT_EQ(b["estimator"], "theta_mu");
+    EXPECT_NEAR(b["fit"]["exponent"].get<double>(), 0.3, 1e-9);
+    EXPECT_EQ(b["fit"]["points"], 6);  // the angles go by xi_mu's box flag, not xi_cross's
+    EXPECT_NEAR(b["systematics"]["theta_first"]["exponent"].get<double>(), 0.35, 1e-9);
+    EXPECT_NEAR(b["spread"].get<double>(), 0.05, 1e-9);
+  }
+  // without the restriction to the window, xi_mu's fit differs (the point at mu = 0.005 enters)
+  EXPECT_GT(std::abs(s["fits"]["per_force"][0]["xi_mu"]["exponent"].get<double>() - 0.6), 0.1);
+  const SweepSummary back = SweepSummary::from_json(s, "test");
+  EXPECT_NEAR(back.collapse.headline.at("alpha").spread, 0.1, 1e-9);
+  EXPECT_EQ(back.per_force[0].headline.at("beta").systematics.at("theta_first").points, 6);
+  const std::string txt = test::slurp(root + "/fits.txt");
+  EXPECT_NE(txt.find("headline alpha against x (xi_cross) = 0.500 +- 0.000 (stat) +- 0.100 (estimators: xi_half 0.400 xi_mu 0.600), 5 points, x in [0.2, 4], N = 32000"),
+            std::string::npos) << txt;
+  EXPECT_NE(txt.find("headline beta at F_app = 0.05 (theta_mu) = 0.300"), std::string::npos) << txt;
+}
+
 TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   const std::string root = test::temp_dir("summary_sliding") + "/s";
   std::filesystem::remove_all(root);

@@ -109,6 +109,25 @@ nlohmann::json FitRecord::to_json() const {
   return j;
 }
 
+HeadlineRecord HeadlineRecord::from_json(const nlohmann::json& j, const std::string& where) {
+  const JsonReader r(j, where);
+  HeadlineRecord h;
+  h.estimator = r.text("estimator");
+  h.fit = FitRecord::from_json(r.object("fit").json(), where + ": fit");
+  for (const auto& [k, v] : r.object("systematics").json().items()) h.systematics[k] = FitRecord::from_json(v, where + ": systematics." + k);
+  h.spread = r.number_or_null("spread").value_or(NAN);
+  h.particles_lo = r.number("particles_lo");
+  h.particles_hi = r.number("particles_hi");
+  return h;
+}
+
+nlohmann::json HeadlineRecord::to_json() const {
+  nlohmann::json j = {{"estimator", estimator}, {"fit", fit.to_json()}, {"systematics", nlohmann::json::object()},
+                      {"spread", number_or_null(spread)}, {"particles_lo", particles_lo}, {"particles_hi", particles_hi}};
+  for (const auto& [k, f] : systematics) j["systematics"][k] = f.to_json();
+  return j;
+}
+
 const std::vector<std::string>& SweepSummary::csv_names() {
   static const std::vector<std::string> names = {
       "friction", "force_target", "apparent_force", "mu_over_force", "in_collapse_window", "swelling", "converged", "calibrated", "twin_peak", "xi_mu", "xi_mu_over_L",
@@ -141,6 +160,10 @@ nlohmann::json SweepSummary::to_json() const {
   for (const auto& s : per_force) {
     nlohmann::json j = {{"force", s.force}};
     for (const auto& [k, f] : s.fits) j[k] = f.to_json();
+    if (!s.headline.empty()) {
+      j["headline"] = nlohmann::json::object();
+      for (const auto& [k, h] : s.headline) j["headline"][k] = h.to_json();
+    }
     per.push_back(std::move(j));
   }
   nlohmann::json fj;
@@ -160,6 +183,8 @@ nlohmann::json SweepSummary::to_json() const {
                      {"error", number_or_null(e.error)}, {"points_lo", e.points_lo}, {"points_hi", e.points_hi}});
       c["local_exponents"][k] = a;
     }
+    c["headline"] = nlohmann::json::object();
+    for (const auto& [k, h] : collapse.headline) c["headline"][k] = h.to_json();
     fj["collapse"] = c;
   }
   fj["rules"] = {{"min_points", rules.min_points}, {"min_mu_ratio", rules.min_mu_ratio},
@@ -196,7 +221,11 @@ SweepSummary SweepSummary::from_json(const nlohmann::json& j, const std::string&
   const std::vector<std::string> estimators = {"xi_mu", "xi_half", "xi_cross", "theta_mu", "theta_first"};
   for (const auto& sj : fr.array("per_force")) {
     const JsonReader sr(sj, where + ": a series of \"fits.per_force\"");
-    s.per_force.push_back({sr.number("force"), fits_of(sr, estimators)});
+    SweepSummary::Series series{sr.number("force"), fits_of(sr, estimators), {}};
+    if (sj.contains("headline"))  // added within schema 1
+      for (const auto& [k, v] : sr.object("headline").json().items())
+        series.headline[k] = HeadlineRecord::from_json(v, where + ": headline " + k + " of a series of \"fits.per_force\"");
+    s.per_force.push_back(std::move(series));
   }
   s.fits = fits_of(fr, {"xi_mu_joint", "xi_half_joint", "xi_cross_joint", "theta_mu_all", "theta_first_all"});
   if (fr.json().contains("collapse")) {
@@ -216,6 +245,9 @@ SweepSummary SweepSummary::from_json(const nlohmann::json& j, const std::string&
                         er.number_or_null("error").value_or(NAN), int(er.integer("points_lo")), int(er.integer("points_hi"))});
       }
     }
+    if (cr.json().contains("headline"))  // added within schema 1
+      for (const auto& [k, v] : cr.object("headline").json().items())
+        s.collapse.headline[k] = HeadlineRecord::from_json(v, where + ": fits.collapse.headline." + k);
   }
   const JsonReader rr = fr.object("rules");
   s.rules = {int(rr.integer("min_points")), int(rr.integer("bootstrap_resamples")), rr.number("min_mu_ratio"),

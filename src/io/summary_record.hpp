@@ -48,10 +48,25 @@ struct SummaryPoint {
   double column(const std::string& name) const;
 };
 
+// A headline exponent (docs/definitions.md, "Headline estimators"): the headline estimator's fit,
+// quoted as exponent +- its statistical error +- the estimator spread, the largest difference
+// from the other estimators' exponents refitted over the headline's window (the systematics).
+struct HeadlineRecord {
+  std::string estimator;                          // xi_cross (alpha) or theta_mu (beta)
+  FitRecord fit;                                  // its fit (window, points, errors)
+  std::map<std::string, FitRecord> systematics;   // the other estimators over the same window
+  double spread = 0;                              // max |a_other - a| over the systematics with a fit (NaN: none)
+  double particles_lo = 0, particles_hi = 0;      // the box(es) of the points used (N)
+
+  static HeadlineRecord from_json(const nlohmann::json& j, const std::string& where);
+  nlohmann::json to_json() const;
+};
+
 struct SweepSummary {
   struct Series {
     double force = 0;
     std::map<std::string, FitRecord> fits;  // per estimator: xi_mu, xi_half, xi_cross, theta_mu, theta_first
+    std::map<std::string, HeadlineRecord> headline;  // "alpha", "beta" (absent in older summaries)
   };
   struct Rules {
     int min_points = 0, bootstrap_resamples = 0;
@@ -73,6 +88,7 @@ struct SweepSummary {
     std::map<std::string, FitRecord> windows;                       // per estimator and decade of x ("theta_mu x in [0.1, 1)")
     std::map<std::string, double> scatter;                          // ln y about each fit (NaN: no fit)
     std::map<std::string, std::vector<LocalExponent>> local;        // per estimator, by x
+    std::map<std::string, HeadlineRecord> headline;                 // "alpha", "beta" over the whole window
   } collapse;
   Rules rules;
   std::string notes;

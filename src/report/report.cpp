@@ -168,6 +168,33 @@ void Report::write_header(std::ostream& h) const {
   h << "</table>\n";
 }
 
+// The headline exponents (docs/definitions.md, "Headline estimators"): value +- statistical +-
+// estimator spread, with the window and the box, against x and per F_app series.
+void Report::write_headline(std::ostream& h) const {
+  if (single_run_) return;
+  std::vector<std::pair<std::string, const std::map<std::string, HeadlineRecord>*>> rows;
+  rows.push_back({"against x = mu/F_app (F_app &le; " + fmt(summary_.collapse.force_max) + ")", &summary_.collapse.headline});
+  for (const auto& s : summary_.per_force) rows.push_back({"against mu at F_app = " + fmt(s.force), &s.headline});
+  h << "<table><caption>Headline exponents: xi_cross (alpha) and theta_mu (beta), &plusmn; statistical &plusmn; the spread of the "
+       "other estimators over the same window (the paper: alpha = 0.5 &plusmn; 0.06, beta = 0.37 &plusmn; 0.07)</caption>\n"
+       "<tr><th>fit</th><th>alpha</th><th>window</th><th>beta</th><th>window</th></tr>\n";
+  auto cell = [](const std::map<std::string, HeadlineRecord>& m, const char* k, bool value) {
+    const auto it = m.find(k);
+    if (it == m.end()) return std::string("&ndash;");
+    const HeadlineRecord& r = it->second;
+    if (!r.fit.valid) return value ? std::string("no fit") : html_escape(r.fit.reason);
+    if (!value) return fmt(r.fit.mu_lo, 3) + " &ndash; " + fmt(r.fit.mu_hi, 3) + ", " + std::to_string(r.fit.points) + " points, N = " + fmt(r.particles_lo, 8) +
+                       (r.particles_hi != r.particles_lo ? " to " + fmt(r.particles_hi, 8) : "");
+    char b[128];
+    std::snprintf(b, sizeof b, "%.3f &plusmn; %.3f &plusmn; %.3f", r.fit.exponent, r.fit.exponent_error, std::isfinite(r.spread) ? r.spread : 0.0);
+    return std::string(b);
+  };
+  for (const auto& [what, m] : rows)
+    h << "<tr><td>" << what << "</td><td>" << cell(*m, "alpha", true) << "</td><td>" << cell(*m, "alpha", false) << "</td><td>"
+      << cell(*m, "beta", true) << "</td><td>" << cell(*m, "beta", false) << "</td></tr>\n";
+  h << "</table>\n";
+}
+
 ReportResult Report::write_index() {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>greenpack report</title>\n"
@@ -184,6 +211,7 @@ ReportResult Report::write_index() {
       << "</td><td>" << cell(p.row.xi_mu) << "</td><td>" << cell(p.row.theta_mu) << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
   }
   h << "</table>\n";
+  write_headline(h);
   ReportResult res;
   for (const auto& f : figures_) {
     h << "<figure id=\"" << html_escape(f.name) << "\">\n<h2>Figure " << f.number << ": " << html_escape(f.title) << "</h2>\n";

@@ -127,6 +127,7 @@ class Report {
   void fig17_collapse();
   ReportResult write_index();
   void write_header(std::ostream& h) const;  // N, versions, date, the configuration, the sweep's name
+  void write_headline(std::ostream& h) const;  // the headline exponents of a sweep (none for one run)
   std::string sweep_name() const;            // the sweep directory as a relative path (its name)
 
   // the bottom-layer profiles of a list of points (Figs. 4, 5, 7)

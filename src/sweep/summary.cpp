@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/json_file.hpp"
@@ -173,6 +174,71 @@ bool admitted(const SummaryPoint& p, const Estimator& e) {
   return p.friction > 0 && p.converged && std::isfinite(y) && y > 0 && box_ok;
 }
 
+// The headline estimators (docs/definitions.md, "Headline estimators"): xi_cross is the paper's
+// own construction (the stress along theta_mu against theta = 0 in the same layer), theta_mu the
+// mean of the two peak directions; the others are its systematics.
+struct HeadlineChoice {
+  const char* symbol;
+  const char* estimator;
+  std::vector<const char*> systematics;
+};
+const std::vector<HeadlineChoice>& headline_choices() {
+  static const std::vector<HeadlineChoice> c = {{"alpha", "xi_cross", {"xi_mu", "xi_half"}}, {"beta", "theta_mu", {"theta_first"}}};
+  return c;
+}
+
+const Estimator& estimator_named(const std::string& name) {
+  for (const auto& e : mu_estimators())
+    if (e.name == name) return e;
+  throw Error("no estimator " + name);
+}
+
+// One headline over the points ROWS whose variable VAR (friction, or x) a fit uses: the
+// headline estimator's fit HEAD as made, each systematic refitted with the same admission
+// USABLE over HEAD's window, and the spread between them.
+template <class Usable>
+HeadlineRecord headline_of(const HeadlineChoice& choice, const PowerLaw& head, const std::vector<const SummaryPoint*>& rows,
+                           double SummaryPoint::*var, Usable usable, const FitRules& rules) {
+  HeadlineRecord h;
+  h.estimator = choice.estimator;
+  h.fit = fit_record(head);
+  h.spread = std::nan("");
+  if (!head.valid) return h;
+  auto inside = [&](const SummaryPoint& p) { return p.*var >= head.mu_lo * (1 - 1e-12) && p.*var <= head.mu_hi * (1 + 1e-12); };
+  h.particles_lo = HUGE_VAL, h.particles_hi = 0;
+  for (const SummaryPoint* p : rows)
+    if (usable(*p, estimator_named(choice.estimator)) && inside(*p))
+      h.particles_lo = std::min(h.particles_lo, p->particles), h.particles_hi = std::max(h.particles_hi, p->particles);
+  for (const char* name : choice.systematics) {
+    const Estimator& e = estimator_named(name);
+    std::vector<double> v, y;
+    for (const SummaryPoint* p : rows)
+      if (usable(*p, e) && inside(*p)) v.push_back(p->*var), y.push_back(p->*e.value);
+    const PowerLaw f = var == &SummaryPoint::mu_over_force ? fit_collapse(v, y, rules) : fit_mu_series(v, y, rules);
+    h.systematics[name] = fit_record(f);
+    if (f.valid) h.spread = std::isfinite(h.spread) ? std::max(h.spread, std::abs(f.exponent - head.exponent)) : std::abs(f.exponent - head.exponent);
+  }
+  return h;
+}
+
+// one line of fits.txt for a headline
+std::string headline_line(const std::string& what, const std::string& symbol, const HeadlineRecord& h, const char* var) {
+  if (!h.fit.valid) return "  headline " + symbol + " " + what + " (" + h.estimator + "): no fit (" + h.fit.reason + ")\n";
+  char b[512];
+  std::snprintf(b, sizeof b, "  headline %s %s (%s) = %.3f +- %.3f (stat) +- %.3f (estimators:", symbol.c_str(), what.c_str(),
+                h.estimator.c_str(), h.fit.exponent, h.fit.exponent_error, std::isfinite(h.spread) ? h.spread : 0.0);
+  std::string line = b;
+  for (const auto& [k, f] : h.systematics) {
+    if (f.valid) std::snprintf(b, sizeof b, " %s %.3f", k.c_str(), f.exponent);
+    else std::snprintf(b, sizeof b, " %s no fit", k.c_str());
+    line += b;
+  }
+  std::snprintf(b, sizeof b, "), %d points, %s in [%g, %g], N = %g", h.fit.points, var, h.fit.mu_lo, h.fit.mu_hi, h.particles_lo);
+  line += b;
+  if (h.particles_hi != h.particles_lo) line += " to " + fmt_number(h.particles_hi);
+  return line + "\n";
+}
+
 // The power laws of every estimator, per F_app series and over all of them, into SUM; each
 // point's in_fit flags set; returns the lines of fits.txt.
 std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
@@ -183,7 +249,8 @@ std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
   auto usable = [&](std::size_t i, const Estimator& e) { return admitted(rows[i], e); };
   std::string lines;
   for (const auto& [force, idx] : series) {
-    SweepSummary::Series s{force, {}};
+    SweepSummary::Series s{force, {}, {}};
+    std::map<std::string, PowerLaw> fitted;
     for (const auto& e : estimators) {
       std::vector<double> m, y;
       for (std::size_t i : idx)
@@ -194,6 +261,13 @@ std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
       char what[96];
       std::snprintf(what, sizeof what, "%s, F_app = %g:", e.name.c_str(), force);
       lines += fit_line(what, e.symbol, f);
+      fitted[e.name] = f;
+    }
+    std::vector<const SummaryPoint*> in_series;
+    for (std::size_t i : idx) in_series.push_back(&rows[i]);
+    for (const auto& c : headline_choices()) {
+      s.headline[c.symbol] = headline_of(c, fitted.at(c.estimator), in_series, &SummaryPoint::friction, admitted, rules);
+      lines += headline_line("at F_app = " + fmt_number(force), c.symbol, s.headline[c.symbol], "mu");
     }
     sum.per_force.push_back(std::move(s));
   }
@@ -229,12 +303,14 @@ std::string fit_collapse_estimators(SweepSummary& sum, const FitRules& rules, co
   c.force_max = crules.force_max;
   c.x_group = crules.x_group;
   std::string lines;
+  std::map<std::string, PowerLaw> fitted;
   for (const auto& e : estimators) {
     std::vector<double> x, y;
     for (const auto& p : rows)
       if (usable(p, e)) x.push_back(p.mu_over_force), y.push_back(p.*e.value);
     const PowerLaw f = fit_collapse(x, y, rules);
     c.fits[e.name] = fit_record(f);
+    fitted[e.name] = f;
     for (auto& p : rows) p.in_fit[e.name + "_x"] = f.valid && usable(p, e);
     const double s = collapse_scatter(x, y, f);
     c.scatter[e.name] = s;
@@ -268,6 +344,12 @@ std::string fit_collapse_estimators(SweepSummary& sum, const FitRules& rules, co
     const auto local = local_exponents(x, y, s, crules);
     auto& out = c.local[e.name];
     for (const auto& l : local) out.push_back({l.x_lo, l.x_hi, l.x_mid, l.exponent, l.error, l.points_lo, l.points_hi});
+  }
+  std::vector<const SummaryPoint*> all;
+  for (const auto& p : rows) all.push_back(&p);
+  for (const auto& hc : headline_choices()) {
+    c.headline[hc.symbol] = headline_of(hc, fitted.at(hc.estimator), all, &SummaryPoint::mu_over_force, usable, rules);
+    lines += headline_line("against x", hc.symbol, c.headline[hc.symbol], "x");
   }
   return lines;
 }
