@@ -115,6 +115,14 @@ int main(int argc, char** argv) {
   rp->add_option("dir", rp_dir, "a sweep directory (greenpack sweep) or a run directory (greenpack run)")->required()->check(CLI::ExistingDirectory);
   rp->footer(globals);
 
+  std::vector<std::string> cb_inputs;
+  std::string cb_out;
+  auto* cb = app.add_subcommand("combine", "one summary (summary.csv/json, fits.txt, local_exponents.csv) from several sweeps: for each (mu, F_app) "
+                                           "the point of the largest box, then the fits over all of them");
+  cb->add_option("inputs", cb_inputs, "sweep directories, or directories holding a summary.json (results/)")->required()->check(CLI::ExistingDirectory);
+  cb->add_option("-o,--output", cb_out, "the combined summary's directory (new, empty, or an earlier combine's)")->required()->check(non_empty);
+  cb->footer(globals);
+
   std::string cv_in, cv_out;
   auto* cv = app.add_subcommand("convert", "write a checkpoint's state as a .vtu (ParaView) or a LAMMPS data file (.data)");
   cv->add_option("checkpoint", cv_in, "a checkpoint (final.ckpt of greenpack simulate)")->required()->check(CLI::ExistingFile);
@@ -173,6 +181,7 @@ int main(int argc, char** argv) {
     if (*sim) return greenpack::simulate_command(config, sets, out, sim_overwrite);
     if (*run) return greenpack::run_command(run_config, run_sets, run_out, overwrite, packing_cache);
     if (*rp) return greenpack::report_command(rp_dir);
+    if (*cb) return greenpack::combine_command(cb_inputs, cb_out);
     if (*cv) return greenpack::convert_command(cv_in, cv_out, cv_overwrite);
     if (*ex) return greenpack::export_command(ex_format, ex_config, ex_sets, ex_out);
     if (*sw) return greenpack::sweep_command(sw_config, sw_sets, sw_out, sw_jobs, sw_fresh, dry_run);

@@ -161,7 +161,7 @@ TEST(PowerLaw, SeriesFitNeedsFourPointsOverAFrictionRatioOfThree) {
 namespace {
 
 // A finished point's run.json, a complete record with the values the summary reads.
-void fake_point(const std::string& root, double mu, double F, double xi, bool box_limited, double theta) {
+void fake_point(const std::string& root, double mu, double F, double xi, bool box_limited, double theta, double particles = 32000) {
   char name[64];
   std::snprintf(name, sizeof name, "mu_%g_F_%g", mu, F);
   const std::string d = root + "/points/" + name;
@@ -175,7 +175,7 @@ void fake_point(const std::string& root, double mu, double F, double xi, bool bo
   j.version = "test";
   j.config = {{"perturbation", {{"force", F}}}};
   j.friction = mu, j.box_length = 28.26, j.apparent_force = F, j.swelling = 0.01, j.converged = true, j.calibrated = true;
-  j.particles = 32000, j.timings = {{"total_s", 1.0}}, j.analysis = a;
+  j.particles = (long long)particles, j.timings = {{"total_s", 1.0}}, j.analysis = a;
   write_run_record(d, j);
 }
 
@@ -282,6 +282,63 @@ TEST(Summary, HeadlineIsXiCrossAndThetaMuWithTheOthersOverTheirWindow) {
   EXPECT_NE(txt.find("headline alpha against x (xi_cross) = 0.500 +- 0.000 (stat) +- 0.100 (estimators: xi_half 0.400 xi_mu 0.600), 5 points, x in [0.2, 4], N = 32000"),
             std::string::npos) << txt;
   EXPECT_NE(txt.find("headline beta at F_app = 0.05 (theta_mu) = 0.300"), std::string::npos) << txt;
+}
+
+// greenpack combine: one summary from two sweeps, the larger box's point where both have one,
+// the fits over the union; the output is refused when it is an input, a sweep, or someone's files.
+TEST(Summary, CombineKeepsTheLargerBoxAndFitsTheUnion) {
+  const std::string base = test::temp_dir("summary_combine");
+  std::filesystem::remove_all(base);
+  const std::string small = base + "/small", large = base + "/large", out = base + "/both";
+  // the small box: mu = 0.01 and 0.02 box-limited; the large box has them on the law, and 0.05 too
+  for (double m : {0.05, 0.1, 0.2}) fake_point(small, m, 0.05, 3 * std::pow(m, -0.5), false, 20 * std::pow(m, -0.3));
+  for (double m : {0.01, 0.02}) fake_point(small, m, 0.05, 22.0, true, 30);
+  for (double m : {0.01, 0.02, 0.05}) fake_point(large, m, 0.05, 3 * std::pow(m, -0.5), false, 20 * std::pow(m, -0.3), 256000);
+  summarize_sweep(small);
+  summarize_sweep(large);
+  const test::Cli c = test::run_cli("combine " + small + " " + large + " -o " + out);
+  ASSERT_EQ(c.rc, 0) << c.out;
+  const auto s = nlohmann::json::parse(test::slurp(out + "/summary.json"));
+  ASSERT_EQ(s["points"].size(), 5u);
+  std::map<double, std::string> dir;
+  for (const auto& p : s["points"]) dir[p["friction"].get<double>()] = p["dir"];
+  EXPECT_EQ(dir[0.01], "large/mu_0.01_F_0.05");
+  EXPECT_EQ(dir[0.05], "large/mu_0.05_F_0.05");
+  EXPECT_EQ(dir[0.2], "small/mu_0.2_F_0.05");
+  const auto& f = s["fits"]["per_force"][0]["xi_mu"];
+  ASSERT_TRUE(f["valid"].get<bool>()) << f.dump();
+  EXPECT_EQ(f["points"], 5);  // neither sweep alone has a fit over mu = 0.01 .. 0.2
+  EXPECT_NEAR(f["exponent"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(f["mu_lo"], 0.01);
+  for (const char* file : {"summary.csv", "fits.txt", "local_exponents.csv", "combined.json"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  const auto rec = nlohmann::json::parse(test::slurp(out + "/combined.json"));
+  EXPECT_EQ(rec["inputs"][0]["points_kept"], 2);
+  EXPECT_EQ(rec["inputs"][1]["points_kept"], 3);
+  EXPECT_EQ(test::run_cli("combine " + small + " " + large + " -o " + out).rc, 0);  // an earlier combine's output is remade
+  // refusals, each naming what is wrong, before anything is written
+  const test::Cli self = test::run_cli("combine " + small + " " + out + " -o " + out);
+  EXPECT_EQ(self.rc, 2);
+  EXPECT_NE(self.out.find("is also an input"), std::string::npos) << self.out;
+  const test::Cli sweep = test::run_cli("combine " + small + " -o " + large);
+  EXPECT_EQ(sweep.rc, 2);
+  EXPECT_NE(sweep.out.find("holds points"), std::string::npos) << sweep.out;
+  std::filesystem::create_directories(base + "/mine");
+  std::ofstream(base + "/mine/notes.txt") << "keep me";
+  const test::Cli foreign = test::run_cli("combine " + small + " -o " + base + "/mine");
+  EXPECT_EQ(foreign.rc, 2);
+  EXPECT_NE(foreign.out.find("no combined.json"), std::string::npos) << foreign.out;
+  EXPECT_EQ(test::slurp(base + "/mine/notes.txt"), "keep me");
+  std::filesystem::create_directories(base + "/other/small");
+  std::filesystem::copy_file(small + "/summary.json", base + "/other/small/summary.json");
+  const test::Cli same = test::run_cli("combine " + small + " " + base + "/other/small -o " + base + "/x");
+  EXPECT_EQ(same.rc, 2);
+  EXPECT_NE(same.out.find("have the same name"), std::string::npos) << same.out;
+  EXPECT_FALSE(std::filesystem::exists(base + "/x"));
+  const test::Cli none = test::run_cli("combine " + base + "/mine -o " + base + "/y");
+  EXPECT_EQ(none.rc, 2);
+  EXPECT_NE(none.out.find("summary.json"), std::string::npos) << none.out;
+  EXPECT_FALSE(std::filesystem::exists(base + "/y"));
 }
 
 TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {

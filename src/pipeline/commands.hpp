@@ -18,6 +18,7 @@ int analyze_command(const std::string& run_dir, const std::string& config, const
 int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs,
                   bool fresh, bool dry_run);
 int report_command(const std::string& sweep_dir);
+int combine_command(const std::vector<std::string>& inputs, const std::string& out_dir);
 int convert_command(const std::string& checkpoint, const std::string& out, bool overwrite);
 int export_command(const std::string& format, const std::string& config, const std::vector<std::string>& overrides,
                    const std::string& out);

@@ -25,6 +25,8 @@
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "core/progress.hpp"
+#include "core/build_commit.hpp"
+#include "greenpack_version.hpp"
 #include "io/json_file.hpp"
 #include "io/staged_directory.hpp"
 #include "io/work_lock.hpp"
@@ -389,6 +391,48 @@ int report_command(const std::string& dir) {
   }
   std::printf("greenpack report: %d figures, %d not drawn for want of points\n  report: %s\n", r.figures, r.missing, r.index.c_str());
   if (fs::exists(root / "fits.txt")) print_fits(root);
+  return 0;
+}
+
+int combine_command(const std::vector<std::string>& inputs, const std::string& out_dir) {
+  // OUT gets only files that combine writes: new, empty, or an earlier combine's (combined.json);
+  // never a sweep or run directory, and never one of the inputs
+  const fs::path out(out_dir);
+  if (inputs.empty()) throw Error("combine: name at least one sweep directory (or a directory holding a summary.json)");
+  for (const std::string& in : inputs) {
+    if (!fs::is_directory(in)) throw Error("combine: " + in + " is not a directory (a sweep directory or one holding a summary.json)");
+    if (fs::exists(out) && fs::equivalent(in, out))
+      throw Error("combine: the output " + out_dir + " is also an input; write the combined summary to a directory of its own");
+  }
+  if (fs::exists(out)) {
+    if (!fs::is_directory(out)) throw Error("combine: the output " + out_dir + " exists and is not a directory");
+    for (const char* own : {"sweep.json", "points", "run.json"})
+      if (fs::exists(out / own))
+        throw Error("combine: the output " + out_dir + " holds " + own + " (a sweep or run directory); write the combined summary to a directory of its own");
+    if (!fs::exists(out / "combined.json") && !fs::is_empty(out))
+      throw Error("combine: the output " + out_dir + " is not empty and is no earlier combine's (it has no combined.json); name a new or empty directory");
+  }
+  std::vector<SweepSummary> read;  // each input checked before anything is written
+  std::map<std::string, std::string> names;
+  for (const std::string& in : inputs) {
+    read.push_back(read_sweep_summary(in));
+    const auto [it, fresh] = names.emplace(summary_input_name(in), in);
+    if (!fresh) throw Error("combine: " + it->second + " and " + in + " have the same name, " + it->first + ", which the points' dir would not tell apart; rename one");
+  }
+  fs::create_directories(out);
+  const SweepSummary sum = combine_summaries(inputs, out_dir);
+  nlohmann::json rec = {{"version", version}, {"commit", build_commit()}, {"inputs", nlohmann::json::array()},
+                        {"rule", "per (friction, force_target) the point of the largest N; the first input listed wins a tie"}};
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const std::string name = summary_input_name(inputs[k]);
+    std::size_t kept = 0;
+    for (const auto& p : sum.points) kept += p.dir.rfind(name + "/", 0) == 0;
+    rec["inputs"].push_back({{"dir", inputs[k]}, {"name", name}, {"points", read[k].points.size()}, {"points_kept", kept}});
+  }
+  write_json_file((out / "combined.json").string(), rec);
+  std::printf("greenpack combine: %zu points from %zu inputs\n  summary: %s\n", sum.points.size(), inputs.size(),
+              fs::absolute(out / "summary.csv").string().c_str());
+  print_fits(out);
   return 0;
 }
 

@@ -377,10 +377,39 @@ void write_local_exponents(const fs::path& root, const SweepSummary& sum) {
 
 }  // namespace
 
-SweepSummary summarize_sweep(const std::string& sweep_dir) {
-  const fs::path root(sweep_dir);
+SweepSummary summarize_sweep(const std::string& sweep_dir) { return summarize_points(collect_points(sweep_dir), sweep_dir); }
+
+std::string summary_input_name(const std::string& dir) {
+  const fs::path p = fs::absolute(dir).lexically_normal();
+  return p.filename().empty() ? p.parent_path().filename().string() : p.filename().string();
+}
+
+SweepSummary combine_summaries(const std::vector<std::string>& inputs, const std::string& out_dir) {
+  // per (mu, F_app target): the point of the largest box; the first input listed wins a tie
+  std::map<std::pair<double, double>, SummaryPoint> best;
+  for (const std::string& in : inputs) {
+    const SweepSummary s = read_sweep_summary(in);
+    const std::string label = summary_input_name(in);
+    for (SummaryPoint p : s.points) {
+      p.dir = label + "/" + p.dir;
+      p.in_fit.clear();  // the combined fits set their own
+      const auto key = std::make_pair(p.friction, p.force_target);
+      const auto it = best.find(key);
+      if (it == best.end() || p.particles > it->second.particles) best[key] = std::move(p);
+      else if (p.particles == it->second.particles)
+        std::fprintf(stderr, "greenpack: warning: mu = %g, F_app = %g at N = %g is in %s and in an earlier input; the earlier one (%s) is kept\n",
+                     p.friction, p.force_target, p.particles, in.c_str(), it->second.dir.c_str());
+    }
+  }
+  std::vector<SummaryPoint> points;
+  for (auto& [k, p] : best) points.push_back(std::move(p));
+  return summarize_points(std::move(points), out_dir);
+}
+
+SweepSummary summarize_points(std::vector<SummaryPoint> points, const std::string& out_dir) {
+  const fs::path root(out_dir);
   SweepSummary sum;
-  sum.points = collect_points(sweep_dir);
+  sum.points = std::move(points);
   std::sort(sum.points.begin(), sum.points.end(), [](const SummaryPoint& a, const SummaryPoint& b) {
     return a.force_target != b.force_target ? a.force_target < b.force_target : a.friction < b.friction;
   });

@@ -3,6 +3,7 @@
 // summary.csv and summary.json, with the power laws xi_mu ~ mu^-alpha and
 // theta_mu ~ mu^-beta per F_app series and jointly (docs/definitions.md).
 #include <string>
+#include <vector>
 
 #include "io/run_record.hpp"
 #include "io/summary_record.hpp"
@@ -10,6 +11,18 @@
 namespace greenpack {
 
 SweepSummary summarize_sweep(const std::string& sweep_dir);
+
+// The same files (summary.csv, summary.json, fits.txt, local_exponents.csv) made in OUT_DIR from
+// the given points: the fits over them, whatever sweeps they came from.
+SweepSummary summarize_points(std::vector<SummaryPoint> points, const std::string& out_dir);
+
+// One summary from several sweeps' summary.json (sweep directories, or directories holding a
+// summary.json such as results/): for each (mu, F_app target) the point of the largest box (N),
+// the first input winning a tie; each point's dir becomes INPUT_NAME/its dir. Written by
+// summarize_points into OUT_DIR.
+SweepSummary combine_summaries(const std::vector<std::string>& inputs, const std::string& out_dir);
+// the name an input of combine_summaries gives its points (its directory's own name)
+std::string summary_input_name(const std::string& dir);
 
 // a point's summary row from its run record (NaN where it has none); DIR names its directory
 SummaryPoint summary_point(const RunRecord& run, const std::string& dir);
