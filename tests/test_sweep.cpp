@@ -270,18 +270,20 @@ TEST(Summary, HeadlineIsXiCrossAndThetaMuWithTheOthersOverTheirWindow) {
     EXPECT_EQ(b["estimator"], "theta_mu");
     EXPECT_NEAR(b["fit"]["exponent"].get<double>(), 0.3, 1e-9);
     EXPECT_EQ(b["fit"]["points"], 6);  // the angles go by xi_mu's box flag, not xi_cross's
-    EXPECT_NEAR(b["systematics"]["theta_first"]["exponent"].get<double>(), 0.35, 1e-9);
-    EXPECT_NEAR(b["spread"].get<double>(), 0.05, 1e-9);
+    EXPECT_NEAR(b["beside"]["theta_first"]["exponent"].get<double>(), 0.35, 1e-9);  // refitted, but not in the spread
+    EXPECT_TRUE(b["systematics"].empty());
+    EXPECT_TRUE(b["spread"].is_null());
   }
   // without the restriction to the window, xi_mu's fit differs (the point at mu = 0.005 enters)
   EXPECT_GT(std::abs(s["fits"]["per_force"][0]["xi_mu"]["exponent"].get<double>() - 0.6), 0.1);
   const SweepSummary back = SweepSummary::from_json(s, "test");
   EXPECT_NEAR(back.collapse.headline.at("alpha").spread, 0.1, 1e-9);
-  EXPECT_EQ(back.per_force[0].headline.at("beta").systematics.at("theta_first").points, 6);
+  EXPECT_EQ(back.per_force[0].headline.at("beta").beside.at("theta_first").points, 6);
   const std::string txt = test::slurp(root + "/fits.txt");
   EXPECT_NE(txt.find("headline alpha against x (xi_cross) = 0.500 +- 0.000 (stat) +- 0.100 (estimators: xi_half 0.400 xi_mu 0.600), 5 points, x in [0.2, 4], N = 32000"),
             std::string::npos) << txt;
-  EXPECT_NE(txt.find("headline beta at F_app = 0.05 (theta_mu) = 0.300"), std::string::npos) << txt;
+  EXPECT_NE(txt.find("headline beta at F_app = 0.05 (theta_mu) = 0.300 +- 0.000 (stat) (beside, not in the spread: theta_first 0.350), 6 points"),
+            std::string::npos) << txt;
 }
 
 // greenpack combine: one summary from two sweeps, the larger box's point where both have one,

@@ -31,7 +31,11 @@ struct AnalysisParams {
   double scan_limit = 0;              // the scan ends here, d (0: L/2)
   double tolerance_errors = 2;        // indistinguishable within this many combined standard errors
   double tolerance_fraction = 0.05;   // ... or this fraction of sigma(r, theta_max)
-  double box_limited_fraction = 0.8;  // xi_mu >= this fraction of the scan limit is box_limited
+  // Each estimator is box_limited from this fraction of the scan limit on: below it, a box 8x
+  // larger moved the estimator by at most 1 % (measured: docs/results.md, "Finite size").
+  double box_limited_fraction = 0.8;           // xi_mu (and the angles, whose zone it ends)
+  double xi_half_box_limited_fraction = 0.8;   // xi_half
+  double xi_cross_box_limited_fraction = 0.8;  // xi_cross
   double estimator_agreement = 1;     // xi_half, xi_cross disagree with xi_mu beyond this, d
   int threads = 0;
 };

@@ -178,7 +178,7 @@ void crossover_estimators(const std::vector<ShellResult*>& scan, Zone z, const A
   if (res.isotropic) return;
   const std::size_t ns = scan.size(), lo = z.lo, hi = z.hi;
   const double limit = B.limit;
-  auto boxed = [&](double xi) { return xi >= p.box_limited_fraction * limit; };
+  auto boxed = [&](double xi, double fraction) { return xi >= fraction * limit; };
   // xi_half: from the zone's largest D / sigma outward to where it falls below half of it
   std::size_t q = lo;
   for (std::size_t k = lo; k <= hi; ++k)
@@ -214,8 +214,8 @@ void crossover_estimators(const std::vector<ShellResult*>& scan, Zone z, const A
       res.xi_cross = a.r + (b.r - a.r) * ga / (ga - gb);
     }
   }
-  res.xi_half_box_limited = boxed(res.xi_half);
-  res.xi_cross_box_limited = boxed(res.xi_cross);
+  res.xi_half_box_limited = boxed(res.xi_half, p.xi_half_box_limited_fraction);
+  res.xi_cross_box_limited = boxed(res.xi_cross, p.xi_cross_box_limited_fraction);
   res.xi_half_disagrees = std::fabs(res.xi_half - res.xi_mu) > p.estimator_agreement;
   res.xi_cross_disagrees = std::fabs(res.xi_cross - res.xi_mu) > p.estimator_agreement;
 }

@@ -34,6 +34,7 @@ constexpr NumberField number_fields[] = {
     {"opened_contacts", &SummaryPoint::opened_contacts, true}, {"closed_contacts", &SummaryPoint::closed_contacts, true},
     {"R_s", &SummaryPoint::R_s}, {"R_s50", &SummaryPoint::R_s50}, {"dilatation_l2", &SummaryPoint::dilatation_l2},
     {"full_shell_radial_force", &SummaryPoint::full_shell_radial_force}, {"particles", &SummaryPoint::particles},
+    {"box_length", &SummaryPoint::box_length, false, true},
     {"relaxations", &SummaryPoint::relaxations, true}, {"wall_s", &SummaryPoint::wall_s}};
 constexpr FlagField flag_fields[] = {{"spans_domain", &SummaryPoint::spans_domain},
                                      {"box_limited", &SummaryPoint::box_limited},
@@ -115,6 +116,7 @@ HeadlineRecord HeadlineRecord::from_json(const nlohmann::json& j, const std::str
   h.estimator = r.text("estimator");
   h.fit = FitRecord::from_json(r.object("fit").json(), where + ": fit");
   for (const auto& [k, v] : r.object("systematics").json().items()) h.systematics[k] = FitRecord::from_json(v, where + ": systematics." + k);
+  for (const auto& [k, v] : r.object("beside").json().items()) h.beside[k] = FitRecord::from_json(v, where + ": beside." + k);
   h.spread = r.number_or_null("spread").value_or(NAN);
   h.particles_lo = r.number("particles_lo");
   h.particles_hi = r.number("particles_hi");
@@ -122,9 +124,10 @@ HeadlineRecord HeadlineRecord::from_json(const nlohmann::json& j, const std::str
 }
 
 nlohmann::json HeadlineRecord::to_json() const {
-  nlohmann::json j = {{"estimator", estimator}, {"fit", fit.to_json()}, {"systematics", nlohmann::json::object()},
+  nlohmann::json j = {{"estimator", estimator}, {"fit", fit.to_json()}, {"systematics", nlohmann::json::object()}, {"beside", nlohmann::json::object()},
                       {"spread", number_or_null(spread)}, {"particles_lo", particles_lo}, {"particles_hi", particles_hi}};
   for (const auto& [k, f] : systematics) j["systematics"][k] = f.to_json();
+  for (const auto& [k, f] : beside) j["beside"][k] = f.to_json();
   return j;
 }
 
@@ -133,7 +136,7 @@ const std::vector<std::string>& SweepSummary::csv_names() {
       "friction", "force_target", "apparent_force", "mu_over_force", "in_collapse_window", "swelling", "converged", "calibrated", "twin_peak", "xi_mu", "xi_mu_over_L",
       "spans_domain", "box_limited", "xi_half", "xi_half_box_limited", "xi_cross", "xi_cross_box_limited",
       "xi_estimators_disagree", "theta_mu", "theta_first", "ell_mu", "fwhm_ratio", "slid_contacts", "opened_contacts",
-      "closed_contacts", "R_s", "R_s50", "dilatation_l2", "full_shell_radial_force", "particles", "relaxations", "wall_s"};
+      "closed_contacts", "R_s", "R_s50", "dilatation_l2", "full_shell_radial_force", "particles", "box_length", "relaxations", "wall_s"};
   return names;
 }
 

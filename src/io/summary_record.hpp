@@ -40,6 +40,7 @@ struct SummaryPoint {
   std::optional<bool> spans_domain, box_limited, xi_half_box_limited, xi_cross_box_limited, xi_estimators_disagree;
   double slid_contacts = 0, opened_contacts = 0, closed_contacts = 0, R_s = 0, R_s50 = 0, dilatation_l2 = 0;
   double full_shell_radial_force = 0, particles = 0, relaxations = 0, wall_s = 0;
+  double box_length = 0;  // L, d (the scan limit is L/2 unless analysis.scan_limit sets it)
   std::map<std::string, bool> in_fit;  // per fit key (xi_mu, xi_mu_joint, theta_mu_all, ...): the point is in that fit
 
   bool twin_peak() const { return response && *response == "twin-peak"; }
@@ -54,7 +55,8 @@ struct SummaryPoint {
 struct HeadlineRecord {
   std::string estimator;                          // xi_cross (alpha) or theta_mu (beta)
   FitRecord fit;                                  // its fit (window, points, errors)
-  std::map<std::string, FitRecord> systematics;   // the other estimators over the same window
+  std::map<std::string, FitRecord> systematics;   // the other estimators over the same window (the spread)
+  std::map<std::string, FitRecord> beside;        // refitted over the same window, not in the spread
   double spread = 0;                              // max |a_other - a| over the systematics with a fit (NaN: none)
   double particles_lo = 0, particles_hi = 0;      // the box(es) of the points used (N)
 

@@ -331,6 +331,8 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
           {"settings", {{"angle_bin", p.angle_bin}, {"shell_width", p.shell_width}, {"r_min_offset", p.r_min_offset},
                         {"scan_limit", p.scan_limit}, {"tolerance_errors", p.tolerance_errors},
                         {"tolerance_fraction", p.tolerance_fraction}, {"box_limited_fraction", p.box_limited_fraction},
+                        {"xi_half_box_limited_fraction", p.xi_half_box_limited_fraction},
+                        {"xi_cross_box_limited_fraction", p.xi_cross_box_limited_fraction},
                         {"estimator_agreement", p.estimator_agreement}, {"halves", p.halves},
                         {"background", p.subtract_background ? "subtract" : "keep"}}},
           {"fwhm_ratio", bottom.twin_peak ? nlohmann::json(nullptr) : nlohmann::json(bottom.fwhm_ratio)},

@@ -176,7 +176,7 @@ void Report::write_headline(std::ostream& h) const {
   rows.push_back({"against x = mu/F_app (F_app &le; " + fmt(summary_.collapse.force_max) + ")", &summary_.collapse.headline});
   for (const auto& s : summary_.per_force) rows.push_back({"against mu at F_app = " + fmt(s.force), &s.headline});
   h << "<table><caption>Headline exponents: xi_cross (alpha) and theta_mu (beta), &plusmn; statistical &plusmn; the spread of the "
-       "other estimators over the same window (the paper: alpha = 0.5 &plusmn; 0.06, beta = 0.37 &plusmn; 0.07)</caption>\n"
+       "other xi estimators over the same window (theta_mu has no other estimator) (the paper: alpha = 0.5 &plusmn; 0.06, beta = 0.37 &plusmn; 0.07)</caption>\n"
        "<tr><th>fit</th><th>alpha</th><th>window</th><th>beta</th><th>window</th></tr>\n";
   auto cell = [](const std::map<std::string, HeadlineRecord>& m, const char* k, bool value) {
     const auto it = m.find(k);
@@ -186,7 +186,8 @@ void Report::write_headline(std::ostream& h) const {
     if (!value) return fmt(r.fit.mu_lo, 3) + " &ndash; " + fmt(r.fit.mu_hi, 3) + ", " + std::to_string(r.fit.points) + " points, N = " + fmt(r.particles_lo, 8) +
                        (r.particles_hi != r.particles_lo ? " to " + fmt(r.particles_hi, 8) : "");
     char b[128];
-    std::snprintf(b, sizeof b, "%.3f &plusmn; %.3f &plusmn; %.3f", r.fit.exponent, r.fit.exponent_error, std::isfinite(r.spread) ? r.spread : 0.0);
+    if (std::isfinite(r.spread)) std::snprintf(b, sizeof b, "%.3f &plusmn; %.3f &plusmn; %.3f", r.fit.exponent, r.fit.exponent_error, r.spread);
+    else std::snprintf(b, sizeof b, "%.3f &plusmn; %.3f", r.fit.exponent, r.fit.exponent_error);
     return std::string(b);
   };
   for (const auto& [what, m] : rows)

@@ -83,6 +83,7 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
   v.R_s50 = j.R_s50.value_or(nan);
   v.full_shell_radial_force = j.full_shell_radial_force;
   v.particles = double(j.particles);
+  v.box_length = j.box_length;
   v.relaxations = j.relaxations;  // full relaxations the calibration used
   v.wall_s = j.timings.at("total_s");
   return v;
@@ -177,13 +178,15 @@ bool admitted(const SummaryPoint& p, const Estimator& e) {
 // The headline estimators (docs/definitions.md, "Headline estimators"): xi_cross is the paper's
 // own construction (the stress along theta_mu against theta = 0 in the same layer), theta_mu the
 // mean of the two peak directions; the others are its systematics.
+// theta_first is refitted beside beta but kept out of its spread: it is the angle of the layer
+// nearest the source, not another reading of theta_mu, and trends the other way.
 struct HeadlineChoice {
   const char* symbol;
   const char* estimator;
-  std::vector<const char*> systematics;
+  std::vector<const char*> systematics, beside;
 };
 const std::vector<HeadlineChoice>& headline_choices() {
-  static const std::vector<HeadlineChoice> c = {{"alpha", "xi_cross", {"xi_mu", "xi_half"}}, {"beta", "theta_mu", {"theta_first"}}};
+  static const std::vector<HeadlineChoice> c = {{"alpha", "xi_cross", {"xi_mu", "xi_half"}, {}}, {"beta", "theta_mu", {}, {"theta_first"}}};
   return c;
 }
 
@@ -209,15 +212,19 @@ HeadlineRecord headline_of(const HeadlineChoice& choice, const PowerLaw& head, c
   for (const SummaryPoint* p : rows)
     if (usable(*p, estimator_named(choice.estimator)) && inside(*p))
       h.particles_lo = std::min(h.particles_lo, p->particles), h.particles_hi = std::max(h.particles_hi, p->particles);
-  for (const char* name : choice.systematics) {
+  auto refit = [&](const char* name) {
     const Estimator& e = estimator_named(name);
     std::vector<double> v, y;
     for (const SummaryPoint* p : rows)
       if (usable(*p, e) && inside(*p)) v.push_back(p->*var), y.push_back(p->*e.value);
-    const PowerLaw f = var == &SummaryPoint::mu_over_force ? fit_collapse(v, y, rules) : fit_mu_series(v, y, rules);
+    return var == &SummaryPoint::mu_over_force ? fit_collapse(v, y, rules) : fit_mu_series(v, y, rules);
+  };
+  for (const char* name : choice.systematics) {
+    const PowerLaw f = refit(name);
     h.systematics[name] = fit_record(f);
     if (f.valid) h.spread = std::isfinite(h.spread) ? std::max(h.spread, std::abs(f.exponent - head.exponent)) : std::abs(f.exponent - head.exponent);
   }
+  for (const char* name : choice.beside) h.beside[name] = fit_record(refit(name));
   return h;
 }
 
@@ -225,15 +232,28 @@ HeadlineRecord headline_of(const HeadlineChoice& choice, const PowerLaw& head, c
 std::string headline_line(const std::string& what, const std::string& symbol, const HeadlineRecord& h, const char* var) {
   if (!h.fit.valid) return "  headline " + symbol + " " + what + " (" + h.estimator + "): no fit (" + h.fit.reason + ")\n";
   char b[512];
-  std::snprintf(b, sizeof b, "  headline %s %s (%s) = %.3f +- %.3f (stat) +- %.3f (estimators:", symbol.c_str(), what.c_str(),
-                h.estimator.c_str(), h.fit.exponent, h.fit.exponent_error, std::isfinite(h.spread) ? h.spread : 0.0);
+  std::snprintf(b, sizeof b, "  headline %s %s (%s) = %.3f +- %.3f (stat)", symbol.c_str(), what.c_str(), h.estimator.c_str(),
+                h.fit.exponent, h.fit.exponent_error);
   std::string line = b;
-  for (const auto& [k, f] : h.systematics) {
-    if (f.valid) std::snprintf(b, sizeof b, " %s %.3f", k.c_str(), f.exponent);
-    else std::snprintf(b, sizeof b, " %s no fit", k.c_str());
+  auto list = [&](const std::map<std::string, FitRecord>& m) {
+    for (const auto& [k, f] : m) {
+      if (f.valid) std::snprintf(b, sizeof b, " %s %.3f", k.c_str(), f.exponent);
+      else std::snprintf(b, sizeof b, " %s no fit", k.c_str());
+      line += b;
+    }
+  };
+  if (!h.systematics.empty()) {
+    std::snprintf(b, sizeof b, " +- %.3f (estimators:", std::isfinite(h.spread) ? h.spread : 0.0);
     line += b;
+    list(h.systematics);
+    line += ")";
   }
-  std::snprintf(b, sizeof b, "), %d points, %s in [%g, %g], N = %g", h.fit.points, var, h.fit.mu_lo, h.fit.mu_hi, h.particles_lo);
+  if (!h.beside.empty()) {
+    line += " (beside, not in the spread:";
+    list(h.beside);
+    line += ")";
+  }
+  std::snprintf(b, sizeof b, ", %d points, %s in [%g, %g], N = %g", h.fit.points, var, h.fit.mu_lo, h.fit.mu_hi, h.particles_lo);
   line += b;
   if (h.particles_hi != h.particles_lo) line += " to " + fmt_number(h.particles_hi);
   return line + "\n";
