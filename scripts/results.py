@@ -23,7 +23,7 @@ Tables:
   local SET                    the local exponents -d ln y / d ln x between neighbouring x
   collapse SET                 points of equal x = mu/F_app at different F_app, side by side
   at-x SET X                   every point whose x is within 5 % of X, over all F_app
-  finite-size SMALL LARGE      the points both sets hold: each estimator in both boxes, its
+  finite-size SMALL LARGE      (each SET[,SET...]) the points both hold: each estimator in both boxes, its
                                fraction of the small box's scan limit and the relative change
   box-limit SMALL:LARGE...     per estimator, from those pairs: the fraction of the scan limit
                                below which the larger box moved it by at most 1 %
@@ -104,7 +104,9 @@ def t_grid(results, name):
 def exponent(h):
     f = h["fit"]
     spread = h.get("spread")
-    return "%.3f ± %.3f ± %s" % (f["exponent"], f["exponent_error"], "%.3f" % spread if spread is not None else "–")
+    if spread is None:
+        return "%.3f ± %.3f" % (f["exponent"], f["exponent_error"])
+    return "%.3f ± %.3f ± %.3f" % (f["exponent"], f["exponent_error"], spread)
 
 
 def window(f, var):
@@ -112,7 +114,11 @@ def window(f, var):
 
 
 def systematics(h):
-    return ", ".join("%s %s" % (k, "%.3f" % v["exponent"] if v["valid"] else "no fit") for k, v in sorted(h["systematics"].items()))
+    fits = lambda m: ", ".join("%s %s" % (k, "%.3f" % v["exponent"] if v["valid"] else "no fit") for k, v in sorted(m.items()))
+    out = fits(h["systematics"])
+    if h.get("beside"):
+        out += ("; " if out else "") + "beside, not in the spread: " + fits(h["beside"])
+    return out
 
 
 def headline_rows(name, s):
@@ -221,9 +227,16 @@ def t_at_x(results, name, x):
     return table(["F_app", "μ", "x", "ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "θ_first (°)", "R_s", "slid contacts"], rows)
 
 
+def points_of(results, names):
+    """the points of one or more sets (NAME[,NAME...]), the first set listed winning a tie"""
+    out = {}
+    for n in reversed(names.split(",")):
+        out.update({(p["friction"], p["force_target"]): dict(p, set=n) for p in load(results, n)["points"]})
+    return out
+
+
 def pairs(results, small, large):
-    a = {(p["friction"], p["force_target"]): p for p in load(results, small)["points"]}
-    b = {(p["friction"], p["force_target"]): p for p in load(results, large)["points"]}
+    a, b = points_of(results, small), points_of(results, large)
     return [(a[k], b[k]) for k in sorted(set(a) & set(b), key=lambda k: (k[1], k[0]))]
 
 
@@ -269,7 +282,7 @@ def box_limits(results, specs):
                 f = fraction(p, "xi_mu" if key == "theta_mu" else key)
                 if math.isnan(c) or math.isnan(f) or num(p.get("xi_mu")) <= 0:
                     continue
-                found.setdefault(key, []).append((f, abs(c), "%s μ = %g, F_app = %g" % (small, p["friction"], p["force_target"])))
+                found.setdefault(key, []).append((f, abs(c), "μ = %g, F_app = %g" % (p["friction"], p["force_target"])))
     out = {}
     for key, obs in found.items():
         moved = [o for o in obs if o[1] > CHANGE_LIMIT]

@@ -343,6 +343,22 @@ TEST(Summary, CombineKeepsTheLargerBoxAndFitsTheUnion) {
   EXPECT_FALSE(std::filesystem::exists(base + "/y"));
 }
 
+// The collapse window goes by the F_app a point was calibrated to: a point of target 0.05 that
+// landed on 0.0504 (within the calibration's tolerance) is in, one of target 0.1 is out.
+TEST(Summary, CollapseWindowGoesByTheTargetForce) {
+  const std::string root = test::temp_dir("summary_window") + "/s";
+  std::filesystem::remove_all(root);
+  for (double m : {0.01, 0.02, 0.05, 0.1}) fake_point(root, m, 0.05, 3 * std::pow(m, -0.5), false, 20);
+  fake_point(root, 0.2, 0.1, 3 * std::pow(2.0, -0.5), false, 20);
+  const std::string f = root + "/points/mu_0.02_F_0.05/run.json";
+  auto j = nlohmann::json::parse(test::slurp(f));
+  j["apparent_force"] = 0.0504;
+  std::ofstream(f) << j.dump();
+  const nlohmann::json s = summarize_sweep(root).to_json();
+  for (const auto& p : s["points"]) EXPECT_EQ(p["in_collapse_window"].get<bool>(), p["force_target"] == 0.05) << p.dump();
+  EXPECT_EQ(s["fits"]["collapse"]["fits"]["xi_mu"]["points"], 4);
+}
+
 TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   const std::string root = test::temp_dir("summary_sliding") + "/s";
   std::filesystem::remove_all(root);

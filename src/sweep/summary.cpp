@@ -313,7 +313,12 @@ std::string fit_collapse_estimators(SweepSummary& sum, const FitRules& rules, co
   auto& rows = sum.points;
   std::vector<Estimator> estimators = mu_estimators();
   estimators.push_back({"R_s", "a_R", &SummaryPoint::R_s, nullptr, false});
-  for (auto& p : rows) p.in_collapse_window = std::isfinite(p.apparent_force) && p.apparent_force <= crules.force_max * (1 + 1e-9);
+  // by the F_app a point was calibrated to (a point of target 0.05 that landed on 0.0504, within the
+  // calibration's tolerance, is in); by the measured one for a point at a fixed swelling
+  for (auto& p : rows) {
+    const double F = p.force_target > 0 ? p.force_target : p.apparent_force;
+    p.in_collapse_window = std::isfinite(F) && F <= crules.force_max * (1 + 1e-9);
+  }
   // the mu fits' admission, inside the F_app window, calibrated, with a finite x
   auto usable = [&](const SummaryPoint& p, const Estimator& e) {
     return admitted(p, e) && *p.in_collapse_window && p.calibrated && std::isfinite(p.mu_over_force);
