@@ -203,16 +203,24 @@ def t_collapse(results, name):
     rows = []
     for grp in groups_by_x([p for p in s["points"] if p.get("in_collapse_window")]):
         forces = sorted({p["force_target"] for p in grp})
-        if len(forces) < 2:
+        if len(forces) < 2 or all(math.isnan(num(p.get("R_s"))) for p in grp):
             continue
+        row = ["%.3g" % (sum(p["mu_over_force"] for p in grp) / len(grp)), "%s – %s (%d)" % (g(forces[0]), g(forces[-1]), len(forces))]
         for key in ["xi_cross", "xi_mu", "xi_half", "theta_mu", "R_s"]:
             vals = [num(p.get(key)) for p in grp]
-            free = [v for p, v in zip(grp, vals) if not p.get(BOX_FLAG.get(key, "box_limited")) or key == "R_s"]
-            rows.append(["%.3g" % (sum(p["mu_over_force"] for p in grp) / len(grp)), ", ".join(g(f) for f in forces), key,
-                         g(min(vals)) + " – " + g(max(vals)), spread(free)])
+            free = [v for p, v in zip(grp, vals) if key == "R_s" or not p.get(BOX_FLAG.get(key, "box_limited"))]
+            if max(vals) <= 0:
+                row.append("0")
+            elif not free:
+                row.append("%s – %s (box-limited)" % (g(min(vals)), g(max(vals))))
+            else:
+                row.append("%s – %s (%s)" % (g(min(free)), g(max(free)), spread(free)))
+        rows.append(row)
     if not rows:
         return "No two points of %s at F_app ≤ %g share an x." % (name, force_max)
-    return table(["x", "F_app", "quantity", "range", "spread (not box-limited)"], rows)
+    return ("Each row: the points whose x agree within 5 %%, F_app ≤ %g; per quantity the range over the points that are "
+            "not box-limited and its spread (max − min over the mean).\n\n" % force_max +
+            table(["x", "F_app (points)", "ξ_cross", "ξ_μ", "ξ_half", "θ_μ (°)", "R_s"], rows))
 
 
 def t_at_x(results, name, x):

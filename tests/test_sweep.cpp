@@ -655,30 +655,52 @@ TEST(Sweep, GuessesAndResultsDoNotDependOnJobs) {
   }
 }
 
-TEST(Sweep, ValidationTablesReadTheSummaries) {
-  // scripts/tables.py (the tables of docs/validation.md) on two tiny sweeps at two box sizes
-  const std::string base = test::temp_dir("sweep_tables");
-  const std::string common = " --quiet --set perturbation.cluster_radius=1.2 --set sweep.friction=0.1 --set sweep.force=0.1,0.2"
-                             " --set cg.save_field=none --set output.contacts=false --set output.vtu=false";
-  const std::string small = fresh(base, "small"), large = fresh(base, "large");
-  const test::Cli a = test::run_cli("sweep -o " + small + common + " --set packing.cells=6");
-  ASSERT_EQ(a.rc, 0) << a.out;
-  ASSERT_EQ(test::run_cli("sweep -o " + large + common + " --set packing.cells=8 --set sweep.force=0.2").rc, 0);
-  const std::string script = std::string(GREENPACK_SOURCE_DIR) + "/scripts/tables.py";
-  const test::Cli g = test::run_shell("/usr/bin/python3 " + script + " grid " + small + " 2>&1");
-  ASSERT_EQ(g.rc, 0) << g.out;
-  EXPECT_NE(g.out.find("| 0.1 | 0.1 | "), std::string::npos) << g.out;
-  EXPECT_NE(g.out.find("| 0.2 | 0.1 | "), std::string::npos) << g.out;
-  const test::Cli f = test::run_shell("/usr/bin/python3 " + script + " finite-size " + small + " " + large + " 2>&1");
-  ASSERT_EQ(f.rc, 0) << f.out;
-  EXPECT_NE(f.out.find("ξ_μ (N = 864) | ξ_μ (N = 2048)"), std::string::npos) << f.out;
-  EXPECT_NE(f.out.find("| 0.2 | 0.1 | "), std::string::npos) << f.out;  // the one point at both sizes
-  EXPECT_EQ(f.out.find("| 0.1 | 0.1 | "), std::string::npos) << f.out;
-  // the xi_mu cell of each size is the summary's value, to the printed precision
-  const auto j = nlohmann::json::parse(test::slurp(large + "/points/mu_0.1_F_0.2/run.json"));
-  if (j["xi_mu"].get<double>() > 0 && !j["analysis"]["spans_domain"].get<bool>()) {
-    char v[32];
-    std::snprintf(v, sizeof v, "%.2f", j["xi_mu"].get<double>());
-    EXPECT_NE(f.out.find(v), std::string::npos) << f.out;
+// scripts/results.py: every marked table of the docs remade from the summaries under results/.
+// On the small committed set (two tiny sweeps at two box sizes): --check finds the stale tables
+// and changes nothing, update remakes them with the summaries' values and leaves the text between
+// them alone, and a second --check passes.
+TEST(Sweep, ResultsTablesAreRemadeFromTheCommittedSummaries) {
+  const std::string root = test::temp_dir("results_tables") + "/r";
+  std::filesystem::remove_all(root);
+  std::filesystem::copy(std::string(GREENPACK_SOURCE_DIR) + "/tests/data/results_small", root, std::filesystem::copy_options::recursive);
+  const std::string script = "/usr/bin/python3 " + std::string(GREENPACK_SOURCE_DIR) + "/scripts/results.py";
+  const std::string before = test::slurp(root + "/docs/results.md");
+  const test::Cli stale = test::run_shell(script + " update --check --root " + root + " 2>&1");
+  EXPECT_EQ(stale.rc, 1) << stale.out;
+  EXPECT_NE(stale.out.find("results.md: grid small"), std::string::npos) << stale.out;
+  EXPECT_EQ(test::slurp(root + "/docs/results.md"), before);
+  const test::Cli up = test::run_shell(script + " update --root " + root + " 2>&1");
+  ASSERT_EQ(up.rc, 0) << up.out;
+  const std::string doc = test::slurp(root + "/docs/results.md");
+  EXPECT_EQ(doc.find("stale"), std::string::npos);
+  EXPECT_NE(doc.find("Between the tables, text stays as it is."), std::string::npos);
+  // the grid's cells are the summary's values: mu = 0.2 at F_app = 0.05, its R_s to 2 decimals
+  const auto s = nlohmann::json::parse(test::slurp(root + "/results/small/summary.json"));
+  for (const auto& p : s["points"]) {
+    if (p["friction"] != 0.2 || p["force_target"] != 0.05) continue;
+    char cell[64];
+    std::snprintf(cell, sizeof cell, "| 0.05 | 0.2 | %.4g |", p["apparent_force"].get<double>());
+    EXPECT_NE(doc.find(cell), std::string::npos) << cell << "\n" << doc;
+    std::snprintf(cell, sizeof cell, "| %.2f | ", p["R_s"].get<double>());
+    EXPECT_NE(doc.find(cell), std::string::npos) << cell;
   }
+  EXPECT_NE(doc.find("ξ_μ (N = 864) | (N = 2048)"), std::string::npos) << doc;  // the two boxes side by side
+  EXPECT_NE(doc.find("| 0.1 | 0.2 | "), std::string::npos) << doc;                // the pairs both sets hold
+  EXPECT_NE(doc.find("| estimator | box limit f |"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("| F_app | μ whose ξ_μ spans the domain |"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("F_rad / F_app"), std::string::npos) << doc;
+  const test::Cli again = test::run_shell(script + " update --check --root " + root + " 2>&1");
+  EXPECT_EQ(again.rc, 0) << again.out;
+  // a table naming a set that is not there is an error naming the file, not a silent blank
+  std::ofstream(root + "/docs/more.md") << "<!-- results: grid nowhere -->\n<!-- /results -->\n";
+  const test::Cli missing = test::run_shell(script + " update --root " + root + " 2>&1");
+  EXPECT_NE(missing.rc, 0);
+  EXPECT_NE(missing.out.find("nowhere/summary.json"), std::string::npos) << missing.out;
+}
+
+// The docs of this repository agree with its results/: every marked table is what results.py makes.
+TEST(Sweep, DocsTablesAgreeWithResults) {
+  const test::Cli c = test::run_shell("/usr/bin/python3 " + std::string(GREENPACK_SOURCE_DIR) + "/scripts/results.py update --check --root " +
+                                      std::string(GREENPACK_SOURCE_DIR) + " 2>&1");
+  EXPECT_EQ(c.rc, 0) << c.out;
 }
