@@ -30,6 +30,8 @@ Tables:
   boundary SET                 per F_app, the last anisotropic and first isotropic friction
   spans SET                    per F_app, the frictions whose xi_mu spans the domain
   convention SET               the full-shell radial force against the hemisphere F_app
+  isotropic SET                per F_app, the isotropic points (xi_mu = 0) against Boussinesq and the
+                               dilatation reference
 """
 import json
 import math
@@ -279,8 +281,10 @@ def t_finite_size(results, small, large):
 
 
 def box_limits(results, specs):
-    """Per estimator: the smallest fraction f of the small box's scan limit at which the larger box
-    moved the value by more than CHANGE_LIMIT (the measured box limit), and the largest f below it."""
+    """Per estimator, over the pairs (small box, box 8x larger): the fraction f of the small box's
+    scan limit at which the value sits (for theta_mu, its xi_mu's), and how far the larger box
+    moved it. The applied box limit is the largest f that moved by at most CHANGE_LIMIT with every
+    smaller f also within it; the smallest f that moved more bounds it from above."""
     found = {}
     for spec in specs:
         small, large = spec.split(":")
@@ -293,20 +297,20 @@ def box_limits(results, specs):
                 found.setdefault(key, []).append((f, abs(c), "μ = %g, F_app = %g" % (p["friction"], p["force_target"])))
     out = {}
     for key, obs in found.items():
+        obs.sort()
         moved = [o for o in obs if o[1] > CHANGE_LIMIT]
-        limit = min(o[0] for o in moved) if moved else None
-        below = [o for o in obs if limit is None or o[0] < limit]
-        out[key] = (limit, max(below, key=lambda o: o[0]) if below else None, min(moved, key=lambda o: o[0]) if moved else None, len(obs))
+        below = [o for o in obs if not moved or o[0] < moved[0][0]]
+        applied = below[-1] if below else None
+        out[key] = (applied, moved[0] if moved else None, len(obs))
     return out
 
 
 def t_box_limit(results, *specs):
     rows = []
-    for key, (limit, below, first, n) in sorted(box_limits(results, specs).items()):
-        rows.append([key, "%.2f" % limit if limit is not None else "none moved (≥ %.2f)" % below[0],
-                     "%.2f (%s, %+.1f %%)" % (below[0], below[2], 100 * below[1]) if below else "–",
-                     "%.2f (%s, %.1f %%)" % (first[0], first[2], 100 * first[1]) if first else "–", n])
-    return table(["estimator", "box limit f", "largest f that moved ≤ 1 %", "smallest f that moved > 1 %", "pairs"], rows)
+    for key, (applied, first, n) in sorted(box_limits(results, specs).items()):
+        rows.append([key, "%.2f" % applied[0] if applied else "–", "%s, %+.1f %%" % (applied[2], 100 * applied[1]) if applied else "–",
+                     "%.2f (%s, %.1f %%)" % (first[0], first[2], 100 * first[1]) if first else "none moved", n])
+    return table(["estimator", "box limit f (applied)", "its pair, change", "smallest f that moved > 1 %", "pairs"], rows)
 
 
 def t_boundary(results, name):
@@ -343,8 +347,22 @@ def t_convention(results, name):
     return table(["points", "F_rad / F_app: min", "median", "max"], [[len(r), "%.3f" % r[0], "%.3f" % r[len(r) // 2], "%.3f" % r[-1]]])
 
 
+def t_isotropic(results, name):
+    rows = []
+    for f, pts in by_force(load(results, name)).items():
+        single = [p for p in pts if p.get("response") == "single-peak" and p["friction"] > 0 and num(p.get("xi_mu")) == 0]
+        fw = sorted(num(p.get("fwhm_ratio")) for p in single if not math.isnan(num(p.get("fwhm_ratio"))))
+        l2 = sorted(num(p.get("dilatation_l2")) for p in single if not math.isnan(num(p.get("dilatation_l2"))))
+        if not single:
+            continue
+        rows.append([g(f), "%s – %s" % (g(single[0]["friction"]), g(single[-1]["friction"])), len(single),
+                     "%.3f – %.3f (median %.3f)" % (fw[0], fw[-1], fw[len(fw) // 2]) if fw else "–",
+                     "%.3f – %.3f (median %.3f)" % (l2[0], l2[-1], l2[len(l2) // 2]) if l2 else "–"])
+    return table(["F_app", "isotropic μ (ξ_μ = 0)", "points", "Δ/Δ_B (FWHM over Boussinesq's)", "L2 error against the dilatation reference"], rows)
+
+
 TABLES = {"grid": t_grid, "headline": t_headline, "fits": t_fits, "local": t_local, "collapse": t_collapse, "at-x": t_at_x,
-          "finite-size": t_finite_size, "box-limit": t_box_limit, "boundary": t_boundary, "spans": t_spans, "convention": t_convention}
+          "finite-size": t_finite_size, "box-limit": t_box_limit, "boundary": t_boundary, "isotropic": t_isotropic, "spans": t_spans, "convention": t_convention}
 
 
 def make(results, spec):

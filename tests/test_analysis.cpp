@@ -170,7 +170,9 @@ TEST(Analysis, ZoneStartingBeyondTheFirstLayerIsFound) {
   EXPECT_NEAR(r.theta_mu, 30.0, 4.0);
   EXPECT_NEAR(r.theta_first, 30.0, 4.0);
   EXPECT_NEAR(r.theta_first_r, 4.75, 1e-12);
-  EXPECT_FALSE(r.box_limited);
+  // box-limited by the measured rule: xi_mu from half the scan limit on; the angles from 0.95
+  EXPECT_EQ(r.box_limited, r.xi_mu >= 0.5 * r.scan_limit) << r.xi_mu << " of " << r.scan_limit;
+  EXPECT_FALSE(r.theta_box_limited);
   expect_estimators_agree(r, 0.5);
 }
 

@@ -359,6 +359,27 @@ TEST(Summary, CollapseWindowGoesByTheTargetForce) {
   EXPECT_EQ(s["fits"]["collapse"]["fits"]["xi_mu"]["points"], 4);
 }
 
+// The angles are admitted by their own box flag (theta_box_limited), not by xi_mu's: a point whose
+// xi_mu is box-limited but whose angle is not enters the theta fit and not the xi_mu fit.
+TEST(Summary, AnglesGoByTheirOwnBoxFlag) {
+  const std::string root = test::temp_dir("summary_theta_flag") + "/s";
+  std::filesystem::remove_all(root);
+  for (double m : {0.01, 0.02, 0.05, 0.1, 0.2}) fake_point(root, m, 0.05, 3 * std::pow(m, -0.5), false, 20 * std::pow(m, -0.3));
+  fake_point(root, 0.005, 0.05, 3 * std::pow(0.005, -0.5), true, 20 * std::pow(0.005, -0.3));
+  const std::string f = root + "/points/mu_0.005_F_0.05/run.json";
+  auto j = nlohmann::json::parse(test::slurp(f));
+  j["analysis"]["theta_box_limited"] = false;
+  std::ofstream(f) << j.dump();
+  const nlohmann::json s = summarize_sweep(root).to_json();
+  EXPECT_EQ(s["fits"]["per_force"][0]["xi_mu"]["points"], 5);
+  EXPECT_EQ(s["fits"]["per_force"][0]["theta_mu"]["points"], 6);
+  EXPECT_EQ(s["fits"]["per_force"][0]["theta_first"]["points"], 6);
+  // a run.json without the flag (an older run) falls back to box_limited
+  for (const auto& p : s["points"])
+    if (p["friction"] != 0.005) EXPECT_EQ(p["theta_box_limited"], p["box_limited"]) << p.dump();
+  EXPECT_NE(test::slurp(root + "/summary.csv").find("theta_box_limited"), std::string::npos);
+}
+
 TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {
   const std::string root = test::temp_dir("summary_sliding") + "/s";
   std::filesystem::remove_all(root);
@@ -686,7 +707,7 @@ TEST(Sweep, ResultsTablesAreRemadeFromTheCommittedSummaries) {
   }
   EXPECT_NE(doc.find("ξ_μ (N = 864) | (N = 2048)"), std::string::npos) << doc;  // the two boxes side by side
   EXPECT_NE(doc.find("| 0.1 | 0.2 | "), std::string::npos) << doc;                // the pairs both sets hold
-  EXPECT_NE(doc.find("| estimator | box limit f |"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("| estimator | box limit f (applied) |"), std::string::npos) << doc;
   EXPECT_NE(doc.find("| F_app | μ whose ξ_μ spans the domain |"), std::string::npos) << doc;
   EXPECT_NE(doc.find("F_rad / F_app"), std::string::npos) << doc;
   const test::Cli again = test::run_shell(script + " update --check --root " + root + " 2>&1");

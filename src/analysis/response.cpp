@@ -27,7 +27,7 @@ void validate(const AnalysisParams& p) {
   if (!(p.profile_bin >= 0)) throw Error("analysis.profile_bin must be >= 0");
   if (!(p.tolerance_errors >= 0) || !(p.tolerance_fraction >= 0))
     throw Error("analysis.tolerance_errors and analysis.tolerance_fraction must be >= 0");
-  for (double f : {p.box_limited_fraction, p.xi_half_box_limited_fraction, p.xi_cross_box_limited_fraction})
+  for (double f : {p.box_limited_fraction, p.xi_half_box_limited_fraction, p.xi_cross_box_limited_fraction, p.theta_box_limited_fraction})
     if (!(f > 0 && f <= 1)) throw Error("the box_limited fractions must be in (0, 1]");
   if (!(p.estimator_agreement >= 0)) throw Error("the estimator agreement must be >= 0 d");
 }

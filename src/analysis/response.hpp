@@ -33,9 +33,10 @@ struct AnalysisParams {
   double tolerance_fraction = 0.05;   // ... or this fraction of sigma(r, theta_max)
   // Each estimator is box_limited from this fraction of the scan limit on: below it, a box 8x
   // larger moved the estimator by at most 1 % (measured: docs/results.md, "Finite size").
-  double box_limited_fraction = 0.8;           // xi_mu (and the angles, whose zone it ends)
-  double xi_half_box_limited_fraction = 0.8;   // xi_half
-  double xi_cross_box_limited_fraction = 0.8;  // xi_cross
+  double box_limited_fraction = 0.50;          // xi_mu
+  double xi_half_box_limited_fraction = 0.74;  // xi_half
+  double xi_cross_box_limited_fraction = 0.49; // xi_cross
+  double theta_box_limited_fraction = 0.95;    // the angles: xi_mu (their zone's end) at this fraction
   double estimator_agreement = 1;     // xi_half, xi_cross disagree with xi_mu beyond this, d
   int threads = 0;
 };
@@ -119,6 +120,7 @@ struct AnalysisResult {
   double xi_cross = 0;                // where sigma(r, theta_mu) becomes indistinguishable from sigma(r, 0)
   bool xi_half_spans = false, xi_cross_spans = false;  // the estimator reached the scan limit
   bool xi_half_box_limited = false, xi_cross_box_limited = false;
+  bool theta_box_limited = false;     // xi_mu >= theta_box_limited_fraction * scan_limit: theta_mu, theta_first
   bool xi_half_disagrees = false, xi_cross_disagrees = false;  // by more than estimator_agreement
   double theta_mu = 0, theta_mu_left = 0, theta_mu_right = 0;
   double theta_first = 0, theta_first_r = 0;  // theta_max at the first anisotropic layer, and its r

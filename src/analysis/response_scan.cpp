@@ -125,6 +125,7 @@ Zone anisotropic_zone(const std::vector<ShellResult*>& scan, const AnalysisParam
     res.xi_mu = gb < 0 ? a.r + (b.r - a.r) * ga / (ga - gb) : b.r;
   }
   res.box_limited = res.xi_mu >= p.box_limited_fraction * B.limit;
+  res.theta_box_limited = res.xi_mu >= p.theta_box_limited_fraction * B.limit;
   for (const ShellResult* s : scan)
     if (s->anisotropic) {
       res.theta_first = s->theta_max;

@@ -40,6 +40,7 @@ constexpr FlagField flag_fields[] = {{"spans_domain", &SummaryPoint::spans_domai
                                      {"box_limited", &SummaryPoint::box_limited},
                                      {"xi_half_box_limited", &SummaryPoint::xi_half_box_limited},
                                      {"xi_cross_box_limited", &SummaryPoint::xi_cross_box_limited},
+                                     {"theta_box_limited", &SummaryPoint::theta_box_limited, true},
                                      {"xi_estimators_disagree", &SummaryPoint::xi_estimators_disagree},
                                      {"in_collapse_window", &SummaryPoint::in_collapse_window, true}};
 
@@ -135,7 +136,7 @@ const std::vector<std::string>& SweepSummary::csv_names() {
   static const std::vector<std::string> names = {
       "friction", "force_target", "apparent_force", "mu_over_force", "in_collapse_window", "swelling", "converged", "calibrated", "twin_peak", "xi_mu", "xi_mu_over_L",
       "spans_domain", "box_limited", "xi_half", "xi_half_box_limited", "xi_cross", "xi_cross_box_limited",
-      "xi_estimators_disagree", "theta_mu", "theta_first", "ell_mu", "fwhm_ratio", "slid_contacts", "opened_contacts",
+      "xi_estimators_disagree", "theta_mu", "theta_first", "theta_box_limited", "ell_mu", "fwhm_ratio", "slid_contacts", "opened_contacts",
       "closed_contacts", "R_s", "R_s50", "dilatation_l2", "full_shell_radial_force", "particles", "box_length", "relaxations", "wall_s"};
   return names;
 }

@@ -70,6 +70,7 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
     v.theta_mu = a->theta_mu, v.theta_first = a->theta_first, v.ell_mu = a->ell_mu, v.fwhm_ratio = a->fwhm_ratio.value_or(nan);
     v.spans_domain = a->spans_domain, v.box_limited = a->box_limited, v.xi_half_box_limited = a->xi_half_box_limited;
     v.xi_cross_box_limited = a->xi_cross_box_limited, v.xi_estimators_disagree = a->xi_estimators_disagree;
+    v.theta_box_limited = a->theta_box_limited.value_or(a->box_limited);
     // the parameter-free reference: relative L2 of the measured field beyond R_c + 2 d
     v.dilatation_l2 = a->dilatation_l2.value_or(nan);
   } else {
@@ -147,7 +148,7 @@ std::vector<SummaryPoint> collect_points(const std::string& sweep_dir) {
 }
 
 // An estimator a power law is fitted to: its summary value and the box-limited flag that admits
-// it (the xi estimators by their own, the angles by xi_mu's: their zone ends at the box as well;
+// it (each xi estimator by its own, the angles by theta_box_limited: their zone ends at the box;
 // none for R_s).
 struct Estimator {
   std::string name, symbol;
@@ -162,8 +163,8 @@ const std::vector<Estimator>& mu_estimators() {
   static const std::vector<Estimator> e = {{"xi_mu", "alpha", &P::xi_mu, &P::box_limited, true},
                                            {"xi_half", "alpha", &P::xi_half, &P::xi_half_box_limited, true},
                                            {"xi_cross", "alpha", &P::xi_cross, &P::xi_cross_box_limited, true},
-                                           {"theta_mu", "beta", &P::theta_mu, &P::box_limited, false},
-                                           {"theta_first", "beta", &P::theta_first, &P::box_limited, false}};
+                                           {"theta_mu", "beta", &P::theta_mu, &P::theta_box_limited, false},
+                                           {"theta_first", "beta", &P::theta_first, &P::theta_box_limited, false}};
   return e;
 }
 
@@ -443,7 +444,7 @@ SweepSummary summarize_points(std::vector<SummaryPoint> points, const std::strin
   sum.notes = "power laws by least squares in log-log, one per estimator, with bootstrap standard errors "
               "beside the least-squares ones; a fit uses the points with mu > 0 that converged, whose value "
               "is finite and > 0 and that are not box_limited (xi_half and xi_cross by their own flags, "
-              "the angles by xi_mu's), and is valid only with at least " +
+              "the angles by theta_box_limited), and is valid only with at least " +
               std::to_string(rules.min_points) + " such points spanning a friction ratio of at least " +
               fmt_number(rules.min_mu_ratio) + "; mu_lo, mu_hi give the window each fit used";
   const std::vector<std::vector<double>> values = sum.csv_values();
