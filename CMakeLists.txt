@@ -35,6 +35,7 @@ add_subdirectory(apps)
 include(GNUInstallDirs)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/greenpack/examples)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)  # beside README.md, as in the repository: its links hold
+install(DIRECTORY results/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/results)  # the record docs/results.md is made from
 install(FILES README.md CHANGELOG.md CITATION.cff LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 if(GREENPACK_TESTS)
   enable_testing()

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "io/csv.hpp"
 #include "report/report_figures.hpp"
 
@@ -139,10 +140,14 @@ void Report::fig03_xy_maps() {
   }
 }
 
+// Fig. 6: r^2 sigma_zz / F_app, so that a point-force-like field (sigma ~ F/r^2) keeps one colour
+// out to the box and the cone against the lobe is visible beyond the source; r < r_min (the source
+// and its first layers, which would set the scale) masked; one symmetric scale for every panel, so
+// that the panels compare; the xi_mu arc and the +-theta_mu rays drawn where the point has them.
 void Report::fig06_rho_z_maps() {
   const double F = fmax();
   const auto series = at_force(F);
-  Figure f{6, "fig06_rho_z_maps", "stress response in planes parallel to the force", "", ""};
+  Figure f{6, "fig06_rho_z_maps", "stress response in planes parallel to the force, r^2 sigma_zz / F_app", "", ""};
   std::vector<const Point*> pick = series;
   if (pick.size() > 6) {
     std::vector<const Point*> p6;
@@ -151,54 +156,84 @@ void Report::fig06_rho_z_maps() {
   }
   if (pick.empty()) {
     missing(f, "no point at the largest F_app");
-  } else {
-    std::vector<std::string> files;
-    const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
-    std::string body = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) +
-                       "\nset size ratio -1\n" + diverging_palette +
-                       "unset key\nset autoscale fix\nset xlabel '{/Symbol r} (d)' offset 0,0.5\nset ylabel 'z (d)' offset 1,0\n"
-                       "set yrange [*:*] reverse\nset rmargin 10\nset cblabel '" + zz_label_ + " (k/d)' font ',8' offset -0.5,0\nset cbtics font ',8'\n";
-    double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
-    for (std::size_t k = 0; k < pick.size(); ++k) {
-      const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
-      // mirrored in rho, z downward; rows of the table are rho-major, z ascending
-      std::map<double, std::map<double, double>> grid;
-      for (std::size_t i = 0; i < t.rows(); ++i)
-        if (t["count"][i] > 0) grid[t["z"][i]][t["rho"][i]] = t["sigma_zz"][i];
-      const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-      dat(name, "rho (mirrored) z sigma_zz azimuthal average; " + plain(*pick[k]), [&](std::ostream& o) {
-        std::size_t width = 0;
-        for (const auto& [z, row] : grid) width = std::max(width, row.size());
-        for (const auto& [z, row] : grid) {
-          if (row.size() != width) continue;  // keep a full rectangle
-          for (auto it = row.rbegin(); it != row.rend(); ++it) o << -it->first << " " << z << " " << it->second << "\n";
-          for (const auto& [rho, v] : row) o << rho << " " << z << " " << v << "\n";
-          o << "\n";
-        }
-      });
-      files.push_back(name);
-      // colour range from beyond r_min, so the source's own peak does not hide the response
-      const double rmin = pick[k]->analysis().r_min;
-      double lo = 1e300, hi = -1e300;
-      for (const auto& [z, row] : grid)
-        for (const auto& [rho, v] : row)
-          if (std::hypot(rho, z) > rmin) lo = std::min(lo, v), hi = std::max(hi, v);
-      if (lo > hi) lo = hi = 0;
-      if (k == 0 && !grid.empty() && grid.begin()->second.size() > 1) {
-        const double zspan = grid.rbegin()->first - grid.begin()->first, rspan = 2 * grid.begin()->second.rbegin()->first;
-        if (zspan > 0 && rspan > 0) aspect = std::clamp(zspan / rspan, 0.2, 2.0);
-      }
-      body += "set title " + gq(label(*pick[k])) + " font ',9'\n" + symmetric_cbrange(std::max(std::fabs(lo), std::fabs(hi))) + "plot " +
-              gq(name) + " u 1:2:3 with image\n";
-    }
-    const Point& p0 = *pick[0];
-    f.caption = "Azimuthal average of " + zz_text_ + " about the z axis through the source (rho mirrored, depth "
-                "downward, +z and -z folded), F_app = " + fmt(F) + "; the colour scale of each panel is symmetric about zero (white; red "
-                "above the box mean, blue below) and spans the largest |value| beyond r_min = R_c + " + fmt(setting(p0, "r_min_offset")) + " d = " +
-                fmt(p0.analysis().r_min) + " d (" + plain(p0) + "; the source region saturates)." + profile_bin_text(p0);
-    render(f, 480 * cols, rows * (int(270 * aspect) + 110), body);
-    use(f, files);
+    return;
   }
+  std::vector<std::string> files;
+  const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
+  double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
+  double amax = 0;      // the one colour scale: the largest |r^2 sigma / F_app| beyond r_min over all panels
+  std::vector<std::map<double, std::map<double, double>>> grids;
+  for (std::size_t k = 0; k < pick.size(); ++k) {
+    const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
+    const double rmin = pick[k]->analysis().r_min, Fk = pick[k]->row.apparent_force > 0 ? pick[k]->row.apparent_force : F;
+    std::map<double, std::map<double, double>> grid;  // z -> rho -> value (NaN inside r_min)
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      if (!(t["count"][i] > 0)) continue;
+      const double rho = t["rho"][i], z = t["z"][i], r2 = rho * rho + z * z;
+      const double v = std::sqrt(r2) < rmin ? std::nan("") : r2 * t["sigma_zz"][i] / Fk;
+      grid[z][rho] = v;
+      if (std::isfinite(v)) amax = std::max(amax, std::fabs(v));
+    }
+    if (k == 0 && !grid.empty() && grid.begin()->second.size() > 1) {
+      const double zspan = grid.rbegin()->first - grid.begin()->first, rspan = 2 * grid.begin()->second.rbegin()->first;
+      if (zspan > 0 && rspan > 0) aspect = std::clamp(zspan / rspan, 0.2, 2.0);
+    }
+    grids.push_back(std::move(grid));
+  }
+  std::string body = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + "\nset size ratio -1\n" + diverging_palette +
+                     "unset key\nset autoscale fix\nset xlabel '{/Symbol r} (d)' offset 0,0.5\nset ylabel 'z (d)' offset 1,0\n"
+                     "set yrange [*:*] reverse\nset rmargin 10\nset cblabel 'r^2 " + zz_label_ + " / F_{app} (dimensionless)' font ',8' offset -0.5,0\n"
+                     "set cbtics font ',8'\n" + symmetric_cbrange(amax > 0 ? amax : 1);
+  for (std::size_t k = 0; k < pick.size(); ++k) {
+    const auto& grid = grids[k];
+    const std::string name = f.name + "_" + std::to_string(k) + ".dat";
+    dat(name, "rho (mirrored) z r^2 sigma_zz / F_app (NaN inside r_min) azimuthal average; " + plain(*pick[k]), [&](std::ostream& o) {
+      std::size_t width = 0;
+      for (const auto& [z, row] : grid) width = std::max(width, row.size());
+      for (const auto& [z, row] : grid) {
+        if (row.size() != width) continue;  // keep a full rectangle
+        for (auto it = row.rbegin(); it != row.rend(); ++it) o << -it->first << " " << z << " " << it->second << "\n";
+        for (const auto& [rho, v] : row) o << rho << " " << z << " " << v << "\n";
+        o << "\n";
+      }
+    });
+    files.push_back(name);
+    // the overlay: the r_min circle (the mask's edge), the xi_mu arc and the +-theta_mu rays
+    const AnalysisRecord& a = pick[k]->analysis();
+    const double extent = grid.empty() ? 0 : std::max(grid.rbegin()->first, grid.begin()->second.empty() ? 0.0 : grid.begin()->second.rbegin()->first);
+    const std::string over = f.name + "_" + std::to_string(k) + "_overlay.dat";
+    dat(over, "x z: the r_min circle, then (where the point has them) the xi_mu arc and the +-theta_mu rays, blocks apart; " + plain(*pick[k]),
+        [&](std::ostream& o) {
+          auto arc = [&](double r) {
+            for (int i = 0; i <= 90; ++i) {
+              const double phi = -pi / 2 + pi * i / 90;
+              o << r * std::sin(phi) << " " << r * std::cos(phi) << "\n";
+            }
+            o << "\n\n";
+          };
+          arc(a.r_min);
+          if (a.xi_mu > 0) arc(a.xi_mu);
+          if (a.theta_mu > 0)
+            for (double sgn : {-1.0, 1.0}) {
+              const double t = sgn * a.theta_mu * pi / 180;
+              o << a.r_min * std::sin(t) << " " << a.r_min * std::cos(t) << "\n" << extent * std::sin(t) << " " << extent * std::cos(t) << "\n\n\n";
+            }
+        });
+    files.push_back(over);
+    std::string title = label(*pick[k]);
+    if (a.xi_mu > 0) title += ", {/Symbol x}_{/Symbol m} = " + fmt(a.xi_mu, 3) + " d";
+    body += "set title " + gq(title) + " font ',9'\nplot " + gq(name) + " u 1:2:3 with image, " + gq(over) +
+            " u 1:2 with lines lc rgb 'black' lw 1 dt 2\n";
+  }
+  const Point& p0 = *pick[0];
+  f.caption = "Azimuthal average of " + zz_text_ + " about the z axis through the source, times r^2 / F_app (rho mirrored, depth "
+              "downward, +z and -z folded), F_app = " + fmt(F) + ". A point force's field falls as F/r^2, so this keeps one colour out "
+              "to the box: the twin-peak cone and the single lobe show beyond the source. r < r_min = R_c + " + fmt(setting(p0, "r_min_offset")) +
+              " d = " + fmt(p0.analysis().r_min) + " d (" + plain(p0) + ") is masked (white; its dashed circle), and every panel shares "
+              "one colour scale, symmetric about zero (red above the box mean, blue below), the largest |value| beyond r_min over "
+              "the panels. Dashed: the arc at xi_mu and the rays at +-theta_mu, where the point has them." + profile_bin_text(p0);
+  render(f, 480 * cols, rows * (int(270 * aspect) + 110), body);
+  use(f, files);
 }
 
 }  // namespace greenpack::report_detail
