@@ -40,8 +40,9 @@ import re
 import sys
 
 ESTIMATORS = ["xi_mu", "xi_half", "xi_cross"]
-BOX_FLAG = {"xi_mu": "box_limited", "xi_half": "xi_half_box_limited", "xi_cross": "xi_cross_box_limited"}
-MARK = re.compile(r"<!-- results: (.+?) -->\n.*?<!-- /results -->", re.S)
+BOX_FLAG = {"xi_mu": "box_limited", "xi_half": "xi_half_box_limited", "xi_cross": "xi_cross_box_limited",
+            "theta_mu": "theta_box_limited", "theta_first": "theta_box_limited"}
+MARK = re.compile(r"<!-- results: ([^\n]+?) -->\n.*?<!-- /results -->", re.S)
 CHANGE_LIMIT = 0.01  # the larger box may move a value by this much (relative) below the box limit
 
 
@@ -210,18 +211,16 @@ def t_collapse(results, name):
         row = ["%.3g" % (sum(p["mu_over_force"] for p in grp) / len(grp)), "%s – %s (%d)" % (g(forces[0]), g(forces[-1]), len(forces))]
         for key in ["xi_cross", "xi_mu", "xi_half", "theta_mu", "R_s"]:
             vals = [num(p.get(key)) for p in grp]
-            free = [v for p, v in zip(grp, vals) if key == "R_s" or not p.get(BOX_FLAG.get(key, "box_limited"))]
+            boxed = any(p.get(BOX_FLAG[key]) for p in grp) if key in BOX_FLAG else False
             if max(vals) <= 0:
                 row.append("0")
-            elif not free:
-                row.append("%s – %s (box-limited)" % (g(min(vals)), g(max(vals))))
             else:
-                row.append("%s – %s (%s)" % (g(min(free)), g(max(free)), spread(free)))
+                row.append("%s – %s (%s)%s" % (g(min(vals)), g(max(vals)), spread(vals), "*" if boxed else ""))
         rows.append(row)
     if not rows:
         return "No two points of %s at F_app ≤ %g share an x." % (name, force_max)
-    return ("Each row: the points whose x agree within 5 %%, F_app ≤ %g; per quantity the range over the points that are "
-            "not box-limited and its spread (max − min over the mean).\n\n" % force_max +
+    return ("Each row: the points whose x agree within 5 %%, F_app ≤ %g, all in one box; per quantity the range and its "
+            "spread (max − min over the mean); * some of them box-limited (the same box for all, so they still compare).\n\n" % force_max +
             table(["x", "F_app (points)", "ξ_cross", "ξ_μ", "ξ_half", "θ_μ (°)", "R_s"], rows))
 
 
@@ -231,10 +230,10 @@ def t_at_x(results, name, x):
     rows = []
     for p in sorted(s["points"], key=lambda p: p["force_target"]):
         if num(p.get("mu_over_force")) > 0 and abs(p["mu_over_force"] / x - 1) <= 0.05:
-            rows.append([g(p["force_target"]), g(p["friction"]), g(p["mu_over_force"], 3), length(p, "xi_mu"), length(p, "xi_half"),
+            rows.append([g(p["force_target"]), g(p["friction"]), g(p["mu_over_force"], 3), "%d" % p["particles"], length(p, "xi_mu"), length(p, "xi_half"),
                          length(p, "xi_cross"), "%.1f" % num(p["theta_mu"]), "%.1f" % num(p["theta_first"]), length(p, "R_s"),
                          g(p["slid_contacts"])])
-    return table(["F_app", "μ", "x", "ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "θ_first (°)", "R_s", "slid contacts"], rows)
+    return table(["F_app", "μ", "x", "N", "ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "θ_first (°)", "R_s", "slid contacts"], rows)
 
 
 def points_of(results, names):
