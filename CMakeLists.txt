@@ -37,6 +37,12 @@ install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/greenpack/examp
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)  # beside README.md, as in the repository: its links hold
 install(DIRECTORY results/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/results)  # the record docs/results.md is made from
 install(FILES README.md CHANGELOG.md CITATION.cff LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# the Python package, where Debian's python3 finds it under this prefix (lib/python3.X/dist-packages)
+execute_process(COMMAND /usr/bin/python3 -c "import sys; print('python%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE GP_PYTHON OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE gp_py_rc)
+if(gp_py_rc EQUAL 0)
+  install(DIRECTORY python/greenpack DESTINATION lib/${GP_PYTHON}/dist-packages PATTERN "__pycache__" EXCLUDE)
+endif()
 if(GREENPACK_TESTS)
   enable_testing()
   add_subdirectory(tests)

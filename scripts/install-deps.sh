@@ -4,7 +4,7 @@
 set -euo pipefail
 PKGS=(cmake g++ make ninja-build libfftw3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
       libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox lammps openmpi-bin
-      python3 python3-numpy python3-vtk9 time chromium strace)
+      python3 python3-numpy python3-vtk9 python3-pytest python3-pandas python3-matplotlib time chromium strace)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

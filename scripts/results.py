@@ -30,6 +30,7 @@ Tables:
   boundary SET                 per F_app, the last anisotropic and first isotropic friction
   spans SET                    per F_app, the frictions whose xi_mu spans the domain
   convention SET               the full-shell radial force against the hemisphere F_app
+  csv FILE                     a CSV kept under results/ (FILE relative to it), as a table
   isotropic SET                per F_app, the isotropic points (xi_mu = 0) against Boussinesq and the
                                dilatation reference
 """
@@ -360,8 +361,18 @@ def t_isotropic(results, name):
     return table(["F_app", "isotropic μ (ξ_μ = 0)", "points", "Δ/Δ_B (FWHM over Boussinesq's)", "L2 error against the dilatation reference"], rows)
 
 
+def t_csv(results, path):
+    """a CSV kept under results/ (a small measured table), as it is"""
+    import csv
+    with open(os.path.join(results, path), newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise SystemExit("results.py: %s is empty" % os.path.join(results, path))
+    return table(rows[0], rows[1:])
+
+
 TABLES = {"grid": t_grid, "headline": t_headline, "fits": t_fits, "local": t_local, "collapse": t_collapse, "at-x": t_at_x,
-          "finite-size": t_finite_size, "box-limit": t_box_limit, "boundary": t_boundary, "isotropic": t_isotropic, "spans": t_spans, "convention": t_convention}
+          "finite-size": t_finite_size, "box-limit": t_box_limit, "boundary": t_boundary, "isotropic": t_isotropic, "spans": t_spans, "convention": t_convention, "csv": t_csv}
 
 
 def make(results, spec):

@@ -57,3 +57,6 @@ add_test(NAME TestLabels.EveryTestHasExactlyOneLabel
          COMMAND ${CMAKE_COMMAND} -DTESTS=$<TARGET_FILE:greenpack_tests> -DBUILD=${CMAKE_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_labels.cmake)
 set_tests_properties(TestLabels.EveryTestHasExactlyOneLabel PROPERTIES LABELS unit)
+# the Python package (python/greenpack) against real small runs of this build, by pytest
+add_test(NAME Python.Package COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+set_tests_properties(Python.Package PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "GREENPACK=$<TARGET_FILE:greenpack_cli>")

@@ -130,6 +130,12 @@ TEST(Cli, CmakeInstallPutsTheBinaryExamplesAndDocsInThePrefix) {
   for (auto it = std::sregex_iterator(readme.begin(), readme.end(), link); it != std::sregex_iterator(); ++it, ++links)
     EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/" + (*it)[1].str())) << (*it)[1];
   EXPECT_GE(links, 4);
+  // the Python package lands where Debian's python3 looks under the prefix, and imports from there
+  const test::Cli py = test::run_shell("cd / && PYTHONPATH=$(ls -d '" + prefix + "'/lib/python3.*/dist-packages) /usr/bin/python3 -c "
+                                       "'import greenpack, os; print(greenpack.__version__, os.path.dirname(greenpack.__file__))' 2>&1");
+  EXPECT_EQ(py.rc, 0) << py.out;
+  EXPECT_NE(py.out.find("0.2.0 " + prefix), std::string::npos) << py.out;
+  EXPECT_TRUE(std::filesystem::exists(prefix + "/share/doc/greenpack/results/README.md"));
 }
 
 TEST(Cli, PrintConfigLoadsBackAndDryRunWritesNothing) {
