@@ -21,7 +21,7 @@ void Report::fig17_collapse() {
   const std::vector<Panel> panels = {{"xi_mu", "{/Symbol x}_{/Symbol m} (d)", "{/Symbol a}", "box_limited"},
                                      {"xi_half", "{/Symbol x}_{half} (d)", "{/Symbol a}", "xi_half_box_limited"},
                                      {"xi_cross", "{/Symbol x}_{cross} (d)", "{/Symbol a}", "xi_cross_box_limited"},
-                                     {"theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "{/Symbol b}", "box_limited"},
+                                     {"theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "{/Symbol b}", "theta_box_limited"},
                                      {"R_s", "R_s (d)", "a_R", ""}};
   auto x_of = [](const Point& p) { return p.row.mu_over_force; };
   bool any = false;

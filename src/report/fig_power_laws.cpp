@@ -15,13 +15,13 @@ void Report::fig12_power_laws() {
   const auto& fits = summary_.fits;
   Figure f{12, "fig12_power_laws", "xi and theta against friction: power-law fits per estimator", "", ""};
   struct Panel {
-    std::string key, symbol, ylabel, exponent, greek, box;  // box: the row's box-limited flag of this estimator ("" for angles)
+    std::string key, symbol, ylabel, exponent, greek, box;  // box: the row's box-limited flag of this estimator
   };
   const std::vector<Panel> panels = {{"xi_mu", "xi_mu", "{/Symbol x}_{/Symbol m} (d)", "alpha", "{/Symbol a}", "box_limited"},
                                      {"xi_half", "xi_half", "{/Symbol x}_{half} (d)", "alpha", "{/Symbol a}", "xi_half_box_limited"},
                                      {"xi_cross", "xi_cross", "{/Symbol x}_{cross} (d)", "alpha", "{/Symbol a}", "xi_cross_box_limited"},
-                                     {"theta_mu", "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "beta", "{/Symbol b}", ""},
-                                     {"theta_first", "theta_first", "{/Symbol q}_{first} (degrees)", "beta", "{/Symbol b}", ""}};
+                                     {"theta_mu", "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "beta", "{/Symbol b}", "theta_box_limited"},
+                                     {"theta_first", "theta_first", "{/Symbol q}_{first} (degrees)", "beta", "{/Symbol b}", "theta_box_limited"}};
   const auto& per = summary_.per_force;
   const auto& rules = summary_.rules;
   // the fit KEY of a set of fits (none: not valid)
