@@ -34,13 +34,24 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // every figure 2..16 is there, drawn or explained
   for (int k = 2; k <= 16; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no power-law fit qualifies"), std::string::npos);  // Fig. 12 on 2 mu > 0
+  // the contents link every figure's section, and every section has its link
+  const std::regex section(R"re(<figure id="([^"]+)">)re");
+  int sections = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), section); it != std::sregex_iterator(); ++it, ++sections)
+    EXPECT_NE(html.find("<li><a href=\"#" + (*it)[1].str() + "\">"), std::string::npos) << (*it)[1];
+  EXPECT_GE(sections, 15);
+  // the points' table has a title with units, and an isotropic point (mu = 1) shows no lengths: a dash, not 0
+  EXPECT_NE(html.find("<caption>The points: lengths in d"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>1</td><td>0.01</td>"), std::string::npos);
+  const std::size_t iso = html.find("<tr><td>1</td><td>0.01</td>");
+  if (iso != std::string::npos) EXPECT_NE(html.substr(iso, html.find("</tr>", iso) - iso).find("&mdash;"), std::string::npos);
   // the headline exponents' table: one row for x and one per F_app, each saying why it has no fit here
   EXPECT_NE(html.find("<caption>Headline exponents"), std::string::npos);
   EXPECT_NE(html.find("<td>against mu at F_app = 0.05</td><td>no fit</td>"), std::string::npos) << html.substr(html.find("Headline"), 2000);
   EXPECT_NE(html.find("<td>against x = mu/F_app (F_app &le; 0.05)</td>"), std::string::npos);
   EXPECT_EQ(html.find("{/Symbol"), std::string::npos) << "gnuplot markup in the page's text";
   // every referenced file exists and is not empty
-  const std::regex ref(R"((?:src|href)=\"([^\"]+)\")");
+  const std::regex ref(R"((?:src|href)=\"([^\"#][^\"]*)\")");  // files; the contents' #anchors are checked above
   std::set<std::string> refs;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator(); ++it) refs.insert((*it)[1]);
   int images = 0;

@@ -203,15 +203,33 @@ ReportResult Report::write_index() {
        "img{max-width:100%}figcaption{font-size:0.95em}.missing{color:#a33}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;font-size:0.85em}"
        ".paper{font-weight:bold}code{background:#f4f4f4}</style>\n</head><body>\n<h1>greenpack report</h1>\n";
   write_header(h);
-  h << "<table><tr><th>mu</th><th>F_app target</th><th>F_app</th><th>x = mu/F_app</th><th>response</th><th>xi_mu (d)</th><th>theta_mu (deg)</th><th>Delta/Delta_B</th></tr>\n";
+  // the points: a title and units, "&mdash;" where a length or angle does not exist (an isotropic
+  // response has no crossover), box-limited values marked
+  h << "<table><caption>The points: lengths in d, F_app in k d, angles in degrees; &mdash;: isotropic from r_min on (no cone, "
+       "no crossover); *: box-limited (a box 8&times; larger would move it by more than 1 %); spans: the cone reaches the scan limit</caption>\n"
+       "<tr><th>mu</th><th>F_app target</th><th>F_app</th><th>x = mu/F_app</th><th>response</th><th>xi_mu (d)</th><th>xi_cross (d)</th>"
+       "<th>theta_mu (deg)</th><th>R_s (d)</th><th>Delta/Delta_B</th></tr>\n";
   for (const auto& p : points_) {
     auto cell = [](double v) { return std::isfinite(v) ? fmt(v, 4) : std::string("&ndash;"); };
+    const bool isotropic = p.row.xi_mu == 0;
+    auto length = [&](double v, const char* flag) {
+      if (isotropic) return std::string("&mdash;");
+      return cell(v) + (row_flag(p, flag) ? "*" : "");
+    };
     h << "<tr><td>" << fmt(p.mu) << "</td><td>" << fmt(p.force) << "</td><td>" << cell(p.row.apparent_force) << "</td><td>"
       << cell(p.row.mu_over_force) << (p.row.in_collapse_window.value_or(true) ? "" : " (outside the collapse window)") << "</td><td>"
-      << (p.row.response ? html_escape(*p.row.response) : "") << (p.row.spans_domain.value_or(false) ? " (spans the domain)" : "")
-      << "</td><td>" << cell(p.row.xi_mu) << "</td><td>" << cell(p.row.theta_mu) << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
+      << (p.row.response ? html_escape(*p.row.response) : "") << "</td><td>"
+      << (p.row.spans_domain.value_or(false) ? "spans (" + cell(p.row.xi_mu) + ")" : length(p.row.xi_mu, "box_limited")) << "</td><td>"
+      << length(p.row.xi_cross, "xi_cross_box_limited") << "</td><td>" << length(p.row.theta_mu, "theta_box_limited") << "</td><td>"
+      << cell(p.row.R_s) << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
   }
   h << "</table>\n";
+  // the contents: every figure by its heading, drawn or not
+  h << "<nav><h2>Figures</h2><ul class=\"toc\">\n";
+  for (const auto& f : figures_)
+    h << "<li><a href=\"#" << html_escape(f.name) << "\">Figure " << f.number << ": " << html_escape(f.title) << "</a>"
+      << (f.missing.empty() ? "" : " (not drawn)") << "</li>\n";
+  h << "</ul></nav>\n";
   write_headline(h);
   ReportResult res;
   for (const auto& f : figures_) {
