@@ -11,38 +11,65 @@
 
 namespace greenpack::report_detail {
 
+// Fig. 9: each radial layer normalised by its own largest |sigma| over theta, so the direction of
+// the largest stress shows at every distance whatever the 1/r^2 fall-off; r < r_min masked;
+// theta_max(r) of the layers, the anisotropic zone and xi_mu drawn over it.
 void Report::fig09_angular_scan() {
   const Point* scan = scan_point();
   Figure f{9, "fig09_angular_scan", "scanning the response over angle and radius", "", ""};
-  if (!scan) {
-    missing(f, "no point at the largest F_app");
-  } else {
-    const CsvTable t = read_csv((scan->dir / "analysis" / "angular_scan.csv").string());
-    const double limit = scan->analysis().scan_limit;
-    double amax = 0;  // the symmetric colour range
-    const std::string name = dat(f.name + ".dat", "theta r r^2 sigma_zz; " + plain(*scan), [&](std::ostream& o) {
-      double last = -1;
-      for (std::size_t i = 0; i < t.rows(); ++i) {
-        if (t["r"][i] > limit) break;
-        if (t["r"][i] != last && last >= 0) o << "\n";
-        last = t["r"][i];
-        const double v = t["sigma_zz"][i];
-        const double w = std::isnan(v) ? 0.0 : v * t["r"][i] * t["r"][i];
-        amax = std::max(amax, std::fabs(w));
-        o << t["theta"][i] << " " << t["r"][i] << " " << w << "\n";
-      }
-    });
-    const std::string body = std::string(diverging_palette) + symmetric_cbrange(amax) + "set autoscale fix\n"
-                             "set xlabel '{/Symbol q} (degrees, signed by x)'\nset ylabel 'r (d)'\n"
-                             "set rmargin 12\nset cblabel 'r^2 (" + zz_label_ + ") (k d)'\nset title " + gq(label(*scan)) +
-                             "\nset arrow from 0,graph 0 to 0,graph 1 nohead dt 2 lc rgb 'black' front\n"
-                             "plot " + gq(name) + " u 1:2:3 with image notitle";
-    f.caption = zz_text_ + " at (r, theta) in " + fmt(setting(*scan, "shell_width")) + " d radial layers and " + fmt(setting(*scan, "angle_bin")) +
-                " degree bins, times r^2 to show the direction of the largest stress at every distance (colour scale symmetric about "
-                "zero, white; red above the box mean, blue below); dashed: the isotropic direction theta = 0. " + plain(*scan) + ".";
-    render(f, 760, 560, body);
-    use(f, {name});
-  }
+  if (!scan) return missing(f, "no point at the largest F_app");
+  const CsvTable t = read_csv((scan->dir / "analysis" / "angular_scan.csv").string());
+  const AnalysisRecord& a = scan->analysis();
+  const double limit = a.scan_limit, rmin = a.r_min;
+  // the layers' largest |sigma| over theta, by r
+  std::map<double, double> peak;
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    if (std::isfinite(t["sigma_zz"][i])) peak[t["r"][i]] = std::max(peak[t["r"][i]], std::fabs(t["sigma_zz"][i]));
+  const std::string name = dat(f.name + ".dat", "theta r sigma_zz / (its layer's largest |sigma_zz| over theta), NaN below r_min; " + plain(*scan),
+                               [&](std::ostream& o) {
+                                 double last = -1;
+                                 for (std::size_t i = 0; i < t.rows(); ++i) {
+                                   const double r = t["r"][i];
+                                   if (r > limit) break;
+                                   if (r != last && last >= 0) o << "\n";
+                                   last = r;
+                                   const double v = t["sigma_zz"][i], m = peak[r];
+                                   const double w = r < rmin || !std::isfinite(v) || !(m > 0) ? std::nan("") : v / m;
+                                   o << t["theta"][i] << " " << r << " " << w << "\n";
+                                 }
+                               });
+  // theta_max(r) on both sides, for the layers of the anisotropic zone (in_zone) and the others
+  const CsvTable sh = read_csv((scan->dir / "analysis" / "shells.csv").string());
+  const std::string peaks = dat(f.name + "_peaks.dat", "r theta_left theta_right in_zone anisotropic (the scanned layers of shells.csv); " + plain(*scan),
+                                [&](std::ostream& o) {
+                                  for (std::size_t i = 0; i < sh.rows(); ++i)
+                                    if (std::isfinite(sh["theta_left"][i]))
+                                      o << sh["r"][i] << " " << sh["theta_left"][i] << " " << sh["theta_right"][i] << " " << sh["in_zone"][i] << " "
+                                        << sh["anisotropic"][i] << "\n";
+                                });
+  std::string marks = "set arrow from 0,graph 0 to 0,graph 1 nohead dt 2 lc rgb 'black' front\n";
+  if (a.xi_mu > 0)
+    marks += "set arrow from graph 0, first " + fmt(a.xi_mu, 6) + " to graph 1, first " + fmt(a.xi_mu, 6) + " nohead lw 2 lc rgb '#009e73' front\n"
+             "set label " + gq("{/Symbol x}_{/Symbol m} = " + fmt(a.xi_mu, 3) + " d") + " at graph 0.02, first " + fmt(a.xi_mu, 6) +
+             " offset 0,0.6 front tc rgb '#009e73' font ',9'\n";
+  const std::string body = std::string(diverging_palette) + symmetric_cbrange(1) + "set autoscale fix\n"
+                           "set xlabel '{/Symbol q} (degrees, signed by x)'\nset ylabel 'r (d)'\n"
+                           "set rmargin 12\nset cblabel '" + zz_label_ + " / max_{/Symbol q} |" + zz_label_ + "| of its layer (dimensionless)'\n"
+                           "set title " + gq(label(*scan)) + "\nset key bottom left font ',8' opaque box\n" + marks +
+                           "plot " + gq(name) + " u 1:2:3 with image notitle, " +
+                           gq(peaks) + " u ($4 > 0 ? $2 : 1/0):1 w p pt 7 ps 0.6 lc rgb 'black' t '{/Symbol q}_{max}(r), anisotropic zone', " +
+                           gq(peaks) + " u ($4 > 0 ? $3 : 1/0):1 w p pt 7 ps 0.6 lc rgb 'black' notitle, " +
+                           gq(peaks) + " u ($4 > 0 ? 1/0 : $2):1 w p pt 6 ps 0.6 lc rgb '#555555' t '{/Symbol q}_{max}(r), other layers', " +
+                           gq(peaks) + " u ($4 > 0 ? 1/0 : $3):1 w p pt 6 ps 0.6 lc rgb '#555555' notitle";
+  f.caption = zz_text_ + " at (r, theta) in " + fmt(setting(*scan, "shell_width")) + " d radial layers and " + fmt(setting(*scan, "angle_bin")) +
+              " degree bins, each layer divided by its own largest |value| over theta, so that the direction of the largest stress shows at "
+              "every distance (colour scale symmetric about zero: red above the box mean, blue below). Below r_min = " + fmt(rmin) +
+              " d (the source) nothing is drawn. Dots: the peak directions theta_max(r) on both sides, filled for the layers of the anisotropic "
+              "zone, open for the others; dashed: the isotropic direction theta = 0" +
+              (a.xi_mu > 0 ? "; green: xi_mu = " + fmt(a.xi_mu) + " d, where the zone ends" : std::string("; the response is isotropic: no zone")) +
+              ". " + plain(*scan) + ".";
+  render(f, 760, 560, body);
+  use(f, {name, peaks});
 }
 
 void Report::fig10_theta_profile() {
