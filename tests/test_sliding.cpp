@@ -329,6 +329,45 @@ TEST(Sliding, RecordOfKnownContacts) {
   EXPECT_NEAR(t.R_s50, 5.0, 1e-12);
 }
 
+// The tangential-force changes: per final contact against the same pair before (either
+// orientation: the force on the lower id), NaN for a pair the perturbation closed; per shell the
+// mean change, and the mean and largest change over the background normal force.
+TEST(Sliding, TangentialChangeAgainstTheBackgroundNormalForce) {
+  const Box box{20.0};
+  const Vec3 c0{10.0, 10.0, 10.0};
+  // a contact along x at midpoint m with normal force fn (x) and tangential force ft (y, z), on i from j
+  auto contact = [](std::int64_t a, std::int64_t b, Vec3 m, double fn, Vec3 ft) {
+    return ContactRecord{a, b, m + Vec3{0.495, 0, 0}, m - Vec3{0.495, 0, 0}, Vec3{fn, 0, 0} + ft, Vec3{fn, 0, 0}, false};
+  };
+  const std::vector<ContactRecord> initial = {contact(0, 1, c0 + Vec3{1.2, 0, 0}, 0.01, {0, 1e-4, 0}),
+                                              contact(2, 3, c0 + Vec3{0, 1.3, 0}, 0.02, {}),
+                                              contact(4, 5, c0 + Vec3{0, 0, 3.7}, 0.01, {})};
+  const std::vector<ContactRecord> final_state = {
+      contact(1, 0, c0 + Vec3{1.2, 0, 0}, -0.011, {0, -4e-4, 0}),  // (0, 1) reversed: on 0 the tangential force is +4e-4 y
+      contact(2, 3, c0 + Vec3{0, 1.3, 0}, 0.02, {0, 3e-4, 4e-4}),  // |dF_t| = 5e-4, over 0.02
+      contact(4, 5, c0 + Vec3{0, 0, 3.7}, 0.01, {0, 0, 2e-4}),
+      contact(6, 7, c0 + Vec3{0, 0, 3.8}, 0.01, {0, 0, 9e-4}),     // closed by the perturbation: no change counted
+  };
+  const SlidingRecord r = sliding_record(initial, final_state, c0, box, true);
+  ASSERT_EQ(r.tangential_change.size(), 4u);
+  EXPECT_NEAR(r.tangential_change[0], 3e-4, 1e-9) << "the same pair in the other orientation (held as float)";
+  EXPECT_NEAR(r.normal_initial[0], 0.01, 1e-9);
+  EXPECT_NEAR(r.tangential_change[1], 5e-4, 1e-9);
+  EXPECT_TRUE(std::isnan(r.tangential_change[3]));
+  std::vector<double> dt, q, qmax;
+  tangential_change_per_shell(r, {1.25, 3.75, 8.25}, 0.5, &dt, &q, &qmax);
+  EXPECT_NEAR(dt[0], 4e-4, 1e-9);                   // 3e-4 and 5e-4
+  EXPECT_NEAR(q[0], 0.5 * (0.03 + 0.025), 1e-7);    // 3e-4 / 0.01 and 5e-4 / 0.02
+  EXPECT_NEAR(qmax[0], 0.03, 1e-7);
+  EXPECT_NEAR(dt[1], 2e-4, 1e-9);                   // the closed pair at 3.8 is left out
+  EXPECT_TRUE(std::isnan(dt[2])) << "no contact in the shell";
+  // without forces asked for, nothing is held and the columns are NaN
+  const SlidingRecord plain = sliding_record(initial, final_state, c0, box);
+  EXPECT_TRUE(plain.tangential_change.empty());
+  tangential_change_per_shell(plain, {1.25}, 0.5, &dt, &q, &qmax);
+  EXPECT_TRUE(std::isnan(dt[0]) && std::isnan(q[0]) && std::isnan(qmax[0]));
+}
+
 namespace {
 
 ProtocolParams point(double mu, double s, int threads) {

@@ -33,8 +33,29 @@ std::size_t count_missing(const std::vector<Pair>& a, const std::vector<Pair>& b
 
 }  // namespace
 
-SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box) {
+namespace {
+
+// a contact's tangential force and normal magnitude, oriented from the lower id to the higher
+struct PairForce {
+  Pair pair;
+  double ft[3];
+  float fn;
+};
+PairForce pair_force(const ContactRecord& c) {
+  const double s = c.id_i < c.id_j ? 1.0 : -1.0;  // the force on the lower id from the higher
+  const Vec3 t = (c.force - c.normal_force) * s;
+  return {{std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)}, {t.x, t.y, t.z}, float(norm(c.normal_force))};
+}
+
+}  // namespace
+
+SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box, bool with_forces) {
   SlidingRecord r;
+  std::vector<PairForce> before;
+  if (with_forces) {
+    initial([&](const ContactRecord& c) { before.push_back(pair_force(c)); });
+    std::sort(before.begin(), before.end(), [](const PairForce& a, const PairForce& b) { return a.pair < b.pair; });
+  }
   {
     const std::vector<Pair> a = sorted_pairs(initial, &r.contacts_initial), b = sorted_pairs(final_state, &r.contacts_final);
     r.opened = count_missing(a, b);
@@ -49,6 +70,19 @@ SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& 
     r.radius.push_back(d);
     r.slid_flag.push_back(c.slid ? 1 : 0);
     if (c.slid) r.slid_radius.push_back(d);
+    if (with_forces) {
+      const PairForce now = pair_force(c);
+      const auto it = std::lower_bound(before.begin(), before.end(), now.pair, [](const PairForce& a, const Pair& p) { return a.pair < p; });
+      const bool found = it != before.end() && it->pair == now.pair;
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      float dt = nan;
+      if (found) {
+        const double a = now.ft[0] - it->ft[0], b = now.ft[1] - it->ft[1], e = now.ft[2] - it->ft[2];
+        dt = float(std::sqrt(a * a + b * b + e * e));
+      }
+      r.tangential_change.push_back(dt);
+      r.normal_initial.push_back(found ? it->fn : nan);
+    }
   });
   std::sort(r.slid_radius.begin(), r.slid_radius.end());
   r.slid = r.slid_radius.size();
@@ -87,5 +121,36 @@ std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<doub
   return out;
 }
 
+
+void tangential_change_per_shell(const SlidingRecord& r, const std::vector<double>& shell_centres, double width,
+                                 std::vector<double>* tangential_change, std::vector<double>* over_normal,
+                                 std::vector<double>* over_normal_max) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  tangential_change->assign(shell_centres.size(), nan);
+  over_normal->assign(shell_centres.size(), nan);
+  over_normal_max->assign(shell_centres.size(), nan);
+  if (r.tangential_change.size() != r.radius.size()) return;  // no forces recorded
+  // sums per shell index floor(radius / width), as slid_fraction and the angular scan bin
+  std::vector<double> sum_t, sum_q, max_q;
+  std::vector<std::size_t> n_t, n_q;
+  const double longest = 1e9 * width;
+  for (std::size_t k = 0; k < r.radius.size(); ++k) {
+    const double dt = r.tangential_change[k];
+    if (!std::isfinite(dt) || !(r.radius[k] >= 0 && r.radius[k] < longest)) continue;
+    const std::size_t i = std::size_t(r.radius[k] / width);
+    if (i >= n_t.size()) sum_t.resize(i + 1, 0.0), sum_q.resize(i + 1, 0.0), max_q.resize(i + 1, 0.0), n_t.resize(i + 1, 0), n_q.resize(i + 1, 0);
+    sum_t[i] += dt, ++n_t[i];
+    if (r.normal_initial[k] > 0) {
+      const double q = dt / r.normal_initial[k];
+      sum_q[i] += q, ++n_q[i], max_q[i] = std::max(max_q[i], q);
+    }
+  }
+  for (std::size_t s = 0; s < shell_centres.size(); ++s) {
+    const long i = std::lround(shell_centres[s] / width - 0.5);
+    if (i < 0 || std::size_t(i) >= n_t.size()) continue;
+    if (n_t[std::size_t(i)]) (*tangential_change)[s] = sum_t[std::size_t(i)] / double(n_t[std::size_t(i)]);
+    if (n_q[std::size_t(i)]) (*over_normal)[s] = sum_q[std::size_t(i)] / double(n_q[std::size_t(i)]), (*over_normal_max)[s] = max_q[std::size_t(i)];
+  }
+}
 
 }  // namespace greenpack

@@ -31,12 +31,20 @@ struct SlidingRecord {
   std::vector<double> radius;           // per final contact (list order): midpoint distance from c0
   std::vector<std::uint8_t> slid_flag;  // per final contact
   std::vector<double> slid_radius;      // radii of the slid contacts, ascending
+  // with_forces only, per final contact (list order): |F_t,final - F_t,initial|, the change of its
+  // tangential force, and |F_n,initial|, its background normal force (both NaN for a contact the
+  // perturbation closed). Empty otherwise.
+  std::vector<float> tangential_change, normal_initial;
 };
 
-SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box);
+// WITH_FORCES: also the tangential-force change of every contact against its background normal
+// force (the sliding mechanism: a contact slides where the change reaches mu times it), at the
+// cost of holding the initial state's forces by pair (44 bytes a contact).
+SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box,
+                             bool with_forces = false);
 inline SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
-                                    Vec3 c0, const Box& box) {
-  return sliding_record(source_of(initial), source_of(final_state), c0, box);
+                                    Vec3 c0, const Box& box, bool with_forces = false) {
+  return sliding_record(source_of(initial), source_of(final_state), c0, box, with_forces);
 }
 
 // The smallest radius within which at least num/den of the slid contacts lie (NaN if none slid).
@@ -46,5 +54,13 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 // (the angular scan's layers: centres (i + 1/2) w), slid contacts over the
 // final contacts whose midpoint lies in it; NaN for a shell without contacts.
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width);
+
+// Per radial shell as above, over the final contacts that existed initially: the mean of
+// |dF_t| (TANGENTIAL_CHANGE), and the mean and the largest of |dF_t| / |F_n,initial| (OVER_NORMAL,
+// OVER_NORMAL_MAX; a contact sliding from rest reaches mu). NaN for a shell without such
+// contacts, or without forces recorded.
+void tangential_change_per_shell(const SlidingRecord& r, const std::vector<double>& shell_centres, double width,
+                                 std::vector<double>* tangential_change, std::vector<double>* over_normal,
+                                 std::vector<double>* over_normal_max);
 
 }  // namespace greenpack

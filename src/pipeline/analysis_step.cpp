@@ -179,6 +179,12 @@ void write_scan_tables(AnalysisTables& t, const AnalysisResult& r, const Analysi
     for (std::size_t k = 0; k < shell_columns.size(); ++k) cols.push_back({shell_columns[k].first, &c[k]});
     const std::vector<double> slid = sliding ? slid_fraction(*sliding, c[0], p.shell_width) : std::vector<double>(c[0].size(), NAN);
     cols.push_back({"slid_fraction", &slid});
+    std::vector<double> dft, dft_fn, dft_fn_max;
+    if (sliding) tangential_change_per_shell(*sliding, c[0], p.shell_width, &dft, &dft_fn, &dft_fn_max);
+    else dft.assign(c[0].size(), NAN), dft_fn.assign(c[0].size(), NAN), dft_fn_max.assign(c[0].size(), NAN);
+    cols.push_back({"tangential_change", &dft});
+    cols.push_back({"tangential_over_normal", &dft_fn});
+    cols.push_back({"tangential_over_normal_max", &dft_fn_max});
     std::vector<double> dil(c[0].size(), NAN);
     if (dref.available)
       for (std::size_t k = 0; k < dil.size() && k < dref.shells.l2.size(); ++k) dil[k] = dref.shells.l2[k];
@@ -187,6 +193,9 @@ void write_scan_tables(AnalysisTables& t, const AnalysisResult& r, const Analysi
         "D/tolerance, D/sigma(r, theta_max), the anisotropic zone, and sigma(r, theta_mu) along the fixed direction theta_mu "
         "(0 if isotropic) with D_theta_mu = sigma(r, theta_mu) - sigma(r, 0) and its tolerance; "
         "slid_fraction: slid / all final contacts with their branch midpoint in the layer; "
+        "tangential_change: the mean over the layer's contacts that existed before of |F_t,final - F_t,initial| (k d), and "
+        "tangential_over_normal the mean of that over |F_n,initial| (a contact sliding from rest reaches mu) and "
+        "tangential_over_normal_max its largest value in the layer, NaN without the contact forces; "
         "dilatation_l2: relative L2 error of sigma_zz - <sigma_zz> against the parameter-free dilatation reference "
         "over the layer's nodes (NaN without a reference)", cols);
     csv("angular_profile_mean.csv", "angular profile averaged over the anisotropic zone (zeros if isotropic)",

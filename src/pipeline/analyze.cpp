@@ -175,7 +175,7 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::stri
       if (!same_number(b, j.box_length))
         throw Error(run_dir + ": " + name + " has the box length " + shortest_decimal(b) + ", run.json's box_length is " +
                     shortest_decimal(j.box_length) + ": the files are of different runs, or one was edited");
-    if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box);
+    if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box, true);
   }
   AnalysisInput in{grid, sigma_zz, {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
   in.unperturbed_stress = j.background_stress;

@@ -161,7 +161,8 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
     out.cg_record = coarse_grain_step({{&fin, +1.0}, {&ini, -1.0}}, r.box, cg, dir.string(), "response", &field, fp.symmetry);
   }
   out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.sliding = sliding_record(r.initial.contact_source(), r.final_state.contact_source(), c0, r.box);
+  // the per-contact force changes too when the run keeps its contact lists (their memory is then spent anyway)
+  out.sliding = sliding_record(r.initial.contact_source(), r.final_state.contact_source(), c0, r.box, cfg.output.contacts);
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force};
     ain.unperturbed_stress = r.background_stress_zz();
