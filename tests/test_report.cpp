@@ -34,6 +34,10 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // every figure 2..16 is there, drawn or explained
   for (int k = 2; k <= 16; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no power-law fit qualifies"), std::string::npos);  // Fig. 12 on 2 mu > 0
+  // Fig. 18, the mechanism, is drawn from the points' kept contact lists (output.contacts = true by default)
+  const std::size_t f18 = html.find("<h2>Figure 18:");
+  ASSERT_NE(f18, std::string::npos);
+  EXPECT_EQ(html.substr(f18, html.find("</figure>", f18) - f18).find("Not drawn"), std::string::npos) << html.substr(f18, 600);
   // the contents link every figure's section, and every section has its link
   const std::regex section(R"re(<figure id="([^"]+)">)re");
   int sections = 0;

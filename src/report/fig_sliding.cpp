@@ -261,4 +261,65 @@ void Report::fig16_slid_fraction() {
   }
 }
 
+// Fig. 18 (not in the paper): the mechanism. Per layer, the contacts' tangential-force change
+// times r^3 / F_app (flat where it falls as a dilatation's r^-3), and the largest change over the
+// background normal force in units of mu (sliding where it nears 1), with R_s marked: from the
+// shells.csv columns that runs with their contact lists have.
+void Report::fig18_mechanism() {
+  Figure f{18, "fig18_mechanism", "the mechanism: the contacts' tangential-force change against the distance (not in the paper)", "", ""};
+  struct Series {
+    const Point* p;
+    std::vector<double> r, scaled, ratio;
+  };
+  std::vector<Series> all;
+  for (const auto& p : points_) {
+    const fs::path file = p.dir / "analysis" / "shells.csv";
+    if (!fs::exists(file) || !(p.mu > 0)) continue;
+    const CsvTable t = read_csv(file.string());
+    if (std::find(t.names.begin(), t.names.end(), "tangential_over_normal_max") == t.names.end()) continue;
+    Series s{&p, {}, {}, {}};
+    const double F = p.row.apparent_force;
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (std::isfinite(t["tangential_change"][i]) && F > 0) {
+        const double r = t["r"][i];
+        s.r.push_back(r), s.scaled.push_back(t["tangential_change"][i] * r * r * r / F), s.ratio.push_back(t["tangential_over_normal_max"][i] / p.mu);
+      }
+    if (!s.r.empty()) all.push_back(std::move(s));
+  }
+  if (all.empty())
+    return missing(f, "no point with mu > 0 has the contacts' force changes (shells.csv's tangential_change: a run keeps them with "
+                      "output.contacts = true, or greenpack analyze finds its contact lists)");
+  if (all.size() > 6) {  // six spread over the list, as Fig. 6 picks
+    std::vector<Series> six;
+    for (std::size_t k = 0; k < 6; ++k) six.push_back(all[k * (all.size() - 1) / 5]);
+    all = std::move(six);
+  }
+  std::vector<std::string> files;
+  std::string left = "set xlabel 'r (d)'\nset ylabel '|{/Symbol D}F_t| r^3 / F_{app} (d^3)'\nset logscale y\nset key bottom right box opaque font ',8'\nplot ";
+  std::string right = "unset logscale y\nunset key\nset xlabel 'r (d)'\nset ylabel 'max |{/Symbol D}F_t| / (|F_n| {/Symbol m}) (dimensionless)'\n"
+                      "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb 'black'\nplot ";
+  std::string marks;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Series& s = all[k];
+    const std::string name = dat(f.name + "_" + std::to_string(k) + ".dat", "r |dF_t| r^3/F_app max(|dF_t|/|F_n,initial|)/mu per layer; " + plain(*s.p),
+                                 [&](std::ostream& o) {
+                                   for (std::size_t i = 0; i < s.r.size(); ++i) o << s.r[i] << " " << nan_or(s.scaled[i]) << " " << nan_or(s.ratio[i]) << "\n";
+                                 });
+    files.push_back(name);
+    const std::string t = gq(label(*s.p) + (std::isfinite(s.p->row.R_s) ? ", R_s = " + fmt(s.p->row.R_s) + " d" : ""));
+    left += std::string(k ? ", " : "") + gq(name) + " u 1:2 w lp pt 7 ps 0.4" + series_colour(k) + " t " + t;
+    right += std::string(k ? ", " : "") + gq(name) + " u 1:3 w lp pt 7 ps 0.4" + series_colour(k) + " notitle";
+    if (std::isfinite(s.p->row.R_s))
+      marks += "set arrow from " + fmt(s.p->row.R_s, 6) + ", graph 0 to " + fmt(s.p->row.R_s, 6) + ", graph 1 nohead dt 3" + series_colour(k) + "\n";
+  }
+  const std::string body = "set multiplot layout 1,2\n" + marks + left + "\n" + right + "\nunset multiplot\n";
+  f.caption = "Per radial layer (binned by the contacts' branch midpoints, as the slid fraction), over the contacts that existed before "
+              "the perturbation. Left: their mean tangential-force change |dF_t| times r^3 / F_app, flat where the change falls as r^-3 "
+              "(a centre of dilatation; a point force's would fall as r^-2). Right: the largest |dF_t| / |F_n,initial| of the layer in "
+              "units of mu; a contact sliding from rest reaches 1 (dashed). Dotted: each point's R_s, the radius holding 90 % of the "
+              "slid contacts. " + std::to_string(all.size()) + " point(s) with the contacts' force changes.";
+  render(f, 1100, 460, body);
+  use(f, files);
+}
+
 }  // namespace greenpack::report_detail

@@ -281,6 +281,7 @@ ReportResult Report::build() {
   fig15_xi_vs_sliding_radius();
   fig16_slid_fraction();
   fig17_collapse();
+  fig18_mechanism();
   return write_index();
 }
 

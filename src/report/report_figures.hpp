@@ -125,6 +125,7 @@ class Report {
   void fig15_xi_vs_sliding_radius();
   void fig16_slid_fraction();
   void fig17_collapse();
+  void fig18_mechanism();
   ReportResult write_index();
   void write_header(std::ostream& h) const;  // N, versions, date, the configuration, the sweep's name
   void write_headline(std::ostream& h) const;  // the headline exponents of a sweep (none for one run)
