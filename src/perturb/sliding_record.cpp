@@ -20,6 +20,22 @@ std::vector<Pair> sorted_pairs(const ContactSource& cs, std::size_t* count) {
   return out;
 }
 
+// The radial shells of slid_fraction and tangential_change_per_shell, as the angular scan bins:
+// index floor(radius / width). A radius is a minimum-image distance (at most the half diagonal);
+// the guard keeps a corrupt one from becoming an index beyond any vector (false: no shell).
+bool shell_of(double radius, double width, std::size_t* index) {
+  if (!(radius >= 0 && radius < 1e9 * width)) return false;
+  *index = std::size_t(radius / width);
+  return true;
+}
+// the index whose centre is (i + 1/2) w, if a table of COUNT shells has it
+bool shell_at_centre(double centre, double width, std::size_t count, std::size_t* index) {
+  const long i = std::lround(centre / width - 0.5);
+  if (i < 0 || std::size_t(i) >= count) return false;
+  *index = std::size_t(i);
+  return true;
+}
+
 // pairs of a not in b (both sorted, unique)
 std::size_t count_missing(const std::vector<Pair>& a, const std::vector<Pair>& b) {
   std::size_t n = 0;
@@ -101,12 +117,9 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width) {
   // contacts and slid contacts per shell index floor(radius / width), as the angular scan bins
   std::vector<std::size_t> all, slid;
-  // a radius is a minimum-image distance (at most the half diagonal); the guard keeps a corrupt
-  // one from becoming an index beyond any vector
-  const double longest = 1e9 * width;
+  std::size_t i = 0;
   for (std::size_t k = 0; k < r.radius.size(); ++k) {
-    if (!(r.radius[k] >= 0 && r.radius[k] < longest)) continue;
-    const std::size_t i = std::size_t(r.radius[k] / width);
+    if (!shell_of(r.radius[k], width, &i)) continue;
     if (i >= all.size()) all.resize(i + 1, 0), slid.resize(i + 1, 0);
     ++all[i];
     slid[i] += r.slid_flag[k];
@@ -114,9 +127,8 @@ std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<doub
   std::vector<double> out;
   out.reserve(shell_centres.size());
   for (double centre : shell_centres) {
-    const long i = std::lround(centre / width - 0.5);  // the index whose centre is (i + 1/2) w
-    const bool any = i >= 0 && std::size_t(i) < all.size() && all[std::size_t(i)] > 0;
-    out.push_back(any ? double(slid[std::size_t(i)]) / double(all[std::size_t(i)]) : std::numeric_limits<double>::quiet_NaN());
+    const bool any = shell_at_centre(centre, width, all.size(), &i) && all[i] > 0;
+    out.push_back(any ? double(slid[i]) / double(all[i]) : std::numeric_limits<double>::quiet_NaN());
   }
   return out;
 }
@@ -130,14 +142,12 @@ void tangential_change_per_shell(const SlidingRecord& r, const std::vector<doubl
   over_normal->assign(shell_centres.size(), nan);
   over_normal_max->assign(shell_centres.size(), nan);
   if (r.tangential_change.size() != r.radius.size()) return;  // no forces recorded
-  // sums per shell index floor(radius / width), as slid_fraction and the angular scan bin
   std::vector<double> sum_t, sum_q, max_q;
   std::vector<std::size_t> n_t, n_q;
-  const double longest = 1e9 * width;
+  std::size_t i = 0;
   for (std::size_t k = 0; k < r.radius.size(); ++k) {
     const double dt = r.tangential_change[k];
-    if (!std::isfinite(dt) || !(r.radius[k] >= 0 && r.radius[k] < longest)) continue;
-    const std::size_t i = std::size_t(r.radius[k] / width);
+    if (!std::isfinite(dt) || !shell_of(r.radius[k], width, &i)) continue;
     if (i >= n_t.size()) sum_t.resize(i + 1, 0.0), sum_q.resize(i + 1, 0.0), max_q.resize(i + 1, 0.0), n_t.resize(i + 1, 0), n_q.resize(i + 1, 0);
     sum_t[i] += dt, ++n_t[i];
     if (r.normal_initial[k] > 0) {
@@ -146,10 +156,9 @@ void tangential_change_per_shell(const SlidingRecord& r, const std::vector<doubl
     }
   }
   for (std::size_t s = 0; s < shell_centres.size(); ++s) {
-    const long i = std::lround(shell_centres[s] / width - 0.5);
-    if (i < 0 || std::size_t(i) >= n_t.size()) continue;
-    if (n_t[std::size_t(i)]) (*tangential_change)[s] = sum_t[std::size_t(i)] / double(n_t[std::size_t(i)]);
-    if (n_q[std::size_t(i)]) (*over_normal)[s] = sum_q[std::size_t(i)] / double(n_q[std::size_t(i)]), (*over_normal_max)[s] = max_q[std::size_t(i)];
+    if (!shell_at_centre(shell_centres[s], width, n_t.size(), &i)) continue;
+    if (n_t[i]) (*tangential_change)[s] = sum_t[i] / double(n_t[i]);
+    if (n_q[i]) (*over_normal)[s] = sum_q[i] / double(n_q[i]), (*over_normal_max)[s] = max_q[i];
   }
 }
 

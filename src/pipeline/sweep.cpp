@@ -412,22 +412,21 @@ int combine_command(const std::vector<std::string>& inputs, const std::string& o
     if (!fs::exists(out / "combined.json") && !fs::is_empty(out))
       throw Error("combine: the output " + out_dir + " is not empty and is no earlier combine's (it has no combined.json); name a new or empty directory");
   }
-  std::vector<SweepSummary> read;  // each input checked before anything is written
+  std::vector<NamedSummary> read;  // each input read and checked once, before anything is written
   std::map<std::string, std::string> names;
   for (const std::string& in : inputs) {
-    read.push_back(read_sweep_summary(in));
-    const auto [it, fresh] = names.emplace(summary_input_name(in), in);
+    read.push_back({summary_input_name(in), in, read_sweep_summary(in)});
+    const auto [it, fresh] = names.emplace(read.back().name, in);
     if (!fresh) throw Error("combine: " + it->second + " and " + in + " have the same name, " + it->first + ", which the points' dir would not tell apart; rename one");
   }
   fs::create_directories(out);
-  const SweepSummary sum = combine_summaries(inputs, out_dir);
+  const SweepSummary sum = combine_summaries(read, out_dir);
   nlohmann::json rec = {{"version", version}, {"commit", build_commit()}, {"inputs", nlohmann::json::array()},
                         {"rule", "per (friction, force_target) the point of the largest N; the first input listed wins a tie"}};
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
-    const std::string name = summary_input_name(inputs[k]);
+  for (const NamedSummary& in : read) {
     std::size_t kept = 0;
-    for (const auto& p : sum.points) kept += p.dir.rfind(name + "/", 0) == 0;
-    rec["inputs"].push_back({{"dir", inputs[k]}, {"name", name}, {"points", read[k].points.size()}, {"points_kept", kept}});
+    for (const auto& p : sum.points) kept += p.dir.rfind(in.name + "/", 0) == 0;
+    rec["inputs"].push_back({{"dir", in.dir}, {"name", in.name}, {"points", in.summary.points.size()}, {"points_kept", kept}});
   }
   write_json_file((out / "combined.json").string(), rec);
   std::printf("greenpack combine: %zu points from %zu inputs\n  summary: %s\n", sum.points.size(), inputs.size(),

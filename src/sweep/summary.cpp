@@ -210,8 +210,9 @@ HeadlineRecord headline_of(const HeadlineChoice& choice, const PowerLaw& head, c
   if (!head.valid) return h;
   auto inside = [&](const SummaryPoint& p) { return p.*var >= head.mu_lo * (1 - 1e-12) && p.*var <= head.mu_hi * (1 + 1e-12); };
   h.particles_lo = HUGE_VAL, h.particles_hi = 0;
+  const Estimator& headline = estimator_named(choice.estimator);
   for (const SummaryPoint* p : rows)
-    if (usable(*p, estimator_named(choice.estimator)) && inside(*p))
+    if (usable(*p, headline) && inside(*p))
       h.particles_lo = std::min(h.particles_lo, p->particles), h.particles_hi = std::max(h.particles_hi, p->particles);
   auto refit = [&](const char* name) {
     const Estimator& e = estimator_named(name);
@@ -410,21 +411,19 @@ std::string summary_input_name(const std::string& dir) {
   return p.filename().empty() ? p.parent_path().filename().string() : p.filename().string();
 }
 
-SweepSummary combine_summaries(const std::vector<std::string>& inputs, const std::string& out_dir) {
+SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const std::string& out_dir) {
   // per (mu, F_app target): the point of the largest box; the first input listed wins a tie
   std::map<std::pair<double, double>, SummaryPoint> best;
-  for (const std::string& in : inputs) {
-    const SweepSummary s = read_sweep_summary(in);
-    const std::string label = summary_input_name(in);
-    for (SummaryPoint p : s.points) {
-      p.dir = label + "/" + p.dir;
+  for (const NamedSummary& in : inputs) {
+    for (SummaryPoint p : in.summary.points) {
+      p.dir = in.name + "/" + p.dir;
       p.in_fit.clear();  // the combined fits set their own
       const auto key = std::make_pair(p.friction, p.force_target);
       const auto it = best.find(key);
       if (it == best.end() || p.particles > it->second.particles) best[key] = std::move(p);
       else if (p.particles == it->second.particles)
         std::fprintf(stderr, "greenpack: warning: mu = %g, F_app = %g at N = %g is in %s and in an earlier input; the earlier one (%s) is kept\n",
-                     p.friction, p.force_target, p.particles, in.c_str(), it->second.dir.c_str());
+                     p.friction, p.force_target, p.particles, in.dir.c_str(), it->second.dir.c_str());
     }
   }
   std::vector<SummaryPoint> points;

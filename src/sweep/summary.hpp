@@ -16,11 +16,18 @@ SweepSummary summarize_sweep(const std::string& sweep_dir);
 // the given points: the fits over them, whatever sweeps they came from.
 SweepSummary summarize_points(std::vector<SummaryPoint> points, const std::string& out_dir);
 
-// One summary from several sweeps' summary.json (sweep directories, or directories holding a
+// One input of combine_summaries: a sweep's summary (read_sweep_summary), the directory it came
+// from, and the name its points' dir gets (summary_input_name of that directory).
+struct NamedSummary {
+  std::string name, dir;
+  SweepSummary summary;
+};
+
+// One summary from several sweeps' summaries (of sweep directories, or directories holding a
 // summary.json such as results/): for each (mu, F_app target) the point of the largest box (N),
-// the first input winning a tie; each point's dir becomes INPUT_NAME/its dir. Written by
+// the first input winning a tie; each point's dir becomes NAME/its dir. Written by
 // summarize_points into OUT_DIR.
-SweepSummary combine_summaries(const std::vector<std::string>& inputs, const std::string& out_dir);
+SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const std::string& out_dir);
 // the name an input of combine_summaries gives its points (its directory's own name)
 std::string summary_input_name(const std::string& dir);
 
