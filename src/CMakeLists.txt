@@ -30,6 +30,7 @@ add_library(greenpack
   cg/fft_stress.cpp
   cg/deposit_order.cpp
   cg/symmetric_fill.cpp
+  cg/field_view.cpp
   analysis/response.cpp
   analysis/response_field.cpp
   analysis/response_scan.cpp

@@ -40,7 +40,7 @@ struct Synthetic {
   }
   AnalysisResult analyze(AnalysisParams p = {}, double force = 0.25) const {
     p.subtract_background = false;  // the synthetic fields have no uniform part to remove
-    AnalysisInput in{grid, v.data(), origin, 2.0, force};
+    AnalysisInput in{grid, FieldView(grid, v.data()), origin, 2.0, force};
     return analyze_response(in, p);
   }
 };

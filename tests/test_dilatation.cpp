@@ -116,6 +116,34 @@ TEST(Dilatation, TraceAndIsotropy) {
   EXPECT_NEAR(xy[g.index(40, 36, 32)], -xy[g.index(24, 36, 32)], 1e-12 * big);
 }
 
+// The octant's reference (a symmetry-reduced run's layout, cg/field_view.hpp), from the
+// cosine and sine series, against the whole grid's complex transform at every node: every
+// component, c0 on a node off the box centre (the fold wraps), 1/8 of the values stored.
+TEST(Dilatation, OctantReferenceEqualsTheWholeGrid) {
+  const CgGrid g{48, 18.0};  // h = 0.375
+  FieldLayout octant;
+  octant.octant = true;
+  octant.centre = {30, 20, 31};
+  const Vec3 c0{30 * g.spacing(), 20 * g.spacing(), 31 * g.spacing()};
+  const double G = 1.7, A = 2e-4, w = 1.0;
+  for (StressComponent c : all_components()) {
+    const auto whole = dilatation_reference(g, c0, w, G, A, c, 2);
+    const auto part = dilatation_reference(g, c0, w, G, A, c, 2, octant);
+    ASSERT_EQ(part.size(), std::size_t(25 * 25 * 25));
+    const FieldView a(g, whole.data()), b(g, part.data(), octant, c);
+    double d = 0, m = 0;
+    for (int z = 0; z < g.n; ++z)
+      for (int y = 0; y < g.n; ++y)
+        for (int x = 0; x < g.n; ++x) d = std::max(d, std::fabs(a.at(x, y, z) - b.at(x, y, z))), m = std::max(m, std::fabs(a.at(x, y, z)));
+    EXPECT_GT(m, 0) << component_name(c);
+    EXPECT_LT(d, 1e-12 * m) << component_name(c);
+    const FieldStats sa = field_stats(a), sb = field_stats(b);
+    EXPECT_NEAR(sa.min, sb.min, 1e-12 * m) << component_name(c);
+    EXPECT_NEAR(sa.max, sb.max, 1e-12 * m) << component_name(c);
+    EXPECT_NEAR(sa.mean, sb.mean, 1e-14 * m) << component_name(c);
+  }
+}
+
 // A from F_hemi(R) R: exact on the continuum forces of the periodic source; G of FCC; A from s.
 TEST(Dilatation, StrengthAndModulus) {
   const double G = 1.3, A = 2e-5, L = 20;

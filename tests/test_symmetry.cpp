@@ -507,12 +507,17 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
   FftTimings t_full, t_fill;
   const StressField full = fft_stress(states, r.box, all, fp, &t_full);
   EXPECT_FALSE(t_full.symmetric_fill);
+  // at every node of the whole grid, whatever each field's layout
   auto max_diff = [](const StressField& a, const StressField& b, std::size_t ka, std::size_t kb) {
+    const FieldView va = a.view(a.components[ka]), vb = b.view(b.components[kb]);
+    const int n = a.grid.n;
     double d = 0, m = 0;
-    for (std::size_t i = 0; i < a.data[ka].size(); ++i) {
-      d = std::max(d, std::fabs(a.data[ka][i] - b.data[kb][i]));
-      m = std::max(m, std::fabs(b.data[kb][i]));
-    }
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          d = std::max(d, std::fabs(va.at(x, y, z) - vb.at(x, y, z)));
+          m = std::max(m, std::fabs(vb.at(x, y, z)));
+        }
     return d / m;
   };
   for (auto kind : {SymmetryKind::cubic, SymmetryKind::octant}) {
@@ -520,6 +525,18 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
     fp.symmetry = &geo;
     const StressField filled = fft_stress(states, r.box, all, fp, &t_fill);
     EXPECT_TRUE(t_fill.symmetric_fill) << symmetry_name(kind);
+    // c0 is a node: the field is held as its octant, (n/2 + 1)^3 values a component
+    EXPECT_TRUE(filled.layout.octant) << symmetry_name(kind);
+    EXPECT_EQ(filled.data[0].size(), std::size_t(std::pow(full.grid.n / 2 + 1, 3)));
+    {  // the whole grid filled from the wedge (keep_whole_grid), the same field
+      FftParams fw = fp;
+      fw.keep_whole_grid = true;
+      const StressField whole = fft_stress(states, r.box, all, fw);
+      EXPECT_FALSE(whole.layout.octant);
+      double worst = 0;
+      for (std::size_t k = 0; k < all.size(); ++k) worst = std::max(worst, max_diff(whole, full, k, k));
+      EXPECT_LT(worst, 1e-12) << symmetry_name(kind);
+    }
     EXPECT_LT(t_fill.deposited, t_full.deposited * (kind == SymmetryKind::cubic ? 0.4 : 0.7)) << symmetry_name(kind);
     double worst = 0;
     for (std::size_t k = 0; k < all.size(); ++k) worst = std::max(worst, max_diff(filled, full, k, k));

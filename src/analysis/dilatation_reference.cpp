@@ -44,10 +44,67 @@ double strength_from_hemisphere(const std::vector<double>& radius, const std::ve
 
 double periodic_offset(double G, double A, double L) { return -16 * pi * G * A / (3 * L * L * L); }
 
+namespace {
+
+// The octant's reference: the same sum over k, whose terms f(k) are even in each k_a (odd in
+// the component's own axes off the diagonal), taken as the 3D cosine/sine series of the octant.
+// x - c0 = v h on the octant's nodes, so there is no phase; each odd axis brings a factor i.
+std::vector<double> octant_reference(const CgGrid& grid, double w, double amp, StressComponent c) {
+  const int n = grid.n, m = FieldLayout::side(n);
+  const std::size_t plane = std::size_t(m) * m;
+  std::vector<double> a(plane * std::size_t(m), 0.0);
+  static const int ia[6] = {0, 1, 2, 0, 1, 0}, ib[6] = {0, 1, 2, 1, 2, 2};
+  const int ci = ia[int(c)], cj = ib[int(c)];
+  const bool diag = ci == cj;
+  bool odd[3];
+  int len[3], off[3];
+  fftw_r2r_kind kind[3];
+  for (int q = 0; q < 3; ++q) {
+    odd[q] = odd_in_axis(c, q);
+    len[q] = odd[q] ? m - 2 : m;
+    off[q] = odd[q] ? 1 : 0;
+    kind[q] = odd[q] ? FFTW_RODFT00 : FFTW_REDFT00;
+  }
+  const double L = grid.length, sign = diag ? 1.0 : -1.0;  // i^2 for the two odd axes
+  for (int z = 0; z < len[2]; ++z)
+    for (int y = 0; y < len[1]; ++y)
+      for (int x = 0; x < len[0]; ++x) {
+        const int kx = x + off[0], ky = y + off[1], kz = z + off[2];
+        if ((kx == 0 && ky == 0 && kz == 0) || kx == n / 2 || ky == n / 2 || kz == n / 2) continue;  // the mean, Nyquist
+        const double k[3] = {2 * pi * kx / L, 2 * pi * ky / L, 2 * pi * kz / L};
+        const double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
+        const double t = (diag ? 1.0 : 0.0) - k[ci] * k[cj] / k2;
+        a[std::size_t(z) * plane + std::size_t(y) * m + std::size_t(x)] = sign * amp * std::exp(-k2 * w * w / 4) * t;
+      }
+  {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    const int dims[3] = {len[2], len[1], len[0]}, embed[3] = {m, m, m};
+    const fftw_r2r_kind k3[3] = {kind[2], kind[1], kind[0]};
+    fftw_plan plan = fftw_plan_many_r2r(3, dims, 1, a.data(), embed, 1, 0, a.data(), embed, 1, 0, k3, FFTW_ESTIMATE);
+    if (!plan) throw Error("FFTW could not plan the dilatation reference transform of the octant");
+    fftw_execute(plan);
+    fftw_destroy_plan(plan);
+  }
+  // the transform's values sit at the octant's interior along odd axes: move them there
+  if (!diag) {
+    std::vector<double> b(a.size(), 0.0);
+    for (int z = 0; z < len[2]; ++z)
+      for (int y = 0; y < len[1]; ++y)
+        for (int x = 0; x < len[0]; ++x)
+          b[std::size_t(z + off[2]) * plane + std::size_t(y + off[1]) * m + std::size_t(x + off[0])] =
+              a[std::size_t(z) * plane + std::size_t(y) * m + std::size_t(x)];
+    a.swap(b);
+  }
+  return a;
+}
+
+}  // namespace
+
 std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, double G, double A, StressComponent c,
-                                         int threads) {
+                                         int threads, const FieldLayout& layout) {
   const int n = grid.n;
   if (n < 2) throw Error("dilatation reference: the grid needs at least 2 points per side");
+  if (layout.octant) return octant_reference(grid, w, 8 * pi * G * A / (grid.length * grid.length * grid.length), c);
   const int nt = threads > 0 ? threads : omp_get_max_threads();
   const int nc = n / 2 + 1;  // complex points along x
   const std::size_t row = 2 * std::size_t(nc);  // padded real row
@@ -101,9 +158,11 @@ std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, 
   return a;
 }
 
-ShellComparison compare_by_shell(const CgGrid& grid, const double* m, const std::vector<double>& ref, Vec3 c0,
-                                 const std::vector<double>& centres, double sw, int threads) {
-  if (ref.size() != grid.points()) throw Error("dilatation comparison: the reference is not on the measured field's grid");
+ShellComparison compare_by_shell(const FieldView& m, const FieldView& ref, Vec3 c0, const std::vector<double>& centres, double sw,
+                                 int threads) {
+  const CgGrid& grid = m.grid();
+  if (ref.grid().n != grid.n || ref.grid().length != grid.length)
+    throw Error("dilatation comparison: the reference is not on the measured field's grid");
   const int n = grid.n, nt = threads > 0 ? threads : omp_get_max_threads();
   const double h = grid.spacing(), L = grid.length;
   ShellComparison out;
@@ -112,8 +171,12 @@ ShellComparison compare_by_shell(const CgGrid& grid, const double* m, const std:
   std::vector<double> plane(n, 0.0);
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (int z = 0; z < n; ++z) {
+    std::vector<double> buf(static_cast<std::size_t>(n));
     double acc = 0;
-    for (std::size_t i = 0; i < std::size_t(n) * n; ++i) acc += m[std::size_t(z) * n * n + i];
+    for (int y = 0; y < n; ++y) {
+      const double* r = m.row(y, z, buf.data());
+      for (int x = 0; x < n; ++x) acc += r[x];
+    }
     plane[z] = acc;
   }
   double total = 0;
@@ -134,17 +197,20 @@ ShellComparison compare_by_shell(const CgGrid& grid, const double* m, const std:
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (int iz = 0; iz < n; ++iz) {
     const double dz = wrap_delta(iz * h - c0.z, L);
+    std::vector<double> mbuf(static_cast<std::size_t>(n)), rbuf(static_cast<std::size_t>(n));
     for (int iy = 0; iy < n; ++iy) {
       const double dy = wrap_delta(iy * h - c0.y, L);
+      const double* mrow = m.row(iy, iz, mbuf.data());
+      const double* rrow = ref.row(iy, iz, rbuf.data());
       for (int ix = 0; ix < n; ++ix) {
         const double dx = wrap_delta(ix * h - c0.x, L);
         const int is = int(std::sqrt(dx * dx + dy * dy + dz * dz) / sw);
         if (is > max_index || index_of[is] < 0) continue;
-        const std::size_t g = grid.index(ix, iy, iz), k = std::size_t(iz) * ns + std::size_t(index_of[is]);
-        const double v = m[g] - out.measured_mean, d = v - ref[g];
+        const std::size_t k = std::size_t(iz) * ns + std::size_t(index_of[is]);
+        const double v = mrow[ix] - out.measured_mean, d = v - rrow[ix];
         err[k] += d * d;
-        norm2[k] += ref[g] * ref[g];
-        cross[k] += v * ref[g];
+        norm2[k] += rrow[ix] * rrow[ix];
+        cross[k] += v * rrow[ix];
         mm[k] += v * v;
       }
     }
@@ -208,9 +274,12 @@ DilatationResult analyze_dilatation(const AnalysisInput& in, const AnalysisResul
   std::vector<double> centres;
   for (const auto& s : res.shells)
     if (s.valid) centres.push_back(s.r);
-  const std::vector<double> ref =
-      dilatation_reference(in.grid, in.origin, in.width, in.shear_modulus, out.strength, StressComponent::zz, p.threads);
-  out.shells = compare_by_shell(in.grid, in.sigma_zz, ref, in.origin, centres, p.shell_width, p.threads);
+  // on the measured field's layout (an octant's reference is 1/8 of the whole grid's)
+  const FieldLayout& layout = in.sigma_zz.layout();
+  const std::vector<double> ref = dilatation_reference(in.grid, in.origin, in.width, in.shear_modulus, out.strength,
+                                                       StressComponent::zz, p.threads, layout);
+  out.shells = compare_by_shell(in.sigma_zz, FieldView(in.grid, ref.data(), layout, StressComponent::zz), in.origin, centres,
+                                p.shell_width, p.threads);
   out.available = true;
   return out;
 }

@@ -66,6 +66,7 @@
 
 #include "analysis/response.hpp"
 #include "cg/components.hpp"
+#include "cg/field_view.hpp"
 #include "cg/grid.hpp"
 #include "core/vec3.hpp"
 
@@ -90,9 +91,12 @@ double strength_from_hemisphere(const std::vector<double>& radius, const std::ve
 double periodic_offset(double shear_modulus, double strength, double box_length);
 
 // The reference field: component C of sigma^cp (compression positive, zero mean)
-// on GRID's nodes (x fastest), source at C0, Gaussian width W.
+// on GRID's nodes (x fastest), source at C0, Gaussian width W. With an octant LAYOUT
+// (c0 at its centre node) only the octant's values, from the cosine and sine series
+// that the field's mirror symmetry leaves (cg/field_view.hpp).
 std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double width, double shear_modulus,
-                                         double strength, StressComponent c = StressComponent::zz, int threads = 0);
+                                         double strength, StressComponent c = StressComponent::zz, int threads = 0,
+                                         const FieldLayout& layout = {});
 
 // The relative L2 error of a measured field against the reference, per radial
 // shell about c0 (minimum image): for shell k (centre r_k, nodes with
@@ -109,7 +113,7 @@ struct ShellComparison {
   // of s * ref -- what is left when the amplitude is fitted (the shape error)
   double fitted_scale = 0, fitted_l2 = 0;
 };
-ShellComparison compare_by_shell(const CgGrid& grid, const double* measured, const std::vector<double>& reference, Vec3 c0,
+ShellComparison compare_by_shell(const FieldView& measured, const FieldView& reference, Vec3 c0,
                                  const std::vector<double>& shell_centres, double shell_width, int threads = 0);
 
 // The comparison the analysis reports (run.json analysis.dilatation_reference,

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cg/field_view.hpp"
 #include "cg/grid.hpp"
 #include "core/vec3.hpp"
 
@@ -43,7 +44,7 @@ struct AnalysisParams {
 
 struct AnalysisInput {
   CgGrid grid;
-  const double* sigma_zz = nullptr;   // grid.points() values, x fastest
+  FieldView sigma_zz;                 // on grid (whole, or an octant: cg/field_view.hpp)
   Vec3 origin;                        // c0
   double source_radius = 0;           // R_c
   double apparent_force = 0;          // F_app

@@ -50,13 +50,17 @@ double box_mean(const AnalysisInput& in, const Binning& B) {
   const int n = B.n;
   std::vector<double> part(plane_blocks, 0.0);
 #pragma omp parallel for schedule(static) num_threads(B.threads)
-  for (int b = 0; b < plane_blocks; ++b)
+  for (int b = 0; b < plane_blocks; ++b) {
+    std::vector<double> buf(static_cast<std::size_t>(n));
     for (int z = b * n / plane_blocks; z < (b + 1) * n / plane_blocks; ++z) {
-      const double* s = in.sigma_zz + std::size_t(z) * n * n;
       double acc = 0;
-      for (std::size_t i = 0; i < std::size_t(n) * n; ++i) acc += s[i];
+      for (int y = 0; y < n; ++y) {
+        const double* s = in.sigma_zz.row(y, z, buf.data());
+        for (int x = 0; x < n; ++x) acc += s[x];
+      }
       part[b] += acc;
     }
+  }
   double total = 0;
   for (double x : part) total += x;
   return total / double(in.grid.points());
@@ -70,6 +74,7 @@ Histograms histogram_pass(const AnalysisInput& in, const AnalysisParams& p, cons
 #pragma omp parallel for schedule(dynamic, 1) num_threads(B.threads)
   for (int b = 0; b < plane_blocks; ++b) {
     Histograms& H = blocks[b];
+    std::vector<double> buf(static_cast<std::size_t>(n));
     for (int iz = b * n / plane_blocks; iz < (b + 1) * n / plane_blocks; ++iz) {
       const double dz = wrap_delta(iz * h - in.origin.z, L);
       const int hf = dz >= 0 ? 0 : 1;
@@ -77,7 +82,7 @@ Histograms histogram_pass(const AnalysisInput& in, const AnalysisParams& p, cons
       if (B.use_half >= 0 && hf != B.use_half) continue;
       for (int iy = 0; iy < n; ++iy) {
         const double dy = wrap_delta(iy * h - in.origin.y, L);
-        const double* s = in.sigma_zz + (std::size_t(iz) * n + iy) * n;
+        const double* s = in.sigma_zz.row(iy, iz, buf.data());
         for (int ix = 0; ix < n; ++ix) {
           const double dx = wrap_delta(ix * h - in.origin.x, L);
           const double v = s[ix] - sub;
@@ -144,8 +149,7 @@ LayerResult layer(const AnalysisInput& in, const AnalysisParams& p, const Binnin
     const double f = std::floor(u);
     const double t = u - f;
     const int z0 = int(((long(f) % n) + n) % n), z1 = (z0 + 1) % n;
-    const double* col = in.sigma_zz + std::size_t(iy) * n + ix;
-    return (1 - t) * col[std::size_t(z0) * n * n] + t * col[std::size_t(z1) * n * n];
+    return (1 - t) * in.sigma_zz.at(ix, iy, z0) + t * in.sigma_zz.at(ix, iy, z1);
   };
   LayerResult lr;
   lr.name = p.layer_names[l];

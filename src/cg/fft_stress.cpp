@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <array>
 #include <optional>
 
 #include <fftw3.h>
@@ -28,23 +29,75 @@ struct PaddedLayout {
       : row(std::size_t(n) + 2), plane((std::size_t(n) * row + 7) / 8 * 8), total(plane * std::size_t(n)) {}
 };
 
+// Where the deposit lands. The whole grid, in the padded r2c layout: a row of
+// the local box wraps at n; rows of up to `narrow` nodes that do not wrap are
+// updated at that fixed width (the extra nodes get + 0 within the same padded
+// row, which no other thread touches) so the loops have no scalar tails.
+struct WholeGridSink {
+  static constexpr int narrow = 16;
+  int n;
+  PaddedLayout lay;
+  std::vector<AlignedVector<double>>& grids;
+
+  void add_row(long x_lo, long y_node, long z_node, int side, const double* row, const double* moment, std::size_t nc) const {
+    const int x0 = wrap_index(x_lo, n), y = wrap_index(y_node, n), z = wrap_index(z_node, n);
+    const bool fixed = side <= narrow && x0 + narrow <= int(lay.row);
+    const int split = std::min(side, n - x0);  // nodes before the row wraps
+    const std::size_t off = std::size_t(z) * lay.plane + std::size_t(y) * lay.row;
+    for (std::size_t k = 0; k < nc; ++k) {
+      double* g = grids[k].data() + off;
+      const double m = moment[k];
+      if (fixed) {
+        double* gx = g + x0;
+#pragma omp simd
+        for (int a = 0; a < narrow; ++a) gx[a] += m * row[a];
+      } else {
+        for (int a = 0; a < split; ++a) g[x0 + a] += m * row[a];
+        for (int a = split; a < side; ++a) g[a - split] += m * row[a];
+      }
+    }
+  }
+};
+
+// The octant of a field with the three mirrors through node c (cg/field_view.hpp): only
+// the nodes with v_a = (i_a - c_a) mod n <= n/2 are kept, the rest of the deposit is dropped
+// (those nodes read their mirror images).
+struct OctantSink {
+  int n;
+  std::array<int, 3> centre;
+  std::vector<AlignedVector<double>>& grids;
+
+  void add_row(long x_lo, long y_node, long z_node, int side, const double* row, const double* moment, std::size_t nc) const {
+    const int half = n / 2, m = half + 1;
+    const int vz = wrap_index(z_node - centre[2], n), vy = wrap_index(y_node - centre[1], n);
+    if (vz > half || vy > half) return;
+    const std::size_t off = std::size_t(m) * (std::size_t(vy) + std::size_t(m) * std::size_t(vz));
+    const int vx0 = wrap_index(x_lo - centre[0], n);
+    for (std::size_t k = 0; k < nc; ++k) {
+      double* g = grids[k].data() + off;
+      const double mk = moment[k];
+      for (int a = 0, vx = vx0; a < side; ++a, vx = vx + 1 == n ? 0 : vx + 1)
+        if (vx <= half) g[vx] += mk * row[a];
+    }
+  }
+};
+
 // The deposition of one branch's Gauss-Legendre points, all chosen
 // components. Each point's weight is a tensor product wx (x) wy (x) wz, so a
 // branch is gathered first into rows of a small local box,
 //   row(y, z)[x] = sum_q wq wz_q(z) wy_q(y) wx_q(x),
-// and each grid row is then updated once per component: no overlapping
-// read-modify-writes from neighbouring points, contiguous x rows that
-// vectorise. The spline order is a template parameter so all loops unroll.
-template <int P>
+// and each grid row is then updated once per component (Sink::add_row): no
+// overlapping read-modify-writes from neighbouring points, contiguous x rows
+// that vectorise. The spline order is a template parameter so all loops unroll.
+template <int P, class Sink>
 struct Depositor {
   static constexpr int max_box = 32;  // local box side, in nodes
   static constexpr int max_q = 32;
-  int n;
+  static constexpr int narrow = WholeGridSink::narrow;
   double inv_h;
-  PaddedLayout lay;
   const QuadratureRule& rule;
   const std::vector<StressComponent>& comps;
-  std::vector<AlignedVector<double>>& grids;
+  const Sink& sink;
 
   void deposit(const ContactRecord& c, double sign) const {
     const Vec3 b = c.xi - c.xj;  // the branch runs from xi to xj = xi - b
@@ -77,23 +130,15 @@ struct Depositor {
       segment(xi, b, s0 + 0.5 * ds, 0.5 * ds, moment);
       return;
     }
-    // x weights of each point spread over the local box's x range; rows of
-    // up to `narrow` nodes that do not wrap are updated at that fixed width
-    // (the extra nodes get + 0 within the same padded row, which no other
-    // thread touches) so the loops have no scalar tails
-    constexpr int narrow = 16;
-    const int x0 = wrap_index(lo[0], n);
-    const bool fixed = side[0] <= narrow && x0 + narrow <= int(lay.row);
-    const int width = fixed ? narrow : side[0];
+    // x weights of each point spread over the local box's x range (zero past it)
+    const int width = side[0] <= narrow ? narrow : side[0];
     alignas(64) double wx[max_q][max_box];
     for (int q = 0; q < nq; ++q) {
       for (int a = 0; a < max_box; ++a) wx[q][a] = 0.0;
       for (int a = 0; a < P; ++a) wx[q][first[0][q] - lo[0] + a] = w[0][q][a];
     }
-    const int split = std::min(side[0], n - x0);  // nodes before the row wraps
     alignas(64) double row[max_box];
     for (int cz = 0; cz < side[2]; ++cz) {
-      const int z = wrap_index(lo[2] + cz, n);
       for (int cy = 0; cy < side[1]; ++cy) {
         bool any = false;
         for (int a = 0; a < max_box; ++a) row[a] = 0.0;
@@ -102,44 +147,41 @@ struct Depositor {
           if (az < 0 || az >= P || ay < 0 || ay >= P) continue;
           const double cq = ds * rule.weight[q] * w[2][q][az] * w[1][q][ay];
           any = true;
-          if (fixed) {
+          if (width == narrow) {
 #pragma omp simd
             for (int a = 0; a < narrow; ++a) row[a] += cq * wx[q][a];
           } else {
             for (int a = 0; a < width; ++a) row[a] += cq * wx[q][a];
           }
         }
-        if (!any) continue;
-        const int y = wrap_index(lo[1] + cy, n);
-        const std::size_t off = std::size_t(z) * lay.plane + std::size_t(y) * lay.row;
-        for (std::size_t k = 0; k < comps.size(); ++k) {
-          double* g = grids[k].data() + off;
-          const double m = moment[k];
-          if (fixed) {
-            double* gx = g + x0;
-#pragma omp simd
-            for (int a = 0; a < narrow; ++a) gx[a] += m * row[a];
-          } else {
-            for (int a = 0; a < split; ++a) g[x0 + a] += m * row[a];
-            for (int a = split; a < side[0]; ++a) g[a - split] += m * row[a];
-          }
-        }
+        if (any) sink.add_row(lo[0], lo[1] + cy, lo[2] + cz, side[0], row, moment, comps.size());
       }
     }
   }
 };
 
-template <int P>
-void deposit_all(int n, double h, const PaddedLayout& lay, const QuadratureRule& rule,
-                 const std::vector<StressComponent>& comps, std::vector<AlignedVector<double>>& grids,
+template <int P, class Sink>
+void deposit_all(double h, const Sink& sink, const QuadratureRule& rule, const std::vector<StressComponent>& comps,
                  const std::vector<std::pair<const ContactRecord*, double>>& lines, const std::vector<std::size_t>& start,
                  const std::vector<std::size_t>& order, int slabs, int nt) {
-  const Depositor<P> dep{n, 1.0 / h, lay, rule, comps, grids};
+  const Depositor<P, Sink> dep{1.0 / h, rule, comps, sink};
   for (int phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
     for (int s = phase; s < slabs; s += 2)
       for (std::size_t m = start[s]; m < start[s + 1]; ++m) dep.deposit(*lines[order[m]].first, lines[order[m]].second);
     if (slabs == 1) break;
+  }
+}
+
+template <class Sink>
+void deposit_with(int p, double h, const Sink& sink, const QuadratureRule& rule, const std::vector<StressComponent>& comps,
+                  const std::vector<std::pair<const ContactRecord*, double>>& lines, const SlabOrder& so, int nt) {
+  switch (p) {
+    case 2: deposit_all<2>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
+    case 4: deposit_all<4>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
+    case 6: deposit_all<6>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
+    case 8: deposit_all<8>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
+    default: deposit_all<10>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
   }
 }
 
@@ -156,18 +198,25 @@ int auto_line_points(double longest_branch, double width) {
 
 namespace {
 
+// phi^(k) / window(k) along one axis at k = 2 pi m / L, for the index m = 0 .. n-1 of an
+// n-point transform (m > n/2 standing for m - n): the 3D factor is the product over the axes
+// (so the smoothing is separable, and the octant's cosine and sine transforms apply it too).
+std::vector<double> axis_multiplier(int n, const Box& box, const FftParams& params) {
+  std::vector<double> g1(static_cast<std::size_t>(n));
+  for (int m = 0; m < n; ++m) {
+    const int ms = m <= n / 2 ? m : m - n;
+    const double k = 2 * pi * ms / box.length;
+    g1[std::size_t(m)] = std::exp(-k * k * params.width * params.width / 4) / bspline_window(ms, n, params.spline_order);
+  }
+  return g1;
+}
+
 // The deposited grids smoothed in Fourier space: each multiplied by the Gaussian's transform over
 // the B-spline window (the deconvolution of the deposit), and the padding dropped.
 void smooth_in_fourier(std::vector<AlignedVector<double>>& grids, const CgGrid& grid, const Box& box, const PaddedLayout& lay,
                        const FftParams& params, int nt) {
-  const int n = grid.n, p = params.spline_order;
-  // phi^(k) / window(k) per axis; the 3D factor is the product over V
-  std::vector<double> g1(n);
-  for (int m = 0; m < n; ++m) {
-    const int ms = m <= n / 2 ? m : m - n;
-    const double k = 2 * pi * ms / box.length;
-    g1[m] = std::exp(-k * k * params.width * params.width / 4) / bspline_window(ms, n, p);
-  }
+  const int n = grid.n;
+  const std::vector<double> g1 = axis_multiplier(n, box, params);
   const double inv_volume = 1.0 / box.volume();
 
   fftw_plan plane_fwd, plane_bwd, col_fwd, col_bwd;
@@ -230,6 +279,83 @@ void smooth_in_fourier(std::vector<AlignedVector<double>>& grids, const CgGrid& 
   }
 }
 
+
+// The octant grids (cg/field_view.hpp) smoothed alike. A field even about the mirror planes
+// v = 0 and v = n/2 of an axis has the cosine series of its octant line, an odd one the sine
+// series of its interior (v = 1 .. n/2 - 1; zero on the planes): FFTW's REDFT00 and RODFT00.
+// Their index j is the frequency j (sine: j + 1), and each is its own inverse with the same
+// factor n as the complex transform, so multiplying by the same per-axis factor over V gives
+// the whole grid's smoothed field on the octant, at 1/8 of its memory and time.
+void smooth_octant(std::vector<AlignedVector<double>>& grids, const std::vector<StressComponent>& comps, const CgGrid& grid,
+                   const Box& box, const FftParams& params, int nt) {
+  const int n = grid.n, m = FieldLayout::side(n);
+  const std::size_t plane = std::size_t(m) * m;
+  const std::vector<double> g1 = axis_multiplier(n, box, params);
+  const double inv_volume = 1.0 / box.volume();
+  for (std::size_t c = 0; c < grids.size(); ++c) {
+    bool odd[3];
+    int len[3], off[3];
+    fftw_r2r_kind kind[3];
+    for (int a = 0; a < 3; ++a) {
+      odd[a] = odd_in_axis(comps[c], a);
+      len[a] = odd[a] ? m - 2 : m;
+      off[a] = odd[a] ? 1 : 0;
+      kind[a] = odd[a] ? FFTW_RODFT00 : FFTW_REDFT00;
+    }
+    double* a = grids[c].data();
+    double* first = a + std::size_t(off[2]) * plane + std::size_t(off[1]) * m + std::size_t(off[0]);
+    fftw_plan planes, cols;
+    {
+      std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+      const int dims[2] = {len[1], len[0]}, embed[2] = {m, m};
+      const fftw_r2r_kind pk[2] = {kind[1], kind[0]};
+      planes = fftw_plan_many_r2r(2, dims, 1, first, embed, 1, 0, first, embed, 1, 0, pk, FFTW_ESTIMATE | FFTW_UNALIGNED);
+      const int zlen[1] = {len[2]}, zembed[1] = {int(m)};
+      cols = fftw_plan_many_r2r(1, zlen, len[0], first, zembed, int(plane), 1, first, zembed, int(plane), 1, &kind[2],
+                                FFTW_ESTIMATE | FFTW_UNALIGNED);
+      if (!planes || !cols) throw Error("FFTW could not plan the coarse-graining transforms of the octant");
+    }
+    auto all_planes = [&] {
+#pragma omp parallel for schedule(static) num_threads(nt)
+      for (int z = 0; z < len[2]; ++z) {
+        double* pl = first + std::size_t(z) * plane;
+        fftw_execute_r2r(planes, pl, pl);
+      }
+    };
+    all_planes();
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (int y = 0; y < len[1]; ++y) {
+      double* col = first + std::size_t(y) * m;
+      fftw_execute_r2r(cols, col, col);
+      const double gy = g1[std::size_t(y + off[1])];
+      for (int z = 0; z < len[2]; ++z) {
+        double* v = col + std::size_t(z) * plane;
+        const double gyz = gy * g1[std::size_t(z + off[2])] * inv_volume;
+        for (int x = 0; x < len[0]; ++x) v[x] *= g1[std::size_t(x + off[0])] * gyz;
+      }
+      fftw_execute_r2r(cols, col, col);
+    }
+    all_planes();
+    {
+      std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+      fftw_destroy_plan(planes);
+      fftw_destroy_plan(cols);
+    }
+    // an odd component is zero on its mirror planes (what it held there was the deposit's round-off)
+    if (odd[0] || odd[1] || odd[2]) {
+#pragma omp parallel for schedule(static) num_threads(nt)
+      for (int z = 0; z < m; ++z)
+        for (int y = 0; y < m; ++y)
+          for (int x = 0; x < m; ++x) {
+            const int v[3] = {x, y, z};
+            bool plane_node = false;
+            for (int q = 0; q < 3; ++q) plane_node = plane_node || (odd[q] && (v[q] == 0 || v[q] == m - 1));
+            if (plane_node) a[std::size_t(z) * plane + std::size_t(y) * m + std::size_t(x)] = 0.0;
+          }
+    }
+  }
+}
+
 }  // namespace
 
 // A node takes weight from points within p/2 nodes per axis.
@@ -286,37 +412,42 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
       if (!select || (*select)(c)) lines.push_back({&c, st.sign});
 
   const SlabOrder so = slab_order(lines, n, h, p);
-  const int slabs = so.slabs;
-  const auto& start = so.start;
-  const auto& order = so.order;
+  std::optional<FieldLayout> octant;
+  if (fill && !params.keep_whole_grid) octant = octant_layout(*fill);
   std::vector<AlignedVector<double>> grids(components.size());
-  for (auto& g : grids) {
-    g.resize(lay.total);  // uninitialised: zeroed below by all threads (first touch of ~1 GB)
-    double* a = g.data();
+  if (octant) {
+    // the octant only: deposited (what falls outside it is dropped), filled from the wedge, smoothed
+    const std::size_t stored = octant->stored_points(n);
+    for (auto& g : grids) g.assign(stored, 0.0);
+    deposit_with(p, h, OctantSink{n, octant->centre, grids}, rule, components, lines, so, nt);
+    if (fill->permute) fill_octant_from_wedge(components, grids, FieldLayout::side(n), nt);
+  } else {
+    for (auto& g : grids) {
+      g.resize(lay.total);  // uninitialised: zeroed below by all threads (first touch of ~1 GB)
+      double* a = g.data();
 #pragma omp parallel for schedule(static) num_threads(nt)
-    for (int z = 0; z < n; ++z) std::memset(a + std::size_t(z) * lay.plane, 0, lay.plane * sizeof(double));
-  }
-  switch (p) {
-    case 2: deposit_all<2>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    case 4: deposit_all<4>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    case 6: deposit_all<6>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    case 8: deposit_all<8>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-    default: deposit_all<10>(n, h, lay, rule, components, grids, lines, start, order, slabs, nt); break;
-  }
-  if (fill) {
-    std::vector<double*> ptr;
-    for (auto& g : grids) ptr.push_back(g.data());
-    fill_from_wedge(*fill, components, ptr, lay.row, lay.plane, nt);
+      for (int z = 0; z < n; ++z) std::memset(a + std::size_t(z) * lay.plane, 0, lay.plane * sizeof(double));
+    }
+    deposit_with(p, h, WholeGridSink{n, lay, grids}, rule, components, lines, so, nt);
+    if (fill) {
+      std::vector<double*> ptr;
+      for (auto& g : grids) ptr.push_back(g.data());
+      fill_from_wedge(*fill, components, ptr, lay.row, lay.plane, nt);
+    }
   }
   const double t_deposited = omp_get_wtime();
-  smooth_in_fourier(grids, grid, box, lay, params, nt);
+  if (octant)
+    smooth_octant(grids, components, grid, box, params, nt);
+  else
+    smooth_in_fourier(grids, grid, box, lay, params, nt);
   if (timings)
-    *timings = {t_deposited - t_start, omp_get_wtime() - t_deposited, int(rule.s.size()), slabs, fill.has_value(), lines.size()};
+    *timings = {t_deposited - t_start, omp_get_wtime() - t_deposited, int(rule.s.size()), so.slabs, fill.has_value(), lines.size()};
   StressField field;
   field.grid = grid;
   field.width = params.width;
   field.components = components;
   field.data = std::move(grids);
+  if (octant) field.layout = *octant;
   return field;
 }
 

@@ -38,6 +38,9 @@ struct FftParams {
   // The longest branch of all the states' contacts, when the caller passes only some of them
   // (those that pass wedge_reach); 0: from the contacts given.
   double longest_branch = 0;
+  // With the fill and c0 on a node the field is stored as its octant (cg/field_view.hpp:
+  // 1/8 of the memory and of the transform's time); true keeps the whole grid instead.
+  bool keep_whole_grid = false;
 };
 
 struct SignedContacts {

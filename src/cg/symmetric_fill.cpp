@@ -69,6 +69,36 @@ std::pair<int, int> axes_of(StressComponent c) {
   return {0, 0};
 }
 
+
+// Per permutation p (p[a]: the representative's axis that axis a takes), listed by the code
+// p0 * 9 + p1 * 3 + p2: for each target component, the index of its source component.
+std::vector<std::vector<int>> permutation_sources(const std::vector<StressComponent>& comps) {
+  const std::size_t nc = comps.size();
+  std::vector<int> index_of(6, -1);
+  for (std::size_t k = 0; k < nc; ++k) index_of[std::size_t(comps[k])] = int(k);
+  std::vector<std::vector<int>> source(27);
+  for (int p0 = 0; p0 < 3; ++p0)
+    for (int p1 = 0; p1 < 3; ++p1)
+      for (int p2 = 0; p2 < 3; ++p2) {
+        if (p0 == p1 || p1 == p2 || p0 == p2) continue;
+        const int p[3] = {p0, p1, p2};
+        auto& s = source[std::size_t(p0 * 9 + p1 * 3 + p2)];
+        for (std::size_t k = 0; k < nc; ++k) {
+          const auto [a, b] = axes_of(comps[k]);
+          s.push_back(index_of[std::size_t(component_of(p[a], p[b]))]);
+        }
+      }
+  return source;
+}
+
+// rank of each axis by its offset, descending, ties by axis: p[a] is where axis a's offset
+// goes in the representative
+void rank_axes(const int m[3], int p[3]) {
+  p[0] = (m[1] > m[0]) + (m[2] > m[0]);
+  p[1] = (m[0] >= m[1]) + (m[2] > m[1]);
+  p[2] = (m[0] >= m[2]) + (m[1] >= m[2]);
+}
+
 }  // namespace
 
 void fill_from_wedge(const GridWedge& w, const std::vector<StressComponent>& comps, const std::vector<double*>& grids,
@@ -88,24 +118,8 @@ void fill_from_wedge(const GridWedge& w, const std::vector<StressComponent>& com
   }
   // the node index on axis a of the offset |m| (same parity as T_a)
   auto node_of = [&](int a, int m) { return ((m + w.twice_centre[a]) / 2) % n; };
-  // source component and sign per target component, per permutation p (p[a]: the
-  // representative's axis that axis a takes) -- 6 permutations, listed by code
   const std::size_t nc = comps.size();
-  std::vector<int> index_of(6, -1);
-  for (std::size_t k = 0; k < nc; ++k) index_of[std::size_t(comps[k])] = int(k);
-  auto code = [](const int p[3]) { return p[0] * 9 + p[1] * 3 + p[2]; };
-  std::vector<std::vector<int>> source(27);
-  for (int p0 = 0; p0 < 3; ++p0)
-    for (int p1 = 0; p1 < 3; ++p1)
-      for (int p2 = 0; p2 < 3; ++p2) {
-        const int p[3] = {p0, p1, p2};
-        if (p0 == p1 || p1 == p2 || p0 == p2) continue;
-        auto& s = source[std::size_t(code(p))];
-        for (std::size_t k = 0; k < nc; ++k) {
-          const auto [a, b] = axes_of(comps[k]);
-          s.push_back(index_of[std::size_t(component_of(p[a], p[b]))]);
-        }
-      }
+  const std::vector<std::vector<int>> source = permutation_sources(comps);
   // per component k: the axes (a, b) whose signs it takes
   std::vector<int> ca(nc), cb(nc);
   for (std::size_t k = 0; k < nc; ++k) std::tie(ca[k], cb[k]) = axes_of(comps[k]);
@@ -118,11 +132,7 @@ void fill_from_wedge(const GridWedge& w, const std::vector<StressComponent>& com
         // representative offsets r (descending when permuting) and p[a]: the
         // position of axis a's |m| in r, so m_a = s_a r_{p[a]}
         int p[3] = {0, 1, 2};
-        if (w.permute) {  // rank of each axis by |m| descending, ties by axis
-          p[0] = (m[1] > m[0]) + (m[2] > m[0]);
-          p[1] = (m[0] >= m[1]) + (m[2] > m[1]);
-          p[2] = (m[0] >= m[2]) + (m[1] >= m[2]);
-        }
+        if (w.permute) rank_axes(m, p);
         int r[3];
         for (int a = 0; a < 3; ++a) r[p[a]] = m[a];
         const int rx = node_of(0, r[0]), ry = node_of(1, r[1]), rz = node_of(2, r[2]);
@@ -130,11 +140,42 @@ void fill_from_wedge(const GridWedge& w, const std::vector<StressComponent>& com
         const int s[3] = {sgn[0][std::size_t(x)], sgn[1][std::size_t(y)], sgn[2][std::size_t(z)]};
         const std::size_t to = std::size_t(z) * plane + std::size_t(y) * row + std::size_t(x);
         const std::size_t from = std::size_t(rz) * plane + std::size_t(ry) * row + std::size_t(rx);
-        const int* src = source[std::size_t(code(p))].data();
+        const int* src = source[std::size_t(p[0] * 9 + p[1] * 3 + p[2])].data();
         for (std::size_t k = 0; k < nc; ++k)
           grids[k][to] = double(s[ca[k]] * s[cb[k]]) * grids[std::size_t(src[k])][from];
       }
     }
+}
+
+std::optional<FieldLayout> octant_layout(const GridWedge& w) {
+  FieldLayout l;
+  l.octant = true;
+  for (int a = 0; a < 3; ++a) {
+    if (w.twice_centre[a] % 2) return std::nullopt;
+    l.centre[a] = w.twice_centre[a] / 2;
+  }
+  if (w.n < 8 || w.n % 2) return std::nullopt;  // (the sine series needs interior nodes)
+  return l;
+}
+
+void fill_octant_from_wedge(const std::vector<StressComponent>& comps, std::vector<AlignedVector<double>>& grids, int m,
+                            int threads) {
+  const std::size_t nc = comps.size(), plane = std::size_t(m) * m;
+  const std::vector<std::vector<int>> source = permutation_sources(comps);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int z = 0; z < m; ++z)
+    for (int y = 0; y < m; ++y)
+      for (int x = 0; x < m; ++x) {
+        if (x >= y && y >= z) continue;  // the closed wedge: deposited
+        const int v[3] = {x, y, z};
+        int p[3], r[3];
+        rank_axes(v, p);
+        for (int a = 0; a < 3; ++a) r[p[a]] = v[a];
+        const std::size_t to = std::size_t(z) * plane + std::size_t(y) * m + std::size_t(x);
+        const std::size_t from = std::size_t(r[2]) * plane + std::size_t(r[1]) * m + std::size_t(r[0]);
+        const int* src = source[std::size_t(p[0] * 9 + p[1] * 3 + p[2])].data();
+        for (std::size_t k = 0; k < nc; ++k) grids[k][to] = grids[std::size_t(src[k])][from];
+      }
 }
 
 }  // namespace greenpack

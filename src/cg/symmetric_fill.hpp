@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cg/components.hpp"
+#include "cg/field_view.hpp"
+#include "core/aligned.hpp"
 #include "cg/grid.hpp"
 #include "dem/symmetry.hpp"
 
@@ -42,5 +44,14 @@ std::vector<StressComponent> component_closure(const std::vector<StressComponent
 // z * plane + y * row + x. The representatives' values are left as they are.
 void fill_from_wedge(const GridWedge& w, const std::vector<StressComponent>& comps, const std::vector<double*>& grids,
                      std::size_t row, std::size_t plane, int threads);
+
+// The octant layout of this grid's fields (cg/field_view.hpp) when c0 is a node (every T_a
+// even; a half-node c0 has no octant of whole nodes), else nothing.
+std::optional<FieldLayout> octant_layout(const GridWedge& w);
+
+// The cubic group's fill on an octant of side M (x fastest): every node outside the closed
+// wedge v_x >= v_y >= v_z takes its representative's values, the components permuted.
+void fill_octant_from_wedge(const std::vector<StressComponent>& comps, std::vector<AlignedVector<double>>& grids, int m,
+                            int threads);
 
 }  // namespace greenpack

@@ -17,18 +17,27 @@ namespace greenpack {
 
 namespace {
 
-// One component in the chosen precision, written in bounded chunks.
-void write_component(std::ostream& out, const AlignedVector<double>& v, FieldPrecision precision) {
-  if (precision == FieldPrecision::float64) {
-    out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(double)));
-    return;
-  }
-  std::vector<float> buf(1 << 20);
-  for (std::size_t i = 0; i < v.size(); i += buf.size()) {
-    const std::size_t m = std::min(buf.size(), v.size() - i);
-    for (std::size_t k = 0; k < m; ++k) buf[k] = float(v[i + k]);
-    out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(m * sizeof(float)));
-  }
+// Component values in the chosen precision, x fastest over the whole grid (an octant's
+// unfolded row by row as it is written), NC components interleaved per node. Bounded buffers.
+void write_nodes(std::ostream& out, const std::vector<FieldView>& comps, FieldPrecision precision) {
+  const int n = comps[0].grid().n;
+  const std::size_t nc = comps.size();
+  std::vector<std::vector<double>> rows(nc, std::vector<double>(static_cast<std::size_t>(n)));
+  std::vector<double> d(nc * std::size_t(n));
+  std::vector<float> f(nc * std::size_t(n));
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y) {
+      for (std::size_t q = 0; q < nc; ++q) {
+        const double* r = comps[q].row(y, z, rows[q].data());
+        for (int x = 0; x < n; ++x) d[std::size_t(x) * nc + q] = r[x];
+      }
+      if (precision == FieldPrecision::float64) {
+        out.write(reinterpret_cast<const char*>(d.data()), std::streamsize(d.size() * sizeof(double)));
+      } else {
+        for (std::size_t k = 0; k < d.size(); ++k) f[k] = float(d[k]);
+        out.write(reinterpret_cast<const char*>(f.data()), std::streamsize(f.size() * sizeof(float)));
+      }
+    }
 }
 
 std::size_t value_size(FieldPrecision p) { return p == FieldPrecision::float32 ? 4 : 8; }
@@ -101,29 +110,15 @@ void write_field_vti(const std::string& path, const StressField& f, FieldPrecisi
   write_file_atomically(path, [&](std::ostream& out) {
     out << head;
     if (tensor) {
-      const AlignedVector<double>* c[6] = {&f[StressComponent::xx], &f[StressComponent::yy], &f[StressComponent::zz],
-                                           &f[StressComponent::xy], &f[StressComponent::yz], &f[StressComponent::xz]};
       const std::uint64_t all = 6 * bytes;
       out.write(reinterpret_cast<const char*>(&all), 8);
-      // interleaved per point, in bounded chunks
-      const std::size_t np = f.grid.points(), chunk = 1 << 16;
-      std::vector<double> d(6 * chunk);
-      std::vector<float> s(6 * chunk);
-      for (std::size_t i = 0; i < np; i += chunk) {
-        const std::size_t m = std::min(chunk, np - i);
-        for (std::size_t k = 0; k < m; ++k)
-          for (int q = 0; q < 6; ++q) d[6 * k + q] = (*c[q])[i + k];
-        if (precision == FieldPrecision::float64) {
-          out.write(reinterpret_cast<const char*>(d.data()), std::streamsize(6 * m * sizeof(double)));
-        } else {
-          for (std::size_t k = 0; k < 6 * m; ++k) s[k] = float(d[k]);
-          out.write(reinterpret_cast<const char*>(s.data()), std::streamsize(6 * m * sizeof(float)));
-        }
-      }
+      write_nodes(out, {f.view(StressComponent::xx), f.view(StressComponent::yy), f.view(StressComponent::zz),
+                        f.view(StressComponent::xy), f.view(StressComponent::yz), f.view(StressComponent::xz)},
+                  precision);
     } else {
-      for (const auto& v : f.data) {
+      for (StressComponent c : f.components) {
         out.write(reinterpret_cast<const char*>(&bytes), 8);
-        write_component(out, v, precision);
+        write_nodes(out, {f.view(c)}, precision);
       }
     }
     out << "\n</AppendedData>\n</VTKFile>\n";
@@ -165,7 +160,7 @@ void write_field_npy(const std::string& path, const StressField& f, FieldPrecisi
     out.write("\x93NUMPY\x01\x00", 8);
     out.write(reinterpret_cast<const char*>(&hlen), 2);
     out << dict;
-    for (const auto& v : f.data) write_component(out, v, precision);
+    for (StressComponent c : f.components) write_nodes(out, {f.view(c)}, precision);
   });
 }
 

@@ -262,12 +262,21 @@ nlohmann::json dilatation_record(const DilatationResult& dref, const AnalysisRes
 // analysis's squares (variances, L2 errors) underflow, or no larger than the round-off of the
 // unperturbed stress that the response sigma_f - sigma_i is the difference of.
 void check_response_present(const AnalysisInput& in) {
-  const std::size_t n = in.grid.points();
+  const int n = in.grid.n;
+  std::vector<double> buf(static_cast<std::size_t>(n));
   double mean = 0;
-  for (std::size_t i = 0; i < n; ++i) mean += in.sigma_zz[i];
-  mean /= double(n);
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y) {
+      const double* s = in.sigma_zz.row(y, z, buf.data());
+      for (int x = 0; x < n; ++x) mean += s[x];
+    }
+  mean /= double(in.grid.points());
   double dev = 0, top = 0;
-  for (std::size_t i = 0; i < n; ++i) dev = std::max(dev, std::fabs(in.sigma_zz[i] - mean)), top = std::max(top, std::fabs(in.sigma_zz[i]));
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y) {
+      const double* s = in.sigma_zz.row(y, z, buf.data());
+      for (int x = 0; x < n; ++x) dev = std::max(dev, std::fabs(s[x] - mean)), top = std::max(top, std::fabs(s[x]));
+    }
   char what[160];
   std::snprintf(what, sizeof what, "its largest deviation from its mean is %.3g k/d", dev);
   if (dev == 0)

@@ -177,7 +177,7 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::stri
                     shortest_decimal(j.box_length) + ": the files are of different runs, or one was edited");
     if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box, true);
   }
-  AnalysisInput in{grid, sigma_zz, {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
+  AnalysisInput in{grid, FieldView(grid, sigma_zz), {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
   in.unperturbed_stress = j.background_stress;
   set_reference_inputs(in, j.config, grid.length, j.swelling, j.cluster_size, cg.contains("width") && cg["width"].is_number() ? cg["width"].get<double>() : 0.0,
                        j.hemisphere_force.radius, j.hemisphere_force.force, j.hemisphere_force.full_shell_radial_force);

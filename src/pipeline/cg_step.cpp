@@ -98,6 +98,7 @@ StressField fft_field(const std::vector<SignedContacts>& states, const Box& box,
   asked.grid = f.grid;
   asked.width = f.width;
   asked.components = s.components;
+  asked.layout = f.layout;
   for (StressComponent c : s.components)
     asked.data.push_back(std::move(f.data[std::size_t(std::find(comps.begin(), comps.end(), c) - comps.begin())]));
   return asked;
@@ -163,6 +164,7 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
     part.grid = f.grid;
     part.width = f.width;
     part.components = saved;
+    part.layout = f.layout;
     for (StressComponent c : saved) part.data.push_back(f[c]);
   }
   const StressField& kept = saved == f.components ? f : part;
@@ -177,17 +179,11 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
     files.push_back(stem + ".npy.json");
   }
   nlohmann::json comps = nlohmann::json::array(), computed = nlohmann::json::array(), stats = nlohmann::json::object();
-  for (std::size_t k = 0; k < f.components.size(); ++k) {
-    const auto& v = f.data[k];
-    double lo = v[0], hi = v[0], sum = 0;
-    for (double x : v) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-      sum += x;
-    }
-    const std::string name = component_name(f.components[k]);
+  for (StressComponent c : f.components) {
+    const FieldStats st = field_stats(f.view(c));
+    const std::string name = component_name(c);
     computed.push_back(name);
-    stats[name] = {{"min", lo}, {"max", hi}, {"mean", sum / double(v.size())}};
+    stats[name] = {{"min", st.min}, {"max", st.max}, {"mean", st.mean}};
   }
   for (StressComponent c : saved) comps.push_back(component_name(c));
   nlohmann::json j = {{"method", s.method},
@@ -197,6 +193,8 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
                       {"components", comps},  // what the field files hold, in their order
                       {"computed_components", computed},
                       {"layout", "numpy shape (n, n, n, components), Fortran order: a[ix, iy, iz, c] at (ix, iy, iz) * spacing"},
+                      // how the run held it in memory (the files always hold the whole grid)
+                      {"stored", f.layout.octant ? "octant" : "whole grid"},
                       {"precision", s.precision == FieldPrecision::float32 ? "float32" : "float64"},
                       {"files", files},
                       {"stats", stats},

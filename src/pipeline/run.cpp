@@ -164,7 +164,7 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
   // the per-contact force changes too when the run keeps its contact lists (their memory is then spent anyway)
   out.sliding = sliding_record(r.initial.contact_source(), r.final_state.contact_source(), c0, r.box, cfg.output.contacts);
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
-    AnalysisInput ain{field.grid, field[StressComponent::zz].data(), c0, r.cluster_radius, r.apparent.apparent_force};
+    AnalysisInput ain{field.grid, field.view(StressComponent::zz), c0, r.cluster_radius, r.apparent.apparent_force};
     ain.unperturbed_stress = r.background_stress_zz();
     set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
                          r.apparent.hemisphere_force, r.apparent.full_shell_radial_force);

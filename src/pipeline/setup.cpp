@@ -69,10 +69,15 @@ std::uint64_t estimated_peak_memory(const Config& c, bool field) {
   const double per_particle = wedge ? 1000.0 + (c.output.contacts ? 800.0 : 0.0) + (c.output.vtu ? 300.0 : 0.0) : 4096.0;
   double bytes = 64e6 + per_particle * particle_count(c);
   if (field && c.cg.method != "none") {
-    const double side = std::ceil(box_length(c) / c.cg.spacing);
     std::vector<StressComponent> comps = cg_settings(c).components;
-    if (wedge) comps = component_closure(comps, c.packing.symmetry == "octant" ? SymmetryKind::octant : SymmetryKind::cubic);
-    bytes += 8.0 * double(comps.size() + 1) * 1.05 * side * side * side;
+    // on the wedge the field and the reference are held as their octant (c0 is a node of the
+    // lattice's even grid): (n/2 + 1)^3 values a component, the group's closure of them deposited
+    double side = grid_side(c), pad = 1.05;
+    if (wedge && c.cg.method == "fft") {
+      comps = component_closure(comps, c.packing.symmetry == "octant" ? SymmetryKind::octant : SymmetryKind::cubic);
+      side = std::floor(side / 2) + 1, pad = 1.0;
+    }
+    bytes += 8.0 * double(comps.size() + 1) * pad * side * side * side;
   }
   return std::uint64_t(bytes);
 }
