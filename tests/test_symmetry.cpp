@@ -375,9 +375,12 @@ TEST(Symmetry, ProtocolOnTheWedgeEqualsTheFullBox) {
     EXPECT_NEAR(wa, fa, 1e-8 * std::fabs(fa));
     EXPECT_NEAR(wb, fb, 1e-8 * std::fabs(fb));
     double dx = 0;
+    Particles unfolded;  // the wedge keeps its particles as the wedge's
+    const Particles& wp = w.final_state.particle_list(unfolded);
+    EXPECT_TRUE(w.final_state.particles.size() == 0 && w.final_state.wedge_particles);
     for (std::size_t i = 0; i < f.final_state.particles.size(); ++i) {
-      ASSERT_EQ(w.final_state.particles.id[i], f.final_state.particles.id[i]);
-      const Vec3 d = pk.box.min_image(w.final_state.particles.position[i], f.final_state.particles.position[i]);
+      ASSERT_EQ(wp.id[i], f.final_state.particles.id[i]);
+      const Vec3 d = pk.box.min_image(wp.position[i], f.final_state.particles.position[i]);
       dx = std::max({dx, std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
     }
     EXPECT_LT(dx, 1e-10);
@@ -398,8 +401,10 @@ TEST(Symmetry, FireOnTheWedgeEqualsTheFullBox) {
     const ProtocolResult w = run_protocol(pk, pp);
     EXPECT_EQ(w.symmetry, "cubic");
     double dx = 0;
+    Particles unfolded;
+    const Particles& wp = w.final_state.particle_list(unfolded);
     for (std::size_t i = 0; i < f.final_state.particles.size(); ++i) {
-      const Vec3 d = pk.box.min_image(w.final_state.particles.position[i], f.final_state.particles.position[i]);
+      const Vec3 d = pk.box.min_image(wp.position[i], f.final_state.particles.position[i]);
       dx = std::max({dx, std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
     }
     std::printf("[ WEDGE    ] FIRE mu %.2f: steps %lld / %lld, F_app %.12e / %.12e, |dx| %.2e d\n", mu,
@@ -496,7 +501,7 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
   pp.symmetry = "cubic";
   const ProtocolResult r = run_protocol(pk, pp);
   ASSERT_EQ(r.symmetry, "cubic");
-  const Vec3 c0 = r.initial.particles.position[r.c0];
+  const Vec3 c0 = r.initial.particle(r.c0_id).position;
   std::vector<ContactRecord> fin_list, ini_list;
   const std::vector<ContactRecord>& fin = r.final_state.contact_list(fin_list);
   const std::vector<ContactRecord>& ini = r.initial.contact_list(ini_list);

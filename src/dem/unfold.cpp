@@ -60,6 +60,80 @@ Particles unfold_particles(const System& s, const WedgeSetup& w) {
   return out;
 }
 
+WedgeParticles::WedgeParticles(const System& s, const WedgeSetup& w)
+    : member_(w.orbits.member),
+      coset_offset_(s.wedge() ? s.wedge()->coset_offset : std::vector<std::int32_t>()),
+      coset_ops_(s.wedge() ? s.wedge()->coset_ops : std::vector<std::int32_t>()),
+      group_(s.wedge() ? s.wedge()->geometry.group : SymmetryGroup::make(SymmetryKind::full)),
+      c0_(s.wedge() ? s.wedge()->geometry.c0 : Vec3{}),
+      box_(s.box()),
+      count_(w.orbits.rep_of.size()),
+      order_(w.orbits.order) {
+  check(s, w);
+  const Particles& p = s.particles();
+  owned_.resize(s.owned_count());
+  for (std::size_t k = 0; k < s.owned_count(); ++k) {
+    owned_.position[k] = p.position[k], owned_.velocity[k] = p.velocity[k], owned_.omega[k] = p.omega[k];
+    owned_.force[k] = p.force[k], owned_.torque[k] = p.torque[k];
+    owned_.radius[k] = p.radius[k], owned_.mass[k] = p.mass[k], owned_.id[k] = p.id[k];
+  }
+}
+
+// The distinct images of k are g . k for the identity and k's coset representatives (the
+// other elements of a coset map k onto the same particle).
+template <class F>
+void WedgeParticles::images(std::size_t k, F&& f) const {
+  f(member_[k * order_], 0);
+  for (std::int32_t c = coset_offset_[k]; c < coset_offset_[k + 1]; ++c) {
+    const int g = coset_ops_[std::size_t(c)];
+    f(member_[k * order_ + std::size_t(g)], g);
+  }
+}
+
+ParticleRecord WedgeParticles::record(std::size_t k, int g, std::int64_t id) const {
+  const SymOp& op = group_.ops[std::size_t(g)];
+  ParticleRecord r;
+  r.id = id;
+  const Vec3 x = c0_ + op.apply(owned_.position[k] - c0_);
+  r.position = {box_.wrap(x.x), box_.wrap(x.y), box_.wrap(x.z)};
+  r.velocity = op.apply(owned_.velocity[k]);
+  r.omega = op.apply_axial(owned_.omega[k]);
+  r.force = op.apply(owned_.force[k]);
+  r.torque = op.apply_axial(owned_.torque[k]);
+  r.radius = owned_.radius[k];
+  r.mass = owned_.mass[k];
+  return r;
+}
+
+void WedgeParticles::for_each(const ParticleVisitor& f) const {
+  for (std::size_t k = 0; k < owned_.size(); ++k) images(k, [&](std::int64_t id, int g) { f(record(k, g, id)); });
+}
+
+void WedgeParticles::for_each_pair(const WedgeParticles& a, const WedgeParticles& b,
+                                   const std::function<void(const ParticleRecord&, const ParticleRecord&)>& f) {
+  if (a.owned_.size() != b.owned_.size() || a.member_ != b.member_)
+    throw Error("unfold: two states of different wedge setups (internal error)");
+  for (std::size_t k = 0; k < a.owned_.size(); ++k)
+    a.images(k, [&](std::int64_t id, int g) { f(a.record(k, g, id), b.record(k, g, id)); });
+}
+
+Particles WedgeParticles::unfolded() const {
+  Particles out;
+  out.resize(count_);
+  std::vector<char> done(count_, 0);
+  for_each([&](const ParticleRecord& r) {
+    const std::size_t q = std::size_t(r.id);
+    if (done[q]) throw Error("unfold: particle " + std::to_string(q) + " generated twice (internal error)");
+    done[q] = 1;
+    out.position[q] = r.position, out.velocity[q] = r.velocity, out.omega[q] = r.omega;
+    out.force[q] = r.force, out.torque[q] = r.torque;
+    out.radius[q] = r.radius, out.mass[q] = r.mass, out.id[q] = r.id;
+  });
+  for (std::size_t q = 0; q < count_; ++q)
+    if (!done[q]) throw Error("unfold: particle " + std::to_string(q) + " is in no orbit (internal error)");
+  return out;
+}
+
 WedgeContacts::WedgeContacts(const System& s, const WedgeSetup& w)
     : rows_(contact_forces(s)),
       member_(w.orbits.member),

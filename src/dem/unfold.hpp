@@ -2,6 +2,7 @@
 // The full-box state of a symmetry-reduced run (DESIGN.md section 13): the
 // union of the images of the wedge under the group, boundary duplicates
 // removed. What every stage after the engine consumes.
+#include <functional>
 #include <vector>
 
 #include "dem/contact_forces.hpp"
@@ -14,6 +15,43 @@ namespace greenpack {
 // ids: position g x (wrapped into the box), velocity g v, angular velocity
 // det(g) g w, force g F, torque det(g) g T of the owned representative.
 Particles unfold_particles(const System& wedge, const WedgeSetup& setup);
+
+// One particle of the full box, as a visitor sees it.
+struct ParticleRecord {
+  std::int64_t id = 0;           // full-box id
+  Vec3 position, velocity, omega, force, torque;  // position wrapped into the box
+  double radius = 0, mass = 0;
+};
+using ParticleVisitor = std::function<void(const ParticleRecord&)>;
+
+// The full box's particles of a symmetry-reduced state, kept as the wedge engine's owned
+// representatives (1/|G| of them) and generated on demand -- the unfolded arrays (144 B a
+// particle, 2.4 GB per state at N = 16 384 000) are made only for what needs them whole.
+class WedgeParticles {
+ public:
+  WedgeParticles(const System& wedge, const WedgeSetup& setup);
+  std::size_t size() const { return count_; }
+  // every particle once, in a fixed order (each owned particle, then its images)
+  void for_each(const ParticleVisitor& f) const;
+  // A's and B's record of each particle, every particle once: two states of one wedge
+  // setup (the same orbits, so the same order)
+  static void for_each_pair(const WedgeParticles& a, const WedgeParticles& b,
+                            const std::function<void(const ParticleRecord&, const ParticleRecord&)>& f);
+  // all of them, indexed by full-box id
+  Particles unfolded() const;
+
+ private:
+  template <class F>
+  void images(std::size_t k, F&& f) const;  // f(full id, element) for each distinct image of owned k
+  ParticleRecord record(std::size_t k, int element, std::int64_t id) const;
+  Particles owned_;
+  std::vector<std::int64_t> member_;
+  std::vector<std::int32_t> coset_offset_, coset_ops_;
+  SymmetryGroup group_;
+  Vec3 c0_;
+  Box box_;
+  std::size_t count_ = 0, order_ = 1;
+};
 
 // The full box's closed contacts of a symmetry-reduced state, kept as the wedge engine's own
 // contact rows (1/|G| of the full list) and generated on demand: every contact once, with

@@ -52,6 +52,46 @@ std::vector<ContactRecord> StateSnapshot::contacts_where(const std::function<boo
 
 namespace {
 
+ParticleRecord record_of(const Particles& p, std::size_t i) {
+  return {p.id[i], p.position[i], p.velocity[i], p.omega[i], p.force[i], p.torque[i], p.radius[i], p.mass[i]};
+}
+
+}  // namespace
+
+void StateSnapshot::for_each_particle(const ParticleVisitor& f) const {
+  if (wedge_particles) return wedge_particles->for_each(f);
+  for (std::size_t i = 0; i < particles.size(); ++i) f(record_of(particles, i));
+}
+
+const Particles& StateSnapshot::particle_list(Particles& storage) const {
+  if (!wedge_particles) return particles;
+  storage = wedge_particles->unfolded();
+  return storage;
+}
+
+ParticleRecord StateSnapshot::particle(std::int64_t id) const {
+  std::optional<ParticleRecord> found;
+  for_each_particle([&](const ParticleRecord& r) {
+    if (r.id == id) found = r;
+  });
+  if (!found) throw Error("state has no particle with id " + std::to_string(id));
+  return *found;
+}
+
+void for_each_particle_pair(const StateSnapshot& a, const StateSnapshot& b,
+                            const std::function<void(const ParticleRecord&, const ParticleRecord&)>& f) {
+  if (a.wedge_particles && b.wedge_particles) return WedgeParticles::for_each_pair(*a.wedge_particles, *b.wedge_particles, f);
+  Particles sa, sb;
+  const Particles& pa = a.particle_list(sa);
+  const Particles& pb = b.particle_list(sb);
+  if (pa.size() != pb.size()) throw Error("two states of different particle counts (internal error)");
+  std::vector<std::size_t> index_of(pb.size());
+  for (std::size_t i = 0; i < pb.size(); ++i) index_of[std::size_t(pb.id[i])] = i;
+  for (std::size_t i = 0; i < pa.size(); ++i) f(record_of(pa, i), record_of(pb, index_of[std::size_t(pa.id[i])]));
+}
+
+namespace {
+
 StateSnapshot snapshot(const System& s) {
   StateSnapshot out;
   out.particles = s.particles();
@@ -143,20 +183,11 @@ void take_sizes(WedgeSetup& ws, const Particles& p) {
   }
 }
 
-// A wedge engine's state as the full box's: the particles unfolded and put in p0's order, the
-// contacts kept as the wedge's (generated on demand).
-StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws, const Particles& p0) {
+// A wedge engine's state as the full box's: the particles and contacts kept as the wedge's
+// (generated on demand).
+StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws) {
   StateSnapshot st;
-  {
-    const Particles u = unfold_particles(sys, ws);  // indexed by id
-    st.particles.resize(u.size());
-    for (std::size_t i = 0; i < p0.size(); ++i) {
-      const std::size_t k = std::size_t(p0.id[i]);
-      st.particles.position[i] = u.position[k]; st.particles.velocity[i] = u.velocity[k];
-      st.particles.omega[i] = u.omega[k]; st.particles.force[i] = u.force[k]; st.particles.torque[i] = u.torque[k];
-      st.particles.radius[i] = u.radius[k]; st.particles.mass[i] = u.mass[k]; st.particles.id[i] = u.id[k];
-    }
-  }
+  st.wedge_particles = std::make_shared<const WedgeParticles>(sys, ws);
   st.wedge = std::make_shared<const WedgeContacts>(sys, ws);
   st.virial_zz = virial_zz(st.contact_source());
   return st;
@@ -176,7 +207,7 @@ StateSnapshot initial_on_wedge(WedgeSetup& ws, const Particles& p0, const Protoc
     ws.owned.velocity[id] = {};
     ws.owned.omega[id] = {};
   }
-  return unfolded_snapshot(sys, ws, p0);
+  return unfolded_snapshot(sys, ws);
 }
 
 // One swollen relaxation on the wedge, unfolded to the full box. The cluster is made of whole
@@ -192,7 +223,7 @@ Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& clus
   }
   System sys(ws.owned, box, params.engine, ws.spec);
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-  return {std::move(rec), unfolded_snapshot(sys, ws, p0)};
+  return {std::move(rec), unfolded_snapshot(sys, ws)};
 }
 
 // The largest swelling the calibration tries: perturbation.swelling's own maximum.

@@ -62,15 +62,24 @@ struct CalibrationIterate {
   bool converged;
 };
 
-// A state of the full box. Its contacts are stored (`contacts`), or, for a symmetry-reduced run,
-// kept as the wedge's and generated on demand (`wedge`; `contacts` then empty): the full list of
-// a 16-million-particle box would not fit beside everything else. Read them through the
-// accessors, which serve both.
+// A state of the full box. Its particles and contacts are stored (`particles`, `contacts`), or,
+// for a symmetry-reduced run, kept as the wedge's and generated on demand (`wedge_particles`,
+// `wedge`; `particles` and `contacts` then empty): the full box of a 16-million-particle run
+// would not fit beside everything else. Read them through the accessors, which serve both.
 struct StateSnapshot {
   Particles particles;
   std::vector<ContactRecord> contacts;
+  std::shared_ptr<const WedgeParticles> wedge_particles;
   std::shared_ptr<const WedgeContacts> wedge;
   double virial_zz = 0;            // sum over contacts of f_z r_z (k d^2)
+
+  std::size_t particle_count() const { return wedge_particles ? wedge_particles->size() : particles.size(); }
+  // every particle once
+  void for_each_particle(const ParticleVisitor& f) const;
+  // `particles` itself, or the wedge's unfolded into STORAGE (indexed by full-box id)
+  const Particles& particle_list(Particles& storage) const;
+  // the particle with full-box id ID (an Error when there is none)
+  ParticleRecord particle(std::int64_t id) const;
 
   std::size_t contact_count() const { return wedge ? wedge->size() : contacts.size(); }
   // every contact once (a wedge's in the order it generates them)
@@ -80,6 +89,10 @@ struct StateSnapshot {
   // the contacts PRED keeps, in the order of contact_list()
   std::vector<ContactRecord> contacts_where(const std::function<bool(const ContactRecord&)>& pred) const;
 };
+
+// A's and B's record of each particle (two states of one run: the same particles), every particle once.
+void for_each_particle_pair(const StateSnapshot& a, const StateSnapshot& b,
+                            const std::function<void(const ParticleRecord&, const ParticleRecord&)>& f);
 
 struct ExternalRelaxation {
   RelaxRecord relax;

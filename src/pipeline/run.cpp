@@ -198,7 +198,7 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   rec.hemisphere_force = {r.apparent.radius, r.apparent.hemisphere_force, r.apparent.full_shell_radial_force};
   rec.friction = cfg.contact.friction;
   rec.background_stress = r.background_stress_zz();
-  rec.particles = r.initial.particles.size();
+  rec.particles = r.initial.particle_count();
   rec.symmetry = r.symmetry;
   rec.symmetry_order = r.symmetry_order;
   rec.simulated_particles = r.owned_particles;

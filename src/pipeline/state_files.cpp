@@ -1,6 +1,9 @@
 // The state files of a run directory (pipeline/state_files.hpp).
 #include "pipeline/state_files.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.hpp"
 #include "io/contacts_file.hpp"
 #include "io/csv.hpp"
@@ -10,40 +13,42 @@ namespace greenpack {
 
 namespace {
 
-// Each particle's displacement from the initial state (minimum image), in the state's order, and their mean length.
-std::vector<Vec3> displacements(const StateSnapshot& state, const StateSnapshot& initial, const Box& box, double* mean_length) {
-  const Particles& p = state.particles;
-  const std::size_t n = p.size();
-  std::vector<std::size_t> initial_index(n);
-  for (std::size_t i = 0; i < n; ++i) initial_index[std::size_t(initial.particles.id[i])] = i;
-  std::vector<Vec3> u(n);
-  double mean = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    u[i] = box.min_image(p.position[i], initial.particles.position[initial_index[std::size_t(p.id[i])]]);
-    mean += norm(u[i]);
-  }
-  *mean_length = n ? mean / double(n) : 0.0;
-  return u;
+// The mean length of the particles' displacements from the initial state (minimum image).
+double mean_displacement(const StateSnapshot& state, const StateSnapshot& initial, const Box& box) {
+  double sum = 0;
+  std::size_t n = 0;
+  for_each_particle_pair(state, initial, [&](const ParticleRecord& p, const ParticleRecord& p0) {
+    sum += norm(box.min_image(p.position, p0.position));
+    ++n;
+  });
+  return n ? sum / double(n) : 0.0;
 }
 
 // The paper's Fig. 2 without the particle files: the particles within 0.5 d of the xz plane
 // through c0, their offsets from c0 and displacements (a few thousand rows at N = 256 000).
 void write_displacement_slab(const std::string& path, const StateSnapshot& state, const StateSnapshot& initial,
                              const Box& box, Vec3 c0) {
-  double mean = 0;
-  const std::vector<Vec3> u = displacements(state, initial, box, &mean);
+  const double mean = mean_displacement(state, initial, box);
+  struct Row {
+    std::int64_t id;
+    Vec3 d, u;
+  };
+  std::vector<Row> rows;
+  for_each_particle_pair(state, initial, [&](const ParticleRecord& p, const ParticleRecord& p0) {
+    const Vec3 d = box.min_image(p.position, c0);
+    if (std::fabs(d.y) < 0.5) rows.push_back({p.id, d, box.min_image(p.position, p0.position)});
+  });
+  // in particle order, whichever order the state gives them
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.id < b.id; });
   std::vector<double> id, x, z, ux, uy, uz, rel;
-  const Particles& p = state.particles;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3 d = box.min_image(p.position[i], c0);
-    if (!(std::fabs(d.y) < 0.5)) continue;
-    id.push_back(double(p.id[i]));
-    x.push_back(d.x);
-    z.push_back(d.z);
-    ux.push_back(u[i].x);
-    uy.push_back(u[i].y);
-    uz.push_back(u[i].z);
-    rel.push_back(mean > 0 ? norm(u[i]) / mean : 0.0);
+  for (const Row& r : rows) {
+    id.push_back(double(r.id));
+    x.push_back(r.d.x);
+    z.push_back(r.d.z);
+    ux.push_back(r.u.x);
+    uy.push_back(r.u.y);
+    uz.push_back(r.u.z);
+    rel.push_back(mean > 0 ? norm(r.u) / mean : 0.0);
   }
   write_csv(path,
             "particles within 0.5 d of the xz plane through c0 (the paper's Fig. 2): id, offset x, z from c0 (d, minimum "
@@ -53,7 +58,8 @@ void write_displacement_slab(const std::string& path, const StateSnapshot& state
 
 // Particles of one state with the arrays of the paper's Fig. 2 (displacement from the initial state).
 void write_state_vtu(const std::string& path, const StateSnapshot& state, const StateSnapshot& initial, const Box& box) {
-  const Particles& p = state.particles;
+  Particles storage;
+  const Particles& p = state.particle_list(storage);  // a full-box output: a wedge state's unfolded here
   const std::size_t n = p.size();
   std::vector<double> count(n, 0.0), fsum(n, 0.0);
   std::vector<std::size_t> index_of(n);
@@ -67,8 +73,11 @@ void write_state_vtu(const std::string& path, const StateSnapshot& state, const 
   });
   VtuArray id{"id", 1, {}, true}, radius{"radius", 1, {}}, disp{"displacement", 3, {}}, rel{"displacement_relative", 1, {}},
       contacts{"contacts", 1, count, true}, force{"force", 3, {}}, normal{"normal_force_sum", 1, fsum};
-  double mean = 0;
-  const std::vector<Vec3> u = displacements(state, initial, box, &mean);
+  std::vector<Vec3> u(n);
+  for_each_particle_pair(state, initial, [&](const ParticleRecord& q, const ParticleRecord& q0) {
+    u[index_of[q.id]] = box.min_image(q.position, q0.position);
+  });
+  const double mean = mean_displacement(state, initial, box);  // as the slab's, to the last bit
   for (std::size_t i = 0; i < n; ++i) {
     id.values.push_back(double(p.id[i]));
     radius.values.push_back(p.radius[i]);
@@ -85,10 +94,8 @@ void write_state_vtu(const std::string& path, const StateSnapshot& state, const 
 
 // c0's position in the final state, wrapped into the box: the analysis origin.
 Vec3 centre_position(const ProtocolResult& r) {
-  const Particles& p = r.final_state.particles;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.id[i] == r.c0_id) return {r.box.wrap(p.position[i].x), r.box.wrap(p.position[i].y), r.box.wrap(p.position[i].z)};
-  throw Error("the centre particle is missing from the final state");
+  const Vec3 x = r.final_state.particle(r.c0_id).position;
+  return {r.box.wrap(x.x), r.box.wrap(x.y), r.box.wrap(x.z)};
 }
 
 // The state files output.* keeps (the field files: cg.save_field is the field stage's); returns their names.
