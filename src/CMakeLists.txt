@@ -10,6 +10,7 @@ add_library(greenpack
   core/progress.cpp
   core/process.cpp
   packing/fcc.cpp
+  packing/fcc_wedge.cpp
   packing/disorder.cpp
   packing/compression.cpp
   dem/cell_list.cpp

@@ -19,6 +19,8 @@
 #include "dem/unfold.hpp"
 #include "helpers.hpp"
 #include "perturb/swelling.hpp"
+#include "packing/fcc_wedge.hpp"
+#include "perturb/protocol.hpp"
 
 using namespace greenpack;
 
@@ -78,7 +80,7 @@ TEST(Symmetry, OrbitsOfTheFccLatticeCoverEverySiteOnce) {
         sum += std::size_t(t.orbit_size[k]);
         EXPECT_EQ(std::size_t(t.orbit_size[k] * t.stabiliser_order[k]), G);
         // the distinct members of an orbit number its size
-        std::set<std::int64_t> m(t.member.begin() + std::ptrdiff_t(k * G), t.member.begin() + std::ptrdiff_t((k + 1) * G));
+        std::set<std::int64_t> m(t.member->begin() + std::ptrdiff_t(k * G), t.member->begin() + std::ptrdiff_t((k + 1) * G));
         EXPECT_EQ(m.size(), std::size_t(t.orbit_size[k]));
         // the representative lies in the closed wedge
         EXPECT_LE(geo.outside(geo.offset(p.position[t.rep[k]])), 1e-9);
@@ -87,7 +89,7 @@ TEST(Symmetry, OrbitsOfTheFccLatticeCoverEverySiteOnce) {
       // every site is the image of exactly one representative
       std::vector<int> hits(p.size(), 0);
       for (std::size_t k = 0; k < t.rep.size(); ++k) {
-        std::set<std::int64_t> m(t.member.begin() + std::ptrdiff_t(k * G), t.member.begin() + std::ptrdiff_t((k + 1) * G));
+        std::set<std::int64_t> m(t.member->begin() + std::ptrdiff_t(k * G), t.member->begin() + std::ptrdiff_t((k + 1) * G));
         for (std::int64_t id : m) ++hits[std::size_t(id)];
       }
       for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(hits[i], 1) << "particle " << i;
@@ -640,5 +642,108 @@ TEST(Symmetry, RunOnTheWedgeEqualsTheFullBoxEndToEnd) {
       }
     }
     EXPECT_EQ(w["box_limited"], f["box_limited"]);
+  }
+}
+
+// The lattice described (FccLattice) lists the same sites as make_fcc, and finds each by position.
+TEST(Symmetry, LatticeDescribedEqualsTheListedOne) {
+  for (int cells : {5, 6, 7}) {
+    const FccLattice l = fcc_lattice(cells, 0.742);
+    const Packing pk = make_fcc(cells, 0.742);
+    ASSERT_EQ(l.size(), pk.particles.size());
+    EXPECT_EQ(l.box().length, pk.box.length);
+    for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+      const Vec3 x = l.position(std::int64_t(i));
+      ASSERT_TRUE(x.x == pk.particles.position[i].x && x.y == pk.particles.position[i].y && x.z == pk.particles.position[i].z);
+      ASSERT_EQ(l.id_at(x, 1e-9), std::int64_t(i));
+      ASSERT_EQ(l.id_at(x + Vec3{pk.box.length, -pk.box.length, 2 * pk.box.length}, 1e-9), std::int64_t(i));  // any image
+    }
+    EXPECT_EQ(l.id_at(Vec3{0.5 * l.a, 0, 0}, 1e-9), -1);  // an octahedral hole
+    EXPECT_EQ(l.id_at(Vec3{0.1 * l.a, 0, 0}, 1e-9), -1);
+  }
+}
+
+// The source and the wedge generated from the lattice alone are what the full box's functions
+// find on its listed particles, to the bit: c0, the cluster (by radius and by fraction, for even
+// and odd cells), the representatives, their stabilisers, cosets and orbit members.
+TEST(Symmetry, WedgeFromTheLatticeEqualsTheOneFoundOnTheFullBox) {
+  for (int cells : {6, 7, 10}) {
+    const FccLattice l = fcc_lattice(cells, 0.742);
+    const Packing pk = make_fcc(l);
+    const Particles& p = pk.particles;
+    const std::size_t c0 = centre_particle(p, pk.box);
+    for (const auto& [radius, fraction] : std::vector<std::pair<double, double>>{{1.0, 0}, {1.6, 0}, {0, 0.003}, {0, 0.02}, {0, 4e-4}}) {
+      const auto cl = swelling_cluster(p, pk.box, c0, radius, fraction, true);
+      if (cl.empty()) continue;
+      const std::optional<LatticeSource> src = lattice_source(l, radius, fraction);
+      ASSERT_TRUE(src) << "cells " << cells;
+      EXPECT_EQ(src->c0, p.id[c0]);
+      EXPECT_TRUE(src->centre.x == p.position[c0].x && src->centre.y == p.position[c0].y && src->centre.z == p.position[c0].z);
+      std::vector<std::int64_t> ids;
+      for (std::size_t i : cl) ids.push_back(p.id[i]);
+      EXPECT_EQ(src->cluster, ids) << "cells " << cells << " radius " << radius << " fraction " << fraction;
+      EXPECT_EQ(src->radius, cluster_radius(p, pk.box, c0, cl));
+    }
+    for (auto kind : {SymmetryKind::octant, SymmetryKind::cubic}) {
+      const WedgeSetup a = make_wedge_setup(p, pk.box, p.position[c0], kind);
+      const WedgeSetup b = fcc_wedge_setup(l, p.id[c0], kind);
+      ASSERT_EQ(a.owned.size(), b.owned.size()) << "cells " << cells << " " << symmetry_name(kind);
+      for (std::size_t k = 0; k < a.owned.size(); ++k) {
+        ASSERT_TRUE(a.owned.position[k].x == b.owned.position[k].x && a.owned.position[k].y == b.owned.position[k].y &&
+                    a.owned.position[k].z == b.owned.position[k].z);
+        ASSERT_EQ(a.owned.radius[k], b.owned.radius[k]);
+        ASSERT_EQ(a.owned.mass[k], b.owned.mass[k]);
+      }
+      EXPECT_EQ(a.full_id, b.full_id);
+      EXPECT_EQ(a.spec.stab_offset, b.spec.stab_offset);
+      EXPECT_EQ(a.spec.stab_ops, b.spec.stab_ops);
+      EXPECT_EQ(a.spec.coset_offset, b.spec.coset_offset);
+      EXPECT_EQ(a.spec.coset_ops, b.spec.coset_ops);
+      EXPECT_EQ(a.spec.orbit_size, b.spec.orbit_size);
+      EXPECT_EQ(*a.orbits.member, *b.orbits.member);
+      EXPECT_EQ(a.orbits.particles, b.orbits.particles);
+      EXPECT_TRUE(b.orbits.rep_of.empty());  // never the full box's table
+    }
+  }
+}
+
+// A run from the lattice described equals the run from its listed packing bit for bit (the
+// same engine input), on the wedge and where it falls back to the full box.
+TEST(Symmetry, ProtocolFromTheLatticeEqualsTheListedPacking) {
+  struct Case {
+    int cells;
+    std::string symmetry;
+    double radius, fraction, swelling, target;
+  };
+  for (const Case& c : {Case{6, "cubic", 1.0, 0, 0.02, 0}, Case{7, "octant", 0, 0.003, 0.01, 0},
+                        Case{6, "auto", 0, 0.02, 0.01, 0.2}, Case{6, "full", 1.0, 0, 0.02, 0}}) {
+    const FccLattice l = fcc_lattice(c.cells, 0.742);
+    ProtocolParams pp;
+    pp.engine = test::default_engine(0.05);
+    pp.cluster_radius = c.radius;
+    pp.cluster_fraction = c.fraction;
+    pp.swelling = c.swelling;
+    pp.force_target = c.target;
+    pp.symmetry = c.symmetry;
+    const ProtocolResult a = run_protocol(make_fcc(l), pp);
+    const ProtocolResult b = run_protocol(l, pp);
+    EXPECT_EQ(a.symmetry, b.symmetry);
+    EXPECT_EQ(a.c0_id, b.c0_id);
+    EXPECT_EQ(a.cluster_ids, b.cluster_ids);
+    EXPECT_EQ(a.cluster_radius, b.cluster_radius);
+    EXPECT_EQ(a.relax.steps, b.relax.steps);
+    EXPECT_EQ(a.swelling, b.swelling);
+    EXPECT_EQ(a.apparent.apparent_force, b.apparent.apparent_force) << c.cells << " " << c.symmetry;
+    EXPECT_EQ(a.background_stress_zz(), b.background_stress_zz());
+    EXPECT_EQ(a.owned_particles, b.owned_particles);
+    Particles sa, sb;
+    const Particles& pa = a.final_state.particle_list(sa);
+    const Particles& pb = b.final_state.particle_list(sb);
+    ASSERT_EQ(pa.size(), pb.size());
+    for (std::size_t i = 0; i < pa.size(); ++i)
+      ASSERT_TRUE(pa.position[i].x == pb.position[i].x && pa.position[i].y == pb.position[i].y &&
+                  pa.position[i].z == pb.position[i].z && pa.id[i] == pb.id[i]);
+    std::printf("[ LATTICE  ] cells %d %s: %s, %zu simulated, F_app %.15e / %.15e\n", c.cells, c.symmetry.c_str(),
+                b.symmetry.c_str(), b.owned_particles, a.apparent.apparent_force, b.apparent.apparent_force);
   }
 }

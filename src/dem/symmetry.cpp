@@ -133,16 +133,15 @@ std::vector<int> WedgeGeometry::stabiliser(Vec3 u) const {
 }
 
 std::vector<int> WedgeGeometry::coset_representatives(Vec3 u) const {
+  // g u = h u exactly when h is in the coset g S (S the stabiliser): g is its coset's lowest
+  // element when no g s (s in S) has a lower index -- O(G |S|), not a comparison of G images
+  const std::vector<int> S = stabiliser(u);
   std::vector<int> reps;
-  std::vector<Vec3> seen;
   for (std::size_t g = 0; g < group.order(); ++g) {
-    const Vec3 v = group.ops[g].apply(u);
-    bool dup = false;
-    for (const Vec3& s : seen)
-      if (same_point(s, v)) { dup = true; break; }
-    if (dup) continue;
-    seen.push_back(v);
-    reps.push_back(int(g));
+    bool lowest = true;
+    for (int s : S)
+      if (group.compose(int(g), s) < int(g)) { lowest = false; break; }
+    if (lowest) reps.push_back(int(g));
   }
   return reps;
 }
@@ -210,6 +209,7 @@ OrbitTable decompose_orbits(const Particles& p, const WedgeGeometry& w) {
   OrbitTable t;
   t.order = G;
   t.rep_of.assign(n, -1);
+  std::vector<std::int64_t> member;
   const std::string group = std::string(symmetry_name(w.group.kind));
   for (std::size_t i = 0; i < n; ++i) {
     if (t.rep_of[i] >= 0) continue;
@@ -251,7 +251,7 @@ OrbitTable decompose_orbits(const Particles& p, const WedgeGeometry& w) {
                             " but their velocities or angular velocities are not (non-zero initial velocities "
                             "break the symmetry)");
       t.rep_of[mi] = orbit;
-      t.member.push_back(p.id[mi]);
+      member.push_back(p.id[mi]);
     }
   }
   // representatives ascending by index, members reordered with them
@@ -260,7 +260,9 @@ OrbitTable decompose_orbits(const Particles& p, const WedgeGeometry& w) {
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return t.rep[a] < t.rep[b]; });
   OrbitTable s;
   s.order = G;
+  s.particles = n;
   s.rep_of.assign(n, -1);
+  auto sorted_member = std::make_shared<std::vector<std::int64_t>>();
   std::vector<std::int32_t> renum(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) {
     const std::size_t o = order[k];
@@ -268,34 +270,87 @@ OrbitTable decompose_orbits(const Particles& p, const WedgeGeometry& w) {
     s.rep.push_back(t.rep[o]);
     s.stabiliser_order.push_back(t.stabiliser_order[o]);
     s.orbit_size.push_back(t.orbit_size[o]);
-    s.member.insert(s.member.end(), t.member.begin() + std::ptrdiff_t(o * G), t.member.begin() + std::ptrdiff_t((o + 1) * G));
+    sorted_member->insert(sorted_member->end(), member.begin() + std::ptrdiff_t(o * G), member.begin() + std::ptrdiff_t((o + 1) * G));
   }
+  s.member = std::move(sorted_member);
   for (std::size_t i = 0; i < n; ++i) s.rep_of[i] = renum[std::size_t(t.rep_of[i])];
   return s;
 }
 
-WedgeSetup make_wedge_setup(const Particles& full, const Box& box, Vec3 c0, SymmetryKind kind, double tol) {
+namespace {
+
+// Owned particle K of OUT: representative X (its full-box id FULL_ID, radius, mass, velocity
+// and angular velocity), with its stabiliser, coset representatives and orbit size.
+void add_owned(WedgeSetup& out, const WedgeGeometry& geo, const Particles& from, std::size_t i, std::int64_t full_id,
+               int orbit_size) {
+  const std::size_t k = out.owned.size();
+  out.owned.push_back(from.position[i], from.radius[i], from.mass[i], std::int64_t(k));
+  out.owned.velocity.back() = from.velocity[i];
+  out.owned.omega.back() = from.omega[i];
+  out.full_id.push_back(full_id);
+  const Vec3 u = geo.offset(from.position[i]);
+  for (int g : geo.stabiliser(u)) out.spec.stab_ops.push_back(g);
+  out.spec.stab_offset.push_back(std::int32_t(out.spec.stab_ops.size()));
+  const auto cos = geo.coset_representatives(u);
+  for (std::size_t c = 1; c < cos.size(); ++c) out.spec.coset_ops.push_back(cos[c]);
+  out.spec.coset_offset.push_back(std::int32_t(out.spec.coset_ops.size()));
+  out.spec.orbit_size.push_back(orbit_size);
+}
+
+WedgeSetup empty_setup(const WedgeGeometry& geo) {
   WedgeSetup out;
-  WedgeGeometry geo(kind, box, c0, tol);
-  out.orbits = decompose_orbits(full, geo);
-  const OrbitTable& t = out.orbits;
   out.spec.geometry = geo;
   out.spec.stab_offset.push_back(0);
   out.spec.coset_offset.push_back(0);
-  for (std::size_t k = 0; k < t.rep.size(); ++k) {
-    const std::size_t i = t.rep[k];
-    out.owned.push_back(full.position[i], full.radius[i], full.mass[i], std::int64_t(k));
-    out.owned.velocity.back() = full.velocity[i];
-    out.owned.omega.back() = full.omega[i];
-    out.full_id.push_back(full.id[i]);
-    const Vec3 u = geo.offset(full.position[i]);
-    for (int g : geo.stabiliser(u)) out.spec.stab_ops.push_back(g);
-    out.spec.stab_offset.push_back(std::int32_t(out.spec.stab_ops.size()));
-    const auto cos = geo.coset_representatives(u);
-    for (std::size_t c = 1; c < cos.size(); ++c) out.spec.coset_ops.push_back(cos[c]);
-    out.spec.coset_offset.push_back(std::int32_t(out.spec.coset_ops.size()));
-    out.spec.orbit_size.push_back(t.orbit_size[k]);
+  return out;
+}
+
+}  // namespace
+
+WedgeSetup make_wedge_setup(const Particles& full, const Box& box, Vec3 c0, SymmetryKind kind, double tol) {
+  const WedgeGeometry geo(kind, box, c0, tol);
+  WedgeSetup out = empty_setup(geo);
+  out.orbits = decompose_orbits(full, geo);
+  const OrbitTable& t = out.orbits;
+  for (std::size_t k = 0; k < t.rep.size(); ++k) add_owned(out, geo, full, t.rep[k], full.id[t.rep[k]], t.orbit_size[k]);
+  return out;
+}
+
+WedgeSetup wedge_setup_from_representatives(const Particles& reps, std::size_t particles, const WedgeGeometry& geo,
+                                            const std::function<std::int64_t(Vec3)>& id_at) {
+  WedgeSetup out = empty_setup(geo);
+  OrbitTable& t = out.orbits;
+  const std::size_t G = geo.group.order();
+  t.order = G;
+  t.particles = particles;
+  auto member = std::make_shared<std::vector<std::int64_t>>();
+  member->reserve(reps.size() * G);
+  const std::string group = std::string(symmetry_name(geo.group.kind));
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < reps.size(); ++k) {
+    if (k > 0 && !(reps.id[k - 1] < reps.id[k])) throw SymmetryError("symmetry: representatives not in id order (internal error)");
+    const Vec3 u = geo.offset(reps.position[k]);
+    if (geo.outside(u) > geo.tol)
+      throw SymmetryError("symmetry: particle " + std::to_string(reps.id[k]) + " is no representative: it lies outside the wedge (internal error)");
+    for (std::size_t g = 0; g < G; ++g) {
+      const SymOp& op = geo.group.ops[g];
+      const std::int64_t m = id_at(geo.c0 + op.apply(u));
+      if (m < 0)
+        throw SymmetryError("packing.symmetry = " + group + ": particle " + std::to_string(reps.id[k]) + " at " +
+                            fmt_vec(reps.position[k]) + " has no image under " + op.str());
+      member->push_back(m);
+    }
+    const int stab = int(geo.stabiliser(u).size());
+    t.rep.push_back(std::size_t(reps.id[k]));
+    t.stabiliser_order.push_back(stab);
+    t.orbit_size.push_back(int(G) / stab);
+    total += std::size_t(t.orbit_size.back());
+    add_owned(out, geo, reps, k, reps.id[k], t.orbit_size.back());
   }
+  if (total != particles)
+    throw SymmetryError("symmetry: the representatives' orbits hold " + std::to_string(total) + " particles, not the box's " +
+                        std::to_string(particles) + " (internal error)");
+  t.member = std::move(member);
   return out;
 }
 

@@ -15,6 +15,8 @@
 // representative.
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -92,11 +94,15 @@ struct WedgeGeometry {
 // The orbit decomposition of a full-box particle set.
 struct OrbitTable {
   std::size_t order = 1;                 // group order G
+  std::size_t particles = 0;             // N, the full box's particle count
   std::vector<std::size_t> rep;          // indices of the representatives, ascending
-  std::vector<std::int64_t> member;      // rep.size() x G: id of the particle at g . rep
+  // rep.size() x G: id of the particle at g . rep; shared, since every state of a run holds it
+  std::shared_ptr<const std::vector<std::int64_t>> member;
   std::vector<int> stabiliser_order;     // per representative
   std::vector<int> orbit_size;           // per representative: G / stabiliser order
-  std::vector<std::int32_t> rep_of;      // per particle index: its orbit (index into rep)
+  std::vector<std::int32_t> rep_of;      // per particle index: its orbit (decompose_orbits only; empty
+                                         // for a setup generated from the lattice)
+  std::int64_t id(std::size_t k, std::size_t g) const { return (*member)[k * order + g]; }
 };
 
 // Decomposes p into orbits and checks that the state is symmetric: every
@@ -123,5 +129,13 @@ struct WedgeSetup {
   std::vector<std::int64_t> full_id;  // per owned id: the particle's id in the full box
 };
 WedgeSetup make_wedge_setup(const Particles& full, const Box& box, Vec3 c0, SymmetryKind kind, double tol = 1e-9);
+
+// The wedge setup of a symmetric state of N particles given only by its orbit representatives
+// (REPS: one particle of each orbit, in the closed wedge, ids the full box's, ascending; at rest)
+// and ID_AT, the full-box id of the particle at a position (-1: none). What a perfect lattice
+// makes without listing the full box; throws SymmetryError when an image is missing or the
+// orbits do not add up to N.
+WedgeSetup wedge_setup_from_representatives(const Particles& reps, std::size_t particles, const WedgeGeometry& geo,
+                                            const std::function<std::int64_t(Vec3)>& id_at);
 
 }  // namespace greenpack

@@ -24,14 +24,14 @@ std::pair<std::int64_t, int> decode(std::int64_t id, std::int64_t R, std::int64_
 std::int64_t full_box_id(const System& s, const WedgeSetup& w, std::int64_t engine_id) {
   const std::int64_t R = std::int64_t(s.owned_count()), G = std::int64_t(w.orbits.order);
   const auto [o, g] = decode(engine_id, R, G);
-  return w.orbits.member[std::size_t(o * G + g)];
+  return w.orbits.id(std::size_t(o), std::size_t(g));
 }
 
 Particles unfold_particles(const System& s, const WedgeSetup& w) {
   check(s, w);
   const WedgeGeometry& geo = s.wedge()->geometry;
   const std::size_t G = w.orbits.order;
-  const std::size_t n = w.orbits.rep_of.size();
+  const std::size_t n = w.orbits.particles;
   const Particles& p = s.particles();
   const Box& box = s.box();
   Particles out;
@@ -39,7 +39,7 @@ Particles unfold_particles(const System& s, const WedgeSetup& w) {
   std::vector<char> done(n, 0);
   for (std::size_t k = 0; k < s.owned_count(); ++k) {
     for (std::size_t g = 0; g < G; ++g) {
-      const std::int64_t fid = w.orbits.member[k * G + g];
+      const std::int64_t fid = w.orbits.id(k, g);
       if (done[std::size_t(fid)]) continue;
       done[std::size_t(fid)] = 1;
       const SymOp& op = geo.group.ops[g];
@@ -67,7 +67,7 @@ WedgeParticles::WedgeParticles(const System& s, const WedgeSetup& w)
       group_(s.wedge() ? s.wedge()->geometry.group : SymmetryGroup::make(SymmetryKind::full)),
       c0_(s.wedge() ? s.wedge()->geometry.c0 : Vec3{}),
       box_(s.box()),
-      count_(w.orbits.rep_of.size()),
+      count_(w.orbits.particles),
       order_(w.orbits.order) {
   check(s, w);
   const Particles& p = s.particles();
@@ -83,10 +83,10 @@ WedgeParticles::WedgeParticles(const System& s, const WedgeSetup& w)
 // other elements of a coset map k onto the same particle).
 template <class F>
 void WedgeParticles::images(std::size_t k, F&& f) const {
-  f(member_[k * order_], 0);
+  f((*member_)[k * order_], 0);
   for (std::int32_t c = coset_offset_[k]; c < coset_offset_[k + 1]; ++c) {
     const int g = coset_ops_[std::size_t(c)];
-    f(member_[k * order_ + std::size_t(g)], g);
+    f((*member_)[k * order_ + std::size_t(g)], g);
   }
 }
 
@@ -111,7 +111,7 @@ void WedgeParticles::for_each(const ParticleVisitor& f) const {
 
 void WedgeParticles::for_each_pair(const WedgeParticles& a, const WedgeParticles& b,
                                    const std::function<void(const ParticleRecord&, const ParticleRecord&)>& f) {
-  if (a.owned_.size() != b.owned_.size() || a.member_ != b.member_)
+  if (a.owned_.size() != b.owned_.size() || (a.member_ != b.member_ && *a.member_ != *b.member_))
     throw Error("unfold: two states of different wedge setups (internal error)");
   for (std::size_t k = 0; k < a.owned_.size(); ++k)
     a.images(k, [&](std::int64_t id, int g) { f(a.record(k, g, id), b.record(k, g, id)); });
@@ -154,11 +154,12 @@ WedgeContacts::WedgeContacts(const System& s, const WedgeSetup& w)
 // wedge contact seen from its owner and, when its partner is owned too, from the partner.
 void WedgeContacts::for_each(const ContactVisitor& f) const {
   const std::int64_t R = owned_, G = order_;
+  const std::vector<std::int64_t>& member = *member_;
   auto emit = [&](std::int64_t k, std::int64_t partner, Vec3 xk, Vec3 xp, Vec3 force, Vec3 fn, bool slid) {
     const auto [o, h] = decode(partner, R, G);
     auto one = [&](int g) {
-      const std::int64_t a = member_[std::size_t(k * G + g)];
-      const std::int64_t b = member_[std::size_t(o * G + group_.compose(g, h))];
+      const std::int64_t a = member[std::size_t(k * G + g)];
+      const std::int64_t b = member[std::size_t(o * G + group_.compose(g, h))];
       if (!(a < b)) return;  // generated from b's side (or not a pair)
       const SymOp& op = group_.ops[std::size_t(g)];
       ContactRecord r;

@@ -3,6 +3,7 @@
 // union of the images of the wedge under the group, boundary duplicates
 // removed. What every stage after the engine consumes.
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "dem/contact_forces.hpp"
@@ -45,7 +46,7 @@ class WedgeParticles {
   void images(std::size_t k, F&& f) const;  // f(full id, element) for each distinct image of owned k
   ParticleRecord record(std::size_t k, int element, std::int64_t id) const;
   Particles owned_;
-  std::vector<std::int64_t> member_;
+  std::shared_ptr<const std::vector<std::int64_t>> member_;  // the setup's orbit members
   std::vector<std::int32_t> coset_offset_, coset_ops_;
   SymmetryGroup group_;
   Vec3 c0_;
@@ -68,7 +69,7 @@ class WedgeContacts {
 
  private:
   std::vector<ContactRecord> rows_;  // contact_forces of the wedge engine (engine ids)
-  std::vector<std::int64_t> member_;  // orbit members, per owned particle and element
+  std::shared_ptr<const std::vector<std::int64_t>> member_;  // orbit members, per owned particle and element
   std::vector<std::int32_t> coset_offset_, coset_ops_;
   SymmetryGroup group_;
   Vec3 c0_;

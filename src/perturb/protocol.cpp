@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "dem/symmetry.hpp"
 #include "dem/unfold.hpp"
+#include "packing/fcc_wedge.hpp"
 #include "perturb/swelling.hpp"
 
 namespace greenpack {
@@ -121,14 +122,6 @@ RelaxRecord relax_with(System& s, const ProtocolParams& p, const RelaxParams& rp
   return p.method == RelaxMethod::fire ? relax_fire(s, rp, p.fire, cb) : relax(s, rp, cb);
 }
 
-// The symmetry group the relaxations run under (DESIGN.md section 13) and the wedge's orbits
-// (found once: swelling keeps them). `auto` falls back to the full box where the setup is not
-// symmetric; an explicit group that does not hold throws SymmetryError naming the cause.
-struct SymmetryChoice {
-  SymmetryKind kind = SymmetryKind::full;
-  std::optional<WedgeSetup> wedge;
-};
-
 // The wedge's engine needs a box longer than four list cutoffs (the largest particle's diameter
 // plus the skin): a swelling that grows the source past it cannot run on the wedge.
 struct WedgeTooSmall : SymmetryError {
@@ -142,24 +135,103 @@ void check_wedge_holds(const Particles& q, const Box& box, double skin, const st
                         " (L must exceed four times the list cutoff, the largest diameter plus the skin)");
 }
 
-SymmetryChoice choose_symmetry(const Particles& p0, const std::vector<std::size_t>& cluster, const Box& box, Vec3 centre,
-                               const ProtocolParams& params) {
-  SymmetryChoice out;
+// The state the relaxations start from and its source: a listed packing (`full`; the source's
+// indices into it), or its wedge's representatives alone (`wedge`; the source's owned
+// particles). The wedge's orbits are found once: the source is made of whole orbits, so any
+// swelling keeps them and changes only the radii and masses of the source's representatives.
+struct Start {
+  const Particles* full = nullptr;
+  std::optional<WedgeSetup> wedge;
+  std::size_t c0 = 0;                 // index of the centre particle in the packing (its id on the lattice)
+  std::int64_t c0_id = 0;
+  Vec3 centre;
+  std::vector<std::size_t> cluster;   // the source: indices into `full`, or owned particles of `wedge`
+  std::vector<std::int64_t> cluster_ids;
+  double cluster_radius = 0;
+};
+
+// The source's owned particles on the wedge: the representatives of the orbits it holds, which
+// must be whole (a cluster that cuts a distance shell breaks the symmetry).
+std::vector<std::size_t> source_on_wedge(const WedgeSetup& ws, const std::vector<std::int64_t>& cluster_ids,
+                                         const std::string& name) {
+  std::vector<std::int64_t> sorted = cluster_ids;
+  std::sort(sorted.begin(), sorted.end());
+  auto in_cluster = [&](std::int64_t id) { return std::binary_search(sorted.begin(), sorted.end(), id); };
+  std::vector<std::size_t> owned;
+  std::size_t held = 0;
+  for (std::size_t k = 0; k < ws.owned.size(); ++k) {
+    bool any = false, all = true;
+    for (std::size_t g = 0; g < ws.orbits.order; ++g) (in_cluster(ws.orbits.id(k, g)) ? any : all) = in_cluster(ws.orbits.id(k, g));
+    if (any != all)
+      throw SymmetryError(name + ": the swollen cluster holds particle " + std::to_string(ws.full_id[k]) +
+                          " but not all its images (the swollen cluster cuts a distance shell, which breaks the symmetry)");
+    if (any) owned.push_back(k), held += std::size_t(ws.orbits.orbit_size[k]);
+  }
+  if (held != sorted.size()) throw SymmetryError(name + ": the swollen cluster is not a union of orbits (internal error)");
+  return owned;
+}
+
+// The first swelling (or 0.01) must fit the wedge, else `auto` runs the full box from the start.
+void check_first_swelling(const Start& st, const ProtocolParams& params, const Box& box, const std::string& name) {
+  Particles q = st.wedge->owned;
+  const double s = params.swelling != 0 ? params.swelling : 0.01;
+  swell(q, st.cluster, s, params.density);
+  check_wedge_holds(q, box, params.engine.skin, name, s);
+}
+
+// The listed packing's start: its source, and the wedge when params ask for one and it holds
+// (`auto` falls back to the full box where the setup is not symmetric; an explicit group that
+// does not hold throws SymmetryError naming the cause).
+Start listed_start(const Packing& packing, const ProtocolParams& params) {
+  Start st;
+  st.full = &packing.particles;
+  const Particles& p = packing.particles;
+  st.c0 = centre_particle(p, packing.box);
+  st.c0_id = p.id[st.c0];
+  st.centre = p.position[st.c0];
+  st.cluster = swelling_cluster(p, packing.box, st.c0, params.cluster_radius, params.cluster_fraction);
+  for (std::size_t i : st.cluster) st.cluster_ids.push_back(p.id[i]);
+  st.cluster_radius = cluster_radius(p, packing.box, st.c0, st.cluster);
   const bool automatic = params.symmetry == "auto";
   const SymmetryKind asked = automatic ? SymmetryKind::cubic : parse_symmetry(params.symmetry);
-  if (asked == SymmetryKind::full) return out;
+  if (asked == SymmetryKind::full || params.external) return st;
   const std::string name = "packing.symmetry = " + std::string(symmetry_name(asked));
   try {
-    Particles q = p0;
-    const double s = params.swelling != 0 ? params.swelling : 0.01;
-    swell(q, cluster, s, params.density);
-    check_wedge_holds(q, box, params.engine.skin, name, s);
-    out.wedge = make_wedge_setup(q, box, centre, asked);  // throws naming what breaks the symmetry
-    out.kind = asked;
+    Start w = st;
+    w.wedge = make_wedge_setup(p, packing.box, st.centre, asked);  // throws naming what breaks the symmetry
+    w.cluster = source_on_wedge(*w.wedge, st.cluster_ids, name);
+    check_first_swelling(w, params, packing.box, name);
+    return w;
   } catch (const SymmetryError&) {
     if (!automatic) throw;
   }
-  return out;
+  return st;
+}
+
+// The perfect lattice's start on the wedge, its full box never listed; none where the lattice's
+// source cannot be found locally (a source of half the box) or, under `auto`, the wedge does not hold.
+std::optional<Start> lattice_start(const FccLattice& l, const ProtocolParams& params) {
+  const bool automatic = params.symmetry == "auto";
+  const SymmetryKind asked = automatic ? SymmetryKind::cubic : parse_symmetry(params.symmetry);
+  if (asked == SymmetryKind::full || params.external) return std::nullopt;
+  const std::optional<LatticeSource> source = lattice_source(l, params.cluster_radius, params.cluster_fraction);
+  if (!source) return std::nullopt;
+  Start st;
+  st.c0 = std::size_t(source->c0);
+  st.c0_id = source->c0;
+  st.centre = source->centre;
+  st.cluster_ids = source->cluster;
+  st.cluster_radius = source->radius;
+  const std::string name = "packing.symmetry = " + std::string(symmetry_name(asked));
+  try {
+    st.wedge = fcc_wedge_setup(l, st.c0_id, asked);
+    st.cluster = source_on_wedge(*st.wedge, st.cluster_ids, name);
+    check_first_swelling(st, params, l.box(), name);
+  } catch (const SymmetryError&) {
+    if (!automatic) throw;
+    return std::nullopt;
+  }
+  return st;
 }
 
 using Relaxed = std::pair<RelaxRecord, StateSnapshot>;
@@ -175,14 +247,6 @@ RelaxRecord relax_at_rest(System& sys, const ProtocolParams& params, const Proto
   return record;
 }
 
-// The wedge's representatives take the radii and masses of their particles in P (unswollen or swollen).
-void take_sizes(WedgeSetup& ws, const Particles& p) {
-  for (std::size_t k = 0; k < ws.owned.size(); ++k) {
-    ws.owned.radius[k] = p.radius[ws.orbits.rep[k]];
-    ws.owned.mass[k] = p.mass[ws.orbits.rep[k]];
-  }
-}
-
 // A wedge engine's state as the full box's: the particles and contacts kept as the wedge's
 // (generated on demand).
 StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws) {
@@ -195,9 +259,8 @@ StateSnapshot unfolded_snapshot(const System& sys, const WedgeSetup& ws) {
 
 // The unperturbed state on the wedge: relaxed there (the lattice already is), at rest; the
 // wedge's representatives take its relaxed positions, from which every swelling starts.
-StateSnapshot initial_on_wedge(WedgeSetup& ws, const Particles& p0, const ProtocolParams& params, const Box& box,
-                               const ProtocolObserver& observer, RelaxRecord* record) {
-  take_sizes(ws, p0);  // unswollen (the setup was found on a swollen copy)
+StateSnapshot initial_on_wedge(WedgeSetup& ws, const ProtocolParams& params, const Box& box, const ProtocolObserver& observer,
+                               RelaxRecord* record) {
   System sys(ws.owned, box, params.engine, ws.spec);
   *record = relax_at_rest(sys, params, observer);
   const Particles& q = sys.particles();
@@ -210,17 +273,12 @@ StateSnapshot initial_on_wedge(WedgeSetup& ws, const Particles& p0, const Protoc
   return unfolded_snapshot(sys, ws);
 }
 
-// One swollen relaxation on the wedge, unfolded to the full box. The cluster is made of whole
-// shells, so any swelling keeps the orbits: only the representatives' radii and masses change.
-Relaxed relax_on_wedge(const Particles& p0, const std::vector<std::size_t>& cluster, double s, const WedgeSetup& wedge,
-                       const ProtocolParams& params, const Box& box, int relaxation, const ProtocolObserver& observer) {
+// One swollen relaxation on the wedge, SOURCE its owned particles to swell by s.
+Relaxed relax_on_wedge(const WedgeSetup& wedge, const std::vector<std::size_t>& source, double s, const ProtocolParams& params,
+                       const Box& box, int relaxation, const ProtocolObserver& observer) {
   WedgeSetup ws = wedge;
-  {
-    Particles q = p0;
-    swell(q, cluster, s, params.density);
-    check_wedge_holds(q, box, params.engine.skin, "packing.symmetry = " + params.symmetry, s);
-    take_sizes(ws, q);
-  }
+  swell(ws.owned, source, s, params.density);
+  check_wedge_holds(ws.owned, box, params.engine.skin, "packing.symmetry = " + params.symmetry, s);
   System sys(ws.owned, box, params.engine, ws.spec);
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
   return {std::move(rec), unfolded_snapshot(sys, ws)};
@@ -283,41 +341,41 @@ void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::fun
 
 }  // namespace
 
-static ProtocolResult run_protocol_under(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
+// The protocol from START (BOX its box). The full box relaxes from START.full.
+static ProtocolResult run_protocol_from(Start& start, const Box& box, const ProtocolParams& params, const ProtocolObserver& observer) {
   ProtocolResult out;
-  out.box = packing.box;
-  // the source and the group, found on the packing (another engine simulates the full box)
-  out.c0 = centre_particle(packing.particles, packing.box);
-  std::vector<std::size_t> cluster =
-      swelling_cluster(packing.particles, packing.box, out.c0, params.cluster_radius, params.cluster_fraction);
-  Vec3 centre = packing.particles.position[out.c0];
-  SymmetryChoice sym;
-  if (!params.external) sym = choose_symmetry(packing.particles, cluster, packing.box, centre, params);
-  out.symmetry = symmetry_name(sym.kind);
-  out.symmetry_order = int(SymmetryGroup::make(sym.kind).order());
+  out.box = box;
+  out.symmetry = start.wedge ? symmetry_name(start.wedge->spec.geometry.group.kind) : "full";
+  out.symmetry_order = start.wedge ? int(start.wedge->orbits.order) : 1;
   std::optional<System> base;  // the full box's unperturbed engine (none on the wedge)
-  if (sym.wedge) {
-    out.initial = initial_on_wedge(*sym.wedge, packing.particles, params, packing.box, observer, &out.initial_relax);
+  if (start.wedge) {
+    out.initial = initial_on_wedge(*start.wedge, params, box, observer, &out.initial_relax);
   } else {
-    base.emplace(packing.particles, packing.box, params.engine);
+    base.emplace(*start.full, box, params.engine);
     out.initial_relax = relax_at_rest(*base, params, observer);
     out.initial = snapshot(*base);
     // the source again on the relaxed state
     const Particles& p = base->particles();
-    out.c0 = centre_particle(p, packing.box);
-    cluster = swelling_cluster(p, packing.box, out.c0, params.cluster_radius, params.cluster_fraction);
-    centre = p.position[out.c0];
+    start.c0 = centre_particle(p, box);
+    start.cluster = swelling_cluster(p, box, start.c0, params.cluster_radius, params.cluster_fraction);
+    start.centre = p.position[start.c0];
+    start.c0_id = p.id[start.c0];
+    start.cluster_radius = cluster_radius(p, box, start.c0, start.cluster);
+    start.cluster_ids.clear();
+    for (std::size_t i : start.cluster) start.cluster_ids.push_back(p.id[i]);
   }
   if (out.initial.contact_count() == 0)
     throw Error("the unperturbed packing has no contacts: nothing carries a force, so a perturbation has no response "
                 "(raise packing.phi, or use a packing whose particles touch)");
-  const Particles& p0 = sym.wedge ? packing.particles : base->particles();
-  out.c0_id = p0.id[out.c0];
-  out.cluster_radius = cluster_radius(p0, packing.box, out.c0, cluster);
-  for (std::size_t i : cluster) out.cluster_ids.push_back(p0.id[i]);
-  out.owned_particles = sym.wedge ? sym.wedge->owned.size() : p0.size();
+  out.c0 = start.c0;
+  out.c0_id = start.c0_id;
+  out.cluster_radius = start.cluster_radius;
+  out.cluster_ids = start.cluster_ids;
+  out.owned_particles = start.wedge ? start.wedge->owned.size() : start.full->size();
+  const Vec3 centre = start.centre;
+  const std::vector<std::size_t>& cluster = start.cluster;
   const auto near = [&](const ContactRecord& c) {
-    return reaches_apparent_force_window(c, centre, packing.box, out.cluster_radius, params.apparent);
+    return reaches_apparent_force_window(c, centre, box, out.cluster_radius, params.apparent);
   };
   std::vector<ContactRecord> near_initial = out.initial.contacts_where(near);
 
@@ -330,7 +388,7 @@ static ProtocolResult run_protocol_under(const Packing& packing, const ProtocolP
       near_initial = out.initial.contacts_where(near);
       return {std::move(x.relax), std::move(x.final_state)};
     }
-    if (sym.wedge) return relax_on_wedge(p0, cluster, s, *sym.wedge, params, packing.box, relaxation, observer);
+    if (start.wedge) return relax_on_wedge(*start.wedge, cluster, s, params, box, relaxation, observer);
     System sys = *base;
     sys.clear_slid();  // the slid record covers this relaxation only
     swell(sys.particles_mut(), cluster, s, params.density);
@@ -343,7 +401,7 @@ static ProtocolResult run_protocol_under(const Packing& packing, const ProtocolP
     out.swelling = s;
     out.relax = std::move(r.first);
     out.final_state = std::move(r.second);
-    out.apparent = measure_apparent_force(near_initial, out.final_state.contacts_where(near), centre, packing.box,
+    out.apparent = measure_apparent_force(near_initial, out.final_state.contacts_where(near), centre, box,
                                           out.cluster_radius, params.apparent);
     out.calibration.push_back({s, out.apparent.apparent_force, out.relax.steps, out.relax.converged});
     if (observer.on_relaxed)
@@ -356,19 +414,42 @@ static ProtocolResult run_protocol_under(const Packing& packing, const ProtocolP
   return out;
 }
 
-ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
+// The protocol on the start MAKE gives, run again on the full box under `auto` when a later
+// swelling outgrows the wedge (the group is chosen on the first swelling; the same result, to
+// round-off). LISTED gives the full box's packing, made only when it is needed.
+static ProtocolResult run_protocol_guarded(const std::function<Start(const ProtocolParams&)>& make, const Box& box,
+                                           const std::function<const Packing&()>& listed, const ProtocolParams& params,
+                                           const ProtocolObserver& observer) {
   try {
-    return run_protocol_under(packing, params, observer);
+    Start st = make(params);
+    return run_protocol_from(st, box, params, observer);
   } catch (const WedgeTooSmall& e) {
-    // the group is chosen on the first swelling; a calibration that grows the source past what
-    // the wedge holds runs the point again on the full box (the same result, to round-off)
     if (params.symmetry != "auto") throw;
     ProtocolParams full = params;
     full.symmetry = "full";
-    ProtocolResult out = run_protocol_under(packing, full, observer);
+    Start st = listed_start(listed(), full);
+    ProtocolResult out = run_protocol_from(st, box, full, observer);
     out.symmetry_note = std::string(e.what()) + "; packing.symmetry = auto ran the point on the full box";
     return out;
   }
+}
+
+ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer) {
+  return run_protocol_guarded([&](const ProtocolParams& p) { return listed_start(packing, p); }, packing.box,
+                              [&]() -> const Packing& { return packing; }, params, observer);
+}
+
+ProtocolResult run_protocol(const FccLattice& lattice, const ProtocolParams& params, const ProtocolObserver& observer) {
+  std::optional<Packing> packing;  // the full box, listed only where the wedge does not hold
+  auto listed = [&]() -> const Packing& {
+    if (!packing) packing = make_fcc(lattice);
+    return *packing;
+  };
+  auto make = [&](const ProtocolParams& p) {
+    std::optional<Start> st = lattice_start(lattice, p);
+    return st ? std::move(*st) : listed_start(listed(), p);
+  };
+  return run_protocol_guarded(make, lattice.box(), listed, params, observer);
 }
 
 }  // namespace greenpack

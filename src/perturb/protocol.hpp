@@ -150,6 +150,10 @@ struct ProtocolObserver {
 };
 
 ProtocolResult run_protocol(const Packing& packing, const ProtocolParams& params, const ProtocolObserver& observer = {});
+// The same on the perfect lattice L (make_fcc(L)'s packing, to the bit), which a symmetry-reduced
+// run never lists: only the wedge's representatives are made (the full box only where the wedge
+// does not hold).
+ProtocolResult run_protocol(const FccLattice& l, const ProtocolParams& params, const ProtocolObserver& observer = {});
 
 double virial_zz(const std::vector<ContactRecord>& contacts);
 double virial_zz(const ContactSource& contacts);

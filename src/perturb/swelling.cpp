@@ -35,26 +35,110 @@ std::vector<std::size_t> swelling_cluster(const Particles& p, const Box& box, st
   return cluster;
 }
 
-std::vector<std::size_t> cluster_by_fraction(const Particles& p, const Box& box, std::size_t c0, double fraction) {
+namespace {
+
+// Distances from c0, sorted (ties by index).
+std::vector<std::pair<double, std::size_t>> by_distance_from(const Particles& p, const Box& box, std::size_t c0) {
   std::vector<std::pair<double, std::size_t>> by_distance(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 d = box.min_image(p.position[i], p.position[c0]);
     by_distance[i] = {std::sqrt(dot(d, d)), i};
   }
   std::sort(by_distance.begin(), by_distance.end());
-  const double limit = fraction * double(p.size());
+  return by_distance;
+}
+
+// How many of BY_DISTANCE the largest set of complete shells of at most LIMIT particles takes.
+// BY_DISTANCE is a prefix of the full box's list; *OPEN (when given) says the walk ran into the
+// prefix's last shell, which the prefix may hold only in part.
+std::size_t complete_shells(const std::vector<std::pair<double, std::size_t>>& by_distance, double limit, bool* open = nullptr) {
   std::size_t take = 0;
+  if (open) *open = false;
   for (std::size_t k = 0; k < by_distance.size();) {
     std::size_t e = k + 1;  // end of this shell
     while (e < by_distance.size() && by_distance[e].first - by_distance[k].first < 1e-9) ++e;
     if (double(e) > limit) break;
+    if (open && e == by_distance.size()) *open = true;
     take = e;
     k = e;
   }
+  return take;
+}
+
+std::vector<std::size_t> first_by_index(const std::vector<std::pair<double, std::size_t>>& by_distance, std::size_t take) {
   std::vector<std::size_t> out;
   for (std::size_t k = 0; k < take; ++k) out.push_back(by_distance[k].second);
   std::sort(out.begin(), out.end());
   return out;
+}
+
+}  // namespace
+
+std::vector<std::size_t> cluster_by_fraction(const Particles& p, const Box& box, std::size_t c0, double fraction) {
+  const auto by_distance = by_distance_from(p, box, c0);
+  return first_by_index(by_distance, complete_shells(by_distance, fraction * double(p.size())));
+}
+
+namespace {
+
+// The lattice's sites in the cells within REACH cells of the cell holding X, ascending by id;
+// none when that block would wrap onto itself.
+std::optional<Particles> sites_near(const FccLattice& l, Vec3 x, int reach) {
+  if (2 * reach + 1 > l.cells) return std::nullopt;
+  const Box box = l.box();
+  int c[3];
+  const double xs[3] = {x.x, x.y, x.z};
+  for (int k = 0; k < 3; ++k) c[k] = int(std::floor(box.wrap(xs[k]) / l.a));
+  std::vector<std::int64_t> ids;
+  auto cell = [&](int i) { return ((i % l.cells) + l.cells) % l.cells; };
+  for (int dz = -reach; dz <= reach; ++dz)
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx)
+        for (int b = 0; b < 4; ++b) ids.push_back(l.site_id(cell(c[0] + dx), cell(c[1] + dy), cell(c[2] + dz), b));
+  std::sort(ids.begin(), ids.end());
+  Particles p;
+  for (std::int64_t id : ids) p.push_back(l.position(id), l.radius, l.mass, id);
+  return p;
+}
+
+std::size_t index_of(const Particles& p, std::int64_t id) {
+  return std::size_t(std::lower_bound(p.id.begin(), p.id.end(), id) - p.id.begin());
+}
+
+}  // namespace
+
+std::optional<LatticeSource> lattice_source(const FccLattice& l, double radius, double fraction) {
+  const Box box = l.box();
+  // c0: the nearest site to the centre lies within a/2 of it
+  const auto middle = sites_near(l, box.centre(), 1);
+  if (!middle) return std::nullopt;
+  LatticeSource out;
+  const std::size_t m = centre_particle(*middle, box);
+  out.c0 = middle->id[m];
+  out.centre = middle->position[m];
+  // the cluster: every site within the reach of a ball about c0 that holds all of it
+  for (double reach_d = radius > 0 ? radius : l.a;; reach_d *= 1.5) {
+    // c0 sits at its cell's lower corner or half a cell in: REACH cells each way hold the ball
+    const auto near = sites_near(l, out.centre, int(std::ceil(reach_d / l.a)));
+    if (!near) return std::nullopt;
+    const std::size_t c0 = index_of(*near, out.c0);
+    std::vector<std::size_t> cluster;
+    if (radius > 0) {
+      cluster = cluster_within(*near, box, c0, radius);
+    } else {
+      // a prefix of the full box's distance list: complete up to reach_d (the block holds the ball)
+      auto by_distance = by_distance_from(*near, box, c0);
+      while (!by_distance.empty() && by_distance.back().first > reach_d) by_distance.pop_back();
+      bool open = false;
+      const std::size_t take = complete_shells(by_distance, fraction * double(l.size()), &open);
+      if (open) continue;  // the walk reached the ball's edge: look further
+      cluster = first_by_index(by_distance, take);
+    }
+    if (cluster.empty()) throw Error("perturbation.cluster_fraction: the cluster is empty (raise it or give perturbation.cluster_radius)");
+    for (std::size_t i : cluster) out.cluster.push_back(near->id[i]);
+    out.radius = cluster_radius(*near, box, c0, cluster);
+    return out;
+  }
 }
 
 double cluster_radius(const Particles& p, const Box& box, std::size_t c0, const std::vector<std::size_t>& cluster) {

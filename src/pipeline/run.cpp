@@ -263,12 +263,15 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   RunSettings settings = run_settings(cfg);  // the field and analysis settings are checked now, used after the relaxation
   ProtocolParams& pp = settings.protocol;
 
-  std::string packing_source;
-  const Packing packing = make_packing_cached(cfg, packing_cache, &packing_source);
+  // a symmetry-reduced run never lists the full box's packing: the lattice is described
+  std::string packing_source = "lattice";
+  const std::optional<FccLattice> lattice = wedge_lattice(cfg);
+  const Packing packing = lattice ? Packing{} : make_packing_cached(cfg, packing_cache, &packing_source);
+  const std::size_t particle_count = lattice ? lattice->size() : packing.particles.size();
   const auto t_pack = clock::now();
   // progress lines and log.txt (in the staging directory while the run goes, in DIR after)
   RunProgress progress((dir / "log.txt").string(), {"greenpack " + std::string(version) + ": greenpack run -o " + out_dir,
-                                                    run_headline(cfg, pp, packing.particles.size())});
+                                                    run_headline(cfg, pp, particle_count)});
   // engine.name = lammps: the swollen relaxation runs in LAMMPS (files in DIR/lammps/run_<k>, one per relaxation)
   LammpsRunInfo lammps_info;
   if (cfg.engine.name == "lammps")
@@ -289,7 +292,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   };
   ProtocolResult r;
   try {
-    r = run_protocol(packing, pp, progress.observer());
+    r = lattice ? run_protocol(*lattice, pp, progress.observer()) : run_protocol(packing, pp, progress.observer());
   } catch (const DivergenceError& e) {
     record_failure("diverged", e.what());
     throw;

@@ -195,6 +195,11 @@ Packing make_packing(const Config& c) {
   return p;
 }
 
+std::optional<FccLattice> wedge_lattice(const Config& c) {
+  if (!runs_on_wedge(c)) return std::nullopt;
+  return fcc_lattice(int(c.packing.cells), c.packing.phi, 1.0, c.contact.density);
+}
+
 ProtocolParams protocol_params(const Config& cfg) {
   ProtocolParams pp;
   pp.engine = engine_params(cfg);

@@ -1,5 +1,7 @@
 #pragma once
 // From a configuration to the objects the engine takes.
+#include <optional>
+
 #include "dem/system.hpp"
 #include "io/config.hpp"
 #include "packing/fcc.hpp"
@@ -28,6 +30,10 @@ RunSettings run_settings(const Config& c);
 
 // Lattice (placed or compressed) with the configured disorder.
 Packing make_packing(const Config& c);
+
+// The perfect lattice of a run that will be symmetry-reduced (runs_on_wedge), described rather
+// than listed: run_protocol makes only its wedge's representatives. None for any other run.
+std::optional<FccLattice> wedge_lattice(const Config& c);
 
 // The same, kept in CACHE_DIR when its making is worth keeping (the
 // "compress" protocol): points of a sweep that share packing.*, contact.*
