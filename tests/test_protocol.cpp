@@ -14,6 +14,7 @@
 #include "io/lammps.hpp"
 #include "perturb/protocol.hpp"
 #include "perturb/swelling.hpp"
+#include "pipeline/run_progress.hpp"
 
 using namespace greenpack;
 
@@ -240,4 +241,23 @@ TEST(Protocol, ApparentForceOnKnownContacts) {
   };
   const ApparentForce tg = measure_apparent_force(tangential(spokes(0.5 * f)), tangential(spokes(f)), c0, box, rc);
   EXPECT_NEAR(tg.radial_force, 3 * f, 1e-14);
+}
+
+// The ETA follows the decay of the later half: a residual that fell fast (e^-1/s for 10 s) and
+// now falls slowly (e^-0.1/s) is e^-3 from its target after 40 s: 30 s to go, not the 8 s the
+// mean rate since the start would say. A residual that does not fall has no ETA.
+TEST(Protocol, RelaxationEtaFollowsTheLaterDecay) {
+  std::vector<std::pair<double, double>> decay;
+  double lnr = 0;
+  for (int t = 0; t <= 40; ++t) {
+    decay.push_back({double(t), lnr});
+    lnr -= t < 10 ? 1.0 : 0.1;
+  }
+  const double now = decay.back().second;  // -13
+  const double eta = relaxation_eta(decay, std::exp(now - 3));
+  EXPECT_NEAR(eta, 30.0, 1e-9);
+  std::vector<std::pair<double, double>> flat{{0, 1.0}, {10, 1.0}, {20, 1.0}};
+  EXPECT_EQ(relaxation_eta(flat, 1e-3), -1);
+  EXPECT_EQ(relaxation_eta({}, 1e-3), -1);
+  EXPECT_EQ(relaxation_eta(decay, std::exp(now + 1)), -1);  // already below the target
 }

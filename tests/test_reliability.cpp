@@ -212,6 +212,8 @@ TEST(Reliability, UsageErrorsExitTwoAndImpossibleJobsAreRefusedBeforeAnyWork) {
   EXPECT_EQ(m.rc, 2);
   EXPECT_NE(m.out.find("needs about"), std::string::npos) << m.out;
   EXPECT_NE(m.out.find("GB of memory"), std::string::npos) << m.out;
+  // on the wedge most of it would be the full-box files: the message names the keys that drop them
+  EXPECT_NE(m.out.find("output.contacts = false and output.vtu = false turn them off"), std::string::npos) << m.out;
   EXPECT_FALSE(fs::exists(d + "/big"));
   const test::Cli ms = test::run_cli("simulate -o " + d + "/bigs --set packing.cells=400");
   EXPECT_EQ(ms.rc, 2);

@@ -21,6 +21,7 @@
 #include "perturb/swelling.hpp"
 #include "packing/fcc_wedge.hpp"
 #include "perturb/protocol.hpp"
+#include "perturb/sliding_record.hpp"
 
 using namespace greenpack;
 
@@ -296,6 +297,7 @@ TEST(Symmetry, WedgeIsDeterministicForAnyThreadCount) {
 }
 
 #include "perturb/protocol.hpp"
+#include "perturb/sliding_record.hpp"
 #include "packing/disorder.hpp"
 
 // A wedge checkpoint continues exactly as the unbroken wedge run (another thread count too):
@@ -745,5 +747,52 @@ TEST(Symmetry, ProtocolFromTheLatticeEqualsTheListedPacking) {
                   pa.position[i].z == pb.position[i].z && pa.id[i] == pb.id[i]);
     std::printf("[ LATTICE  ] cells %d %s: %s, %zu simulated, F_app %.15e / %.15e\n", c.cells, c.symmetry.c_str(),
                 b.symmetry.c_str(), b.owned_particles, a.apparent.apparent_force, b.apparent.apparent_force);
+  }
+}
+
+// The sliding record from a wedge state's weighted rows equals the one from its unfolded lists:
+// every count exactly, R_s, the slid fraction and the tangential changes per shell to round-off.
+TEST(Symmetry, SlidingRecordFromTheWedgeRowsEqualsTheUnfoldedLists) {
+  for (const char* symmetry : {"cubic", "octant"}) {
+    const FccLattice l = fcc_lattice(8, 0.742);
+    ProtocolParams pp;
+    pp.engine = test::default_engine(0.05);
+    pp.cluster_radius = 1.6;
+    pp.swelling = 0.02;
+    pp.symmetry = symmetry;
+    const ProtocolResult r = run_protocol(l, pp);
+    ASSERT_EQ(r.symmetry, symmetry);
+    const Vec3 c0 = l.position(r.c0_id);
+    std::vector<ContactRecord> si, sf;
+    const SlidingRecord full = sliding_record(r.initial.contact_list(si), r.final_state.contact_list(sf), c0, r.box, true);
+    const SlidingRecord rows =
+        sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box, true);
+    EXPECT_LT(rows.radius.size(), full.radius.size() / 4);  // the wedge's rows, not the full box's contacts
+    EXPECT_EQ(rows.contacts_initial, full.contacts_initial);
+    EXPECT_EQ(rows.contacts_final, full.contacts_final);
+    EXPECT_EQ(rows.slid, full.slid);
+    EXPECT_GT(full.slid, 0u);
+    EXPECT_EQ(rows.opened, full.opened);
+    EXPECT_EQ(rows.closed, full.closed);
+    EXPECT_NEAR(rows.R_s, full.R_s, 1e-12);
+    EXPECT_NEAR(rows.R_s50, full.R_s50, 1e-12);
+    std::vector<double> centres;
+    for (int k = 0; k < 10; ++k) centres.push_back((k + 0.5) * 0.5);
+    const auto fa = slid_fraction(full, centres, 0.5), fb = slid_fraction(rows, centres, 0.5);
+    std::vector<double> ta, qa, ma, tb, qb, mb;
+    tangential_change_per_shell(full, centres, 0.5, &ta, &qa, &ma);
+    tangential_change_per_shell(rows, centres, 0.5, &tb, &qb, &mb);
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      if (std::isnan(fa[k])) {
+        EXPECT_TRUE(std::isnan(fb[k]));
+        continue;
+      }
+      EXPECT_NEAR(fb[k], fa[k], 1e-12) << "shell " << k;
+      EXPECT_NEAR(tb[k], ta[k], 1e-6 * std::fabs(ta[k]) + 1e-30) << "shell " << k;  // float per contact
+      EXPECT_NEAR(qb[k], qa[k], 1e-6 * std::fabs(qa[k]) + 1e-30) << "shell " << k;
+      EXPECT_NEAR(mb[k], ma[k], 1e-6 * std::fabs(ma[k]) + 1e-30) << "shell " << k;
+    }
+    std::printf("[ SLIDING  ] %s: %zu rows for %zu contacts, %zu slid, %zu opened, %zu closed, R_s %.12f / %.12f\n", symmetry,
+                rows.radius.size(), full.radius.size(), rows.slid, rows.opened, rows.closed, rows.R_s, full.R_s);
   }
 }

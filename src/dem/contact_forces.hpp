@@ -39,4 +39,13 @@ inline ContactSource source_of(const std::vector<ContactRecord>& cs) {
   };
 }
 
+// Contacts with a multiplicity: each record stands for WEIGHT contacts of the full box that are
+// its images under a symmetry (the same distance from its centre, the same force magnitudes).
+using WeightedContactVisitor = std::function<void(const ContactRecord&, std::uint32_t weight)>;
+using WeightedContactSource = std::function<void(const WeightedContactVisitor&)>;
+// every contact of CS once, weight 1
+inline WeightedContactSource weighted(ContactSource cs) {
+  return [cs = std::move(cs)](const WeightedContactVisitor& f) { cs([&](const ContactRecord& c) { f(c, 1); }); };
+}
+
 }  // namespace greenpack

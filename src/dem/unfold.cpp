@@ -152,9 +152,12 @@ WedgeContacts::WedgeContacts(const System& s, const WedgeSetup& w)
 // coset representative g of k's stabiliser (the other elements of the coset map k's contacts
 // onto the same ones), and the contact is g applied to one contact of k seen from k -- each
 // wedge contact seen from its owner and, when its partner is owned too, from the partner.
-void WedgeContacts::for_each(const ContactVisitor& f) const {
+template <class F>
+void WedgeContacts::each_row(F&& f) const {
   const std::int64_t R = owned_, G = order_;
   const std::vector<std::int64_t>& member = *member_;
+  std::vector<ContactRecord> made;
+  made.reserve(std::size_t(2 * G));
   auto emit = [&](std::int64_t k, std::int64_t partner, Vec3 xk, Vec3 xp, Vec3 force, Vec3 fn, bool slid) {
     const auto [o, h] = decode(partner, R, G);
     auto one = [&](int g) {
@@ -171,7 +174,7 @@ void WedgeContacts::for_each(const ContactVisitor& f) const {
       r.force = op.apply(force);
       r.normal_force = op.apply(fn);
       r.slid = slid;
-      f(r);
+      made.push_back(r);
     };
     one(0);
     for (std::int32_t c = coset_offset_[std::size_t(k)]; c < coset_offset_[std::size_t(k) + 1]; ++c) one(coset_ops_[std::size_t(c)]);
@@ -179,9 +182,27 @@ void WedgeContacts::for_each(const ContactVisitor& f) const {
   for (const ContactRecord& c : rows_) {
     const auto [oi, hi] = decode(c.id_i, R, G);
     if (hi != 0) throw Error("unfold: a contact row of an image particle (internal error)");
+    made.clear();
     emit(oi, c.id_j, c.xi, c.xj, c.force, c.normal_force, c.slid);
     if (c.id_j < R) emit(c.id_j, c.id_i, c.xj, c.xi, -c.force, -c.normal_force, c.slid);
+    f(made);
   }
+}
+
+void WedgeContacts::for_each(const ContactVisitor& f) const {
+  each_row([&](const std::vector<ContactRecord>& made) {
+    for (const ContactRecord& r : made) f(r);
+  });
+}
+
+void WedgeContacts::for_each_weighted(const WeightedContactVisitor& f) const {
+  each_row([&](const std::vector<ContactRecord>& made) {
+    if (made.empty()) return;
+    std::size_t lowest = 0;
+    for (std::size_t k = 1; k < made.size(); ++k)
+      if (in_pair_order(made[k], made[lowest])) lowest = k;
+    f(made[lowest], std::uint32_t(made.size()));
+  });
 }
 
 std::vector<ContactRecord> WedgeContacts::unfolded() const {

@@ -63,11 +63,16 @@ class WedgeContacts {
   WedgeContacts(const System& wedge, const WedgeSetup& setup);
   // every contact once, in the order of the wedge's rows (not sorted)
   void for_each(const ContactVisitor& f) const;
+  // the same contacts as one record per wedge row that generates any, weighted by how many
+  // it generates (images of one another: the record is the one of lowest (id_i, id_j))
+  void for_each_weighted(const WeightedContactVisitor& f) const;
   std::size_t size() const { return count_; }
   // the full list, sorted by (id_i, id_j)
   std::vector<ContactRecord> unfolded() const;
 
  private:
+  template <class F>
+  void each_row(F&& f) const;  // f(the contacts one wedge row generates)
   std::vector<ContactRecord> rows_;  // contact_forces of the wedge engine (engine ids)
   std::shared_ptr<const std::vector<std::int64_t>> member_;  // orbit members, per owned particle and element
   std::vector<std::int32_t> coset_offset_, coset_ops_;

@@ -70,7 +70,9 @@ std::string field_writer() { return std::string("greenpack ") + version + " (com
 
 }  // namespace
 
-void write_field_vti(const std::string& path, const StressField& f, FieldPrecision precision, const std::string& description) {
+void write_field_vti(const std::string& path, const StressField& f, FieldPrecision precision, const std::string& description,
+                     const std::vector<StressComponent>& only) {
+  const std::vector<StressComponent>& components = only.empty() ? f.components : only;
   const int n = f.grid.n;
   const std::uint64_t bytes = f.grid.points() * value_size(precision);
   char spacing[96];
@@ -78,11 +80,11 @@ void write_field_vti(const std::string& path, const StressField& f, FieldPrecisi
   const std::string extent = "0 " + std::to_string(n - 1) + " 0 " + std::to_string(n - 1) + " 0 " + std::to_string(n - 1);
   const char* type = precision == FieldPrecision::float32 ? "Float32" : "Float64";
   // all six components: one symmetric-tensor array in VTK's order (what ParaView's tensor filters take)
-  const bool tensor = f.components.size() == 6;
+  const bool tensor = components.size() == 6;
   std::string order;
   for (StressComponent c : tensor ? std::vector<StressComponent>{StressComponent::xx, StressComponent::yy, StressComponent::zz,
                                                                  StressComponent::xy, StressComponent::yz, StressComponent::xz}
-                                  : f.components)
+                                  : components)
     order += (order.empty() ? "" : " ") + component_name(c);
   std::string head = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   head += "<ImageData WholeExtent=\"" + extent + "\" Origin=\"0 0 0\" Spacing=\"" + spacing + "\">\n<FieldData>\n";
@@ -99,8 +101,8 @@ void write_field_vti(const std::string& path, const StressField& f, FieldPrecisi
             "\" Name=\"sigma\" NumberOfComponents=\"6\" ComponentName0=\"XX\" ComponentName1=\"YY\" ComponentName2=\"ZZ\" "
             "ComponentName3=\"XY\" ComponentName4=\"YZ\" ComponentName5=\"XZ\" format=\"appended\" offset=\"0\"/>\n";
   } else {
-    head += "<PointData Scalars=\"sigma_" + component_name(f.components[0]) + "\">\n";
-    for (StressComponent c : f.components) {
+    head += "<PointData Scalars=\"sigma_" + component_name(components[0]) + "\">\n";
+    for (StressComponent c : components) {
       head += std::string("<DataArray type=\"") + type + "\" Name=\"sigma_" + component_name(c) +
               "\" format=\"appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
       offset += 8 + bytes;
@@ -116,7 +118,7 @@ void write_field_vti(const std::string& path, const StressField& f, FieldPrecisi
                         f.view(StressComponent::xy), f.view(StressComponent::yz), f.view(StressComponent::xz)},
                   precision);
     } else {
-      for (StressComponent c : f.components) {
+      for (StressComponent c : components) {
         out.write(reinterpret_cast<const char*>(&bytes), 8);
         write_nodes(out, {f.view(c)}, precision);
       }
@@ -125,12 +127,14 @@ void write_field_vti(const std::string& path, const StressField& f, FieldPrecisi
   });
 }
 
-nlohmann::json field_file_metadata(const StressField& f, FieldPrecision precision, const std::string& description) {
+nlohmann::json field_file_metadata(const StressField& f, FieldPrecision precision, const std::string& description,
+                                   const std::vector<StressComponent>& only) {
+  const std::vector<StressComponent>& components = only.empty() ? f.components : only;
   nlohmann::json comps = nlohmann::json::array();
-  for (StressComponent c : f.components) comps.push_back(component_name(c));
+  for (StressComponent c : components) comps.push_back(component_name(c));
   const int n = f.grid.n;
   return {{"field", field_description(description)},
-          {"shape", {n, n, n, f.components.size()}},
+          {"shape", {n, n, n, components.size()}},
           {"components", comps},
           {"dtype", precision == FieldPrecision::float32 ? "<f4" : "<f8"},
           {"layout", "a[ix, iy, iz, c] is component c at the node (ix, iy, iz) * spacing + origin (numpy reads the order from the file)"},
@@ -145,11 +149,12 @@ nlohmann::json field_file_metadata(const StressField& f, FieldPrecision precisio
           {"written_by", field_writer()}};
 }
 
-void write_field_npy(const std::string& path, const StressField& f, FieldPrecision precision) {
+void write_field_npy(const std::string& path, const StressField& f, FieldPrecision precision, const std::vector<StressComponent>& only) {
+  const std::vector<StressComponent>& components = only.empty() ? f.components : only;
   const std::string n = std::to_string(f.grid.n);
   std::string dict = std::string("{'descr': '") + (precision == FieldPrecision::float32 ? "<f4" : "<f8") +
                      "', 'fortran_order': True, 'shape': (" + n + ", " + n + ", " + n + ", " +
-                     std::to_string(f.components.size()) + "), }";
+                     std::to_string(components.size()) + "), }";
   // magic (6) + version (2) + header length (2) + dict, padded with spaces and
   // ended by a newline to a multiple of 64 bytes
   std::size_t total = 10 + dict.size() + 1;
@@ -160,7 +165,7 @@ void write_field_npy(const std::string& path, const StressField& f, FieldPrecisi
     out.write("\x93NUMPY\x01\x00", 8);
     out.write(reinterpret_cast<const char*>(&hlen), 2);
     out << dict;
-    for (StressComponent c : f.components) write_nodes(out, {f.view(c)}, precision);
+    for (StressComponent c : components) write_nodes(out, {f.view(c)}, precision);
   });
 }
 

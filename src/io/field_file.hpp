@@ -25,12 +25,16 @@ enum class FieldPrecision { float32, float64 };
 
 FieldPrecision parse_precision(const std::string& s, const std::string& key = "cg.precision");
 
-// `description` says what the field is (e.g. "sigma_f - sigma_i (response)").
-void write_field_vti(const std::string& path, const StressField& f, FieldPrecision precision, const std::string& description = "");
+// `description` says what the field is (e.g. "sigma_f - sigma_i (response)"); ONLY, when given,
+// the components of F to write, in that order (all of F's when empty).
+void write_field_vti(const std::string& path, const StressField& f, FieldPrecision precision, const std::string& description = "",
+                     const std::vector<StressComponent>& only = {});
 // What numpy needs beside the .npy to place it: shape, components, spacing,
 // origin, box, width, units, sign convention.
-nlohmann::json field_file_metadata(const StressField& f, FieldPrecision precision, const std::string& description = "");
-void write_field_npy(const std::string& path, const StressField& f, FieldPrecision precision);
+nlohmann::json field_file_metadata(const StressField& f, FieldPrecision precision, const std::string& description = "",
+                                   const std::vector<StressComponent>& only = {});
+void write_field_npy(const std::string& path, const StressField& f, FieldPrecision precision,
+                     const std::vector<StressComponent>& only = {});
 
 // Reads a .npy (format 1.0 to 3.0, dtype <f4 or <f8, C or Fortran order):
 // the values as doubles with the FIRST index fastest whatever the file's

@@ -35,6 +35,11 @@ ContactSource StateSnapshot::contact_source() const {
   return source_of(contacts);
 }
 
+WeightedContactSource StateSnapshot::weighted_contact_source() const {
+  if (wedge) return [w = wedge](const WeightedContactVisitor& f) { w->for_each_weighted(f); };
+  return weighted(source_of(contacts));
+}
+
 const std::vector<ContactRecord>& StateSnapshot::contact_list(std::vector<ContactRecord>& storage) const {
   if (!wedge) return contacts;
   storage = wedge->unfolded();
@@ -276,12 +281,15 @@ StateSnapshot initial_on_wedge(WedgeSetup& ws, const ProtocolParams& params, con
 // One swollen relaxation on the wedge, SOURCE its owned particles to swell by s.
 Relaxed relax_on_wedge(const WedgeSetup& wedge, const std::vector<std::size_t>& source, double s, const ProtocolParams& params,
                        const Box& box, int relaxation, const ProtocolObserver& observer) {
-  WedgeSetup ws = wedge;
-  swell(ws.owned, source, s, params.density);
-  check_wedge_holds(ws.owned, box, params.engine.skin, "packing.symmetry = " + params.symmetry, s);
-  System sys(ws.owned, box, params.engine, ws.spec);
+  // the swollen copy of the representatives goes into the engine (no copy of the setup beside it)
+  System sys = [&] {
+    Particles owned = wedge.owned;
+    swell(owned, source, s, params.density);
+    check_wedge_holds(owned, box, params.engine.skin, "packing.symmetry = " + params.symmetry, s);
+    return System(std::move(owned), box, params.engine, wedge.spec);
+  }();
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
-  return {std::move(rec), unfolded_snapshot(sys, ws)};
+  return {std::move(rec), unfolded_snapshot(sys, wedge)};
 }
 
 // The largest swelling the calibration tries: perturbation.swelling's own maximum.

@@ -84,6 +84,8 @@ struct StateSnapshot {
   std::size_t contact_count() const { return wedge ? wedge->size() : contacts.size(); }
   // every contact once (a wedge's in the order it generates them)
   ContactSource contact_source() const;
+  // the same, a wedge's as one record per row weighted by the images it stands for
+  WeightedContactSource weighted_contact_source() const;
   // the list: `contacts` itself, or the wedge's unfolded and sorted by (id_i, id_j) into STORAGE
   const std::vector<ContactRecord>& contact_list(std::vector<ContactRecord>& storage) const;
   // the contacts PRED keeps, in the order of contact_list()

@@ -10,16 +10,24 @@ namespace {
 
 using Pair = std::pair<std::int64_t, std::int64_t>;
 
-// the source's pairs, sorted and unique; COUNT: how many contacts it gave
-std::vector<Pair> sorted_pairs(const ContactSource& cs, std::size_t* count) {
-  std::vector<Pair> out;
-  cs([&](const ContactRecord& c) { out.emplace_back(std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)); });
-  *count = out.size();
+// the source's pairs with their weights, sorted and unique; COUNT: how many contacts it stands for
+struct WeightedPair {
+  Pair pair;
+  std::uint32_t weight;
+  bool operator<(const WeightedPair& o) const { return pair < o.pair; }
+};
+std::vector<WeightedPair> sorted_pairs(const WeightedContactSource& cs, std::size_t* count) {
+  std::vector<WeightedPair> out;
+  *count = 0;
+  cs([&](const ContactRecord& c, std::uint32_t w) {
+    out.push_back({{std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)}, w});
+    *count += w;
+  });
   std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
+  out.erase(std::unique(out.begin(), out.end(), [](const WeightedPair& a, const WeightedPair& b) { return a.pair == b.pair; }),
+            out.end());
   return out;
 }
-
 // The radial shells of slid_fraction and tangential_change_per_shell, as the angular scan bins:
 // index floor(radius / width). A radius is a minimum-image distance (at most the half diagonal);
 // the guard keeps a corrupt one from becoming an index beyond any vector (false: no shell).
@@ -36,13 +44,13 @@ bool shell_at_centre(double centre, double width, std::size_t count, std::size_t
   return true;
 }
 
-// pairs of a not in b (both sorted, unique)
-std::size_t count_missing(const std::vector<Pair>& a, const std::vector<Pair>& b) {
+// the contacts of a whose pairs are not in b (both sorted, unique)
+std::size_t count_missing(const std::vector<WeightedPair>& a, const std::vector<WeightedPair>& b) {
   std::size_t n = 0;
   auto ib = b.begin();
-  for (const Pair& p : a) {
-    while (ib != b.end() && *ib < p) ++ib;
-    if (ib == b.end() || *ib != p) ++n;
+  for (const WeightedPair& p : a) {
+    while (ib != b.end() && ib->pair < p.pair) ++ib;
+    if (ib == b.end() || ib->pair != p.pair) n += p.weight;
   }
   return n;
 }
@@ -66,26 +74,34 @@ PairForce pair_force(const ContactRecord& c) {
 }  // namespace
 
 SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box, bool with_forces) {
+  SlidingRecord r = sliding_record(weighted(initial), weighted(final_state), c0, box, with_forces);
+  r.weight.clear();  // every entry 1
+  r.slid_weight.clear();
+  return r;
+}
+
+SlidingRecord sliding_record(const WeightedContactSource& initial, const WeightedContactSource& final_state, Vec3 c0,
+                             const Box& box, bool with_forces) {
   SlidingRecord r;
   std::vector<PairForce> before;
   if (with_forces) {
-    initial([&](const ContactRecord& c) { before.push_back(pair_force(c)); });
+    initial([&](const ContactRecord& c, std::uint32_t) { before.push_back(pair_force(c)); });
     std::sort(before.begin(), before.end(), [](const PairForce& a, const PairForce& b) { return a.pair < b.pair; });
   }
   {
-    const std::vector<Pair> a = sorted_pairs(initial, &r.contacts_initial), b = sorted_pairs(final_state, &r.contacts_final);
+    const std::vector<WeightedPair> a = sorted_pairs(initial, &r.contacts_initial), b = sorted_pairs(final_state, &r.contacts_final);
     r.opened = count_missing(a, b);
     r.closed = count_missing(b, a);
   }
-  r.radius.reserve(r.contacts_final);
-  r.slid_flag.reserve(r.contacts_final);
-  final_state([&](const ContactRecord& c) {
+  std::vector<std::pair<double, std::uint32_t>> slid;
+  final_state([&](const ContactRecord& c, std::uint32_t w) {
     // xj is j's image nearest i: the midpoint of the branch, then its image nearest c0
     const Vec3 mid = (c.xi + c.xj) * 0.5;
     const double d = norm(box.min_image(mid, c0));
     r.radius.push_back(d);
     r.slid_flag.push_back(c.slid ? 1 : 0);
-    if (c.slid) r.slid_radius.push_back(d);
+    r.weight.push_back(w);
+    if (c.slid) slid.push_back({d, w});
     if (with_forces) {
       const PairForce now = pair_force(c);
       const auto it = std::lower_bound(before.begin(), before.end(), now.pair, [](const PairForce& a, const Pair& p) { return a.pair < p; });
@@ -100,18 +116,25 @@ SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& 
       r.normal_initial.push_back(found ? it->fn : nan);
     }
   });
-  std::sort(r.slid_radius.begin(), r.slid_radius.end());
-  r.slid = r.slid_radius.size();
+  std::sort(slid.begin(), slid.end());
+  r.slid = 0;
+  for (const auto& [d, w] : slid) r.slid_radius.push_back(d), r.slid_weight.push_back(w), r.slid += w;
   r.R_s = slid_radius_quantile(r, 9, 10);
   r.R_s50 = slid_radius_quantile(r, 1, 2);
   return r;
 }
 
 double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t den) {
-  const std::size_t n = r.slid_radius.size();
+  const std::size_t n = r.slid_weight.empty() ? r.slid_radius.size() : r.slid;
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
   const std::size_t k = std::max<std::size_t>(1, (num * n + den - 1) / den);  // ceil(n num / den), exact
-  return r.slid_radius[std::min(k, n) - 1];
+  // the k-th smallest slid radius, each entry counted by its weight
+  std::size_t seen = 0;
+  for (std::size_t e = 0; e < r.slid_radius.size(); ++e) {
+    seen += r.slid_weight.empty() ? 1 : r.slid_weight[e];
+    if (seen >= k) return r.slid_radius[e];
+  }
+  return r.slid_radius.back();
 }
 
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width) {
@@ -121,8 +144,9 @@ std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<doub
   for (std::size_t k = 0; k < r.radius.size(); ++k) {
     if (!shell_of(r.radius[k], width, &i)) continue;
     if (i >= all.size()) all.resize(i + 1, 0), slid.resize(i + 1, 0);
-    ++all[i];
-    slid[i] += r.slid_flag[k];
+    const std::size_t w = r.weight.empty() ? 1 : r.weight[k];
+    all[i] += w;
+    slid[i] += w * r.slid_flag[k];
   }
   std::vector<double> out;
   out.reserve(shell_centres.size());
@@ -149,10 +173,16 @@ void tangential_change_per_shell(const SlidingRecord& r, const std::vector<doubl
     const double dt = r.tangential_change[k];
     if (!std::isfinite(dt) || !shell_of(r.radius[k], width, &i)) continue;
     if (i >= n_t.size()) sum_t.resize(i + 1, 0.0), sum_q.resize(i + 1, 0.0), max_q.resize(i + 1, 0.0), n_t.resize(i + 1, 0), n_q.resize(i + 1, 0);
-    sum_t[i] += dt, ++n_t[i];
+    if (r.weight.empty() || r.weight[k] == 1) {
+      sum_t[i] += dt, ++n_t[i];
+    } else {
+      sum_t[i] += double(r.weight[k]) * dt, n_t[i] += r.weight[k];
+    }
     if (r.normal_initial[k] > 0) {
       const double q = dt / r.normal_initial[k];
-      sum_q[i] += q, ++n_q[i], max_q[i] = std::max(max_q[i], q);
+      if (r.weight.empty() || r.weight[k] == 1) sum_q[i] += q, ++n_q[i];
+      else sum_q[i] += double(r.weight[k]) * q, n_q[i] += r.weight[k];
+      max_q[i] = std::max(max_q[i], q);
     }
   }
   for (std::size_t s = 0; s < shell_centres.size(); ++s) {

@@ -28,10 +28,14 @@ struct SlidingRecord {
   std::size_t contacts_initial = 0, contacts_final = 0;
   std::size_t slid = 0, opened = 0, closed = 0;
   double R_s = 0, R_s50 = 0;            // NaN when nothing slid
-  std::vector<double> radius;           // per final contact (list order): midpoint distance from c0
-  std::vector<std::uint8_t> slid_flag;  // per final contact
-  std::vector<double> slid_radius;      // radii of the slid contacts, ascending
-  // with_forces only, per final contact (list order): |F_t,final - F_t,initial|, the change of its
+  // Per entry of the final state: one a contact, or, from a symmetry-reduced state, one a wedge
+  // row, standing for `weight` contacts of the full box that are its images (empty: 1 each).
+  std::vector<double> radius;           // per entry (list order): midpoint distance from c0
+  std::vector<std::uint8_t> slid_flag;  // per entry
+  std::vector<std::uint32_t> weight;    // per entry; empty: every entry 1
+  std::vector<double> slid_radius;      // radii of the slid entries, ascending
+  std::vector<std::uint32_t> slid_weight;  // their weights, in that order (empty: 1 each)
+  // with_forces only, per entry (list order): |F_t,final - F_t,initial|, the change of its
   // tangential force, and |F_n,initial|, its background normal force (both NaN for a contact the
   // perturbation closed). Empty otherwise.
   std::vector<float> tangential_change, normal_initial;
@@ -42,6 +46,11 @@ struct SlidingRecord {
 // cost of holding the initial state's forces by pair (44 bytes a contact).
 SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box,
                              bool with_forces = false);
+// The same from weighted contacts (a symmetry-reduced state's rows, WedgeContacts::for_each_weighted:
+// the memory of the wedge, not of the full box). Each full-box contact must be in exactly one
+// record's weight, and a record of the two states the same full-box contacts' (the same pair key).
+SlidingRecord sliding_record(const WeightedContactSource& initial, const WeightedContactSource& final_state, Vec3 c0,
+                             const Box& box, bool with_forces = false);
 inline SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
                                     Vec3 c0, const Box& box, bool with_forces = false) {
   return sliding_record(source_of(initial), source_of(final_state), c0, box, with_forces);

@@ -157,24 +157,15 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
   bool response = false;  // a signed pair of states: sigma_f - sigma_i
   for (const auto& x : states) response = response || x.sign < 0;
   const std::string what = response ? "sigma_f - sigma_i (stress response)" : "sigma (stress)";
-  // the files keep s.saved, in that order (a copy of those components only when it differs)
+  // the files keep s.saved, in that order (read from the field: no copy of its arrays)
   const std::vector<StressComponent>& saved = s.saved.empty() ? f.components : s.saved;
-  StressField part;
-  if ((s.vti || s.npy) && saved != f.components) {
-    part.grid = f.grid;
-    part.width = f.width;
-    part.components = saved;
-    part.layout = f.layout;
-    for (StressComponent c : saved) part.data.push_back(f[c]);
-  }
-  const StressField& kept = saved == f.components ? f : part;
   if (s.vti) {
-    write_field_vti((fs::path(dir) / (stem + ".vti")).string(), kept, s.precision, what);
+    write_field_vti((fs::path(dir) / (stem + ".vti")).string(), f, s.precision, what, saved);
     files.push_back(stem + ".vti");
   }
   if (s.npy) {
-    write_field_npy((fs::path(dir) / (stem + ".npy")).string(), kept, s.precision);
-    write_json_file((fs::path(dir) / (stem + ".npy.json")).string(), field_file_metadata(kept, s.precision, what));
+    write_field_npy((fs::path(dir) / (stem + ".npy")).string(), f, s.precision, saved);
+    write_json_file((fs::path(dir) / (stem + ".npy.json")).string(), field_file_metadata(f, s.precision, what, saved));
     files.push_back(stem + ".npy");
     files.push_back(stem + ".npy.json");
   }

@@ -145,7 +145,7 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
   // symmetry keeps in place): the field deposits the wedge only
   std::optional<WedgeGeometry> group;
   if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
-  {
+  if (settings.cg.method != "none") {  // (no field: the contact lists are not unfolded for it)
     CgSettings cg = settings.cg;
     cg.fft.longest_branch = std::max(longest_branch(r.final_state), longest_branch(r.initial));
     FftParams fp = cg.fft;
@@ -162,7 +162,10 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, c
   }
   out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // the per-contact force changes too when the run keeps its contact lists (their memory is then spent anyway)
-  out.sliding = sliding_record(r.initial.contact_source(), r.final_state.contact_source(), c0, r.box, cfg.output.contacts);
+  // (a wedge's from its rows, each weighted by the full-box contacts it stands for: the full box's
+  // pairs of both states would be 32 B a contact)
+  out.sliding = sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box,
+                               cfg.output.contacts);
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field.view(StressComponent::zz), c0, r.cluster_radius, r.apparent.apparent_force};
     ain.unperturbed_stress = r.background_stress_zz();

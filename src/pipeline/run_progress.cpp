@@ -11,11 +11,25 @@ std::vector<std::string> with_columns(std::vector<std::string> header) {
   header.push_back("residual: the largest |F| and |T|/R of any particle (k d); F0: the residual when the relaxation starts "
                    "(relaxation 0: the unperturbed packing; 1, 2, ...: each swelling of the calibration)");
   header.push_back("kinetic_energy: translational + rotational (k d^2); contacts: the full box's closed contacts; "
-                   "slid: those at the Coulomb limit since the relaxation started; eta_s: from the residual's decay so far");
+                   "slid: those at the Coulomb limit since the relaxation started; eta_s: from the residual's decay over the later half of the relaxation so far");
   return header;
 }
 
 }  // namespace
+
+// The residual's exponential decay over the later half of the time so far: the decay slows as a
+// relaxation goes on (a fast drop, then the slow modes), so the rate since the start would promise
+// minutes for what takes an hour at N = 10^8.
+double relaxation_eta(const std::vector<std::pair<double, double>>& decay, double target) {
+  if (decay.empty() || !(target > 0)) return -1;
+  const auto [secs, now] = decay.back();
+  std::pair<double, double> half = decay.front();
+  for (const auto& d : decay)
+    if (d.first <= 0.5 * secs) half = d;
+  if (!(secs > half.first) || now <= std::log(target)) return -1;
+  const double rate = (half.second - now) / (secs - half.first);
+  return rate > 0 ? (now - std::log(target)) / rate : -1;
+}
 
 RunProgress::RunProgress(const std::string& log_path, std::vector<std::string> header)
     : thermo_(log_path, with_columns(std::move(header))) {}
@@ -40,15 +54,15 @@ void RunProgress::check(const RelaxStatus& st) {
     stage_ = st.stage;
     bar_.emplace(st.stage, 0);
     t_stage_ = clock::now();
+    decay_.clear();
   }
-  // ETA from the exponential decay of the residual so far
   const double first = st.initial_residual, residual = st.residual;
   const double target = st.relaxation == 0 ? 1e-10 : st.threshold;
   const double secs = std::chrono::duration<double>(clock::now() - t_stage_).count();
-  double eta = -1;
+  if (residual > 0) decay_.push_back({secs, std::log(residual)});
+  const double eta = st.steps > 0 && residual > 0 && residual < first ? relaxation_eta(decay_, target) : -1;
   char extra[160];
-  if (st.steps > 0 && residual < first && residual > target && first > 0) {
-    eta = secs * std::log(residual / target) / std::log(first / residual);
+  if (eta >= 0) {
     std::snprintf(extra, sizeof extra, "residual %.3e -> %.3e  ETA ~%.0f s", residual, target, eta);
   } else {
     std::snprintf(extra, sizeof extra, "residual %.3e -> %.3e", residual, target);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/progress.hpp"
@@ -12,6 +13,10 @@
 #include "perturb/protocol.hpp"
 
 namespace greenpack {
+
+// Seconds until the residual reaches TARGET, at its decay rate over the later half of DECAY, the
+// (seconds, ln residual) of each check so far; -1 when it does not decay.
+double relaxation_eta(const std::vector<std::pair<double, double>>& decay, double target);
 
 class RunProgress {
  public:
@@ -28,6 +33,7 @@ class RunProgress {
   std::optional<Progress> bar_;
   std::string stage_;
   std::chrono::steady_clock::time_point t_stage_;
+  std::vector<std::pair<double, double>> decay_;  // (seconds into the stage, ln residual) of each check
   Progress calibration_{"calibration", 0};
 };
 

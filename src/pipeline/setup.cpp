@@ -57,29 +57,57 @@ bool runs_on_wedge(const Config& c) {
          c.packing.polydispersity == 0 && c.packing.vacancies == 0;
 }
 
+namespace {
+
+// On the wedge, the memory of the full-box outputs: the contact files unfold one state's list at
+// a time (~6 contacts of 120 B per particle), the .vtu files their per-particle arrays.
+double full_box_outputs(const Config& c, bool field) {
+  if (!field || !runs_on_wedge(c)) return 0;
+  return ((c.output.contacts ? 800.0 : 0.0) + (c.output.vtu ? 300.0 : 0.0)) * particle_count(c);
+}
+
+// The particles a wedge run simulates: N/|G| plus the sites on the wedge's faces (measured for
+// cubic: 6 181, 45 961 and 354 321 at N = 256 000, 2 048 000 and 16 384 000; 0.205 N^(2/3)).
+double simulated_particles(const Config& c) {
+  const double n = particle_count(c);
+  return c.packing.symmetry == "octant" ? n / 8 + 1.5 * std::pow(n, 2.0 / 3.0) : n / 48 + 0.205 * std::pow(n, 2.0 / 3.0);
+}
+
+}  // namespace
+
 // Measured (peak RSS of `greenpack run`): the full box costs ~4 kB per particle (the engine, its
-// contact list and both states' contact lists); on the wedge ~1 kB (the full box's particle arrays
-// of the packing and both states, the sliding record's pairs; the wedge's engine and contacts
-// are 1/48 of that). The field: its deposited components and the analysis's reference, with the
-// FFT's padding.
+// contact list and both states' contact lists). A wedge run holds nothing of the full box but the
+// orbit table (8 B a particle); per simulated particle, the engine (~1.4 kB) and the states (~1.23
+// kB each: the representatives and the contact rows) -- the unperturbed one, the relaxation's and,
+// while a calibration relaxes the next swelling, the last one kept; after the relaxations the two
+// states, the branches that reach the wedge (~1.6 kB) and the field: its deposited components and
+// the reference, on the octant (N = 256 000 to 99 588 352: docs/validation.md).
 std::uint64_t estimated_peak_memory(const Config& c, bool field) {
   const bool wedge = field && runs_on_wedge(c);
-  // on the wedge the contact files unfold one state's list at a time (~6 contacts of 120 B per
-  // particle), the .vtu files their per-particle arrays
-  const double per_particle = wedge ? 1000.0 + (c.output.contacts ? 800.0 : 0.0) + (c.output.vtu ? 300.0 : 0.0) : 4096.0;
-  double bytes = 64e6 + per_particle * particle_count(c);
-  if (field && c.cg.method != "none") {
+  const double n = particle_count(c);
+  if (!wedge) {
+    double bytes = 64e6 + 4096.0 * n;
+    if (field && c.cg.method != "none") {
+      const double side = grid_side(c);
+      bytes += 8.0 * double(cg_settings(c).components.size() + 1) * 1.05 * side * side * side;
+    }
+    return std::uint64_t(bytes);
+  }
+  const double held = 64e6 + 8.3 * n + full_box_outputs(c, field), owned = simulated_particles(c);
+  const double engine = 1400, state = 1230, reaching = 1600;
+  const double states_relaxing = c.perturbation.force > 0 ? 3 : 2;
+  const double relaxing = held + owned * (engine + states_relaxing * state);
+  double after = held + owned * (2 * state + (c.cg.method != "none" ? reaching : 0));
+  if (c.cg.method != "none") {
     std::vector<StressComponent> comps = cg_settings(c).components;
-    // on the wedge the field and the reference are held as their octant (c0 is a node of the
-    // lattice's even grid): (n/2 + 1)^3 values a component, the group's closure of them deposited
     double side = grid_side(c), pad = 1.05;
-    if (wedge && c.cg.method == "fft") {
+    if (c.cg.method == "fft") {  // the octant (c0 is a node of the lattice's even grid), the group's closure deposited
       comps = component_closure(comps, c.packing.symmetry == "octant" ? SymmetryKind::octant : SymmetryKind::cubic);
       side = std::floor(side / 2) + 1, pad = 1.0;
     }
-    bytes += 8.0 * double(comps.size() + 1) * pad * side * side * side;
+    after += 8.0 * double(comps.size() + 1) * pad * side * side * side;
   }
-  return std::uint64_t(bytes);
+  return std::uint64_t(std::max(relaxing, after));
 }
 
 std::uint64_t estimated_disk(const Config& c) {
@@ -146,7 +174,15 @@ void check_memory(const Config& c, bool field, int copies) {
                   field && c.cg.method != "none" ? ", with its coarse-graining grid" : "", need / 1e9,
                   copies > 1 ? (" for " + std::to_string(copies) + " points side by side").c_str() : "", have / 1e9,
                   field ? ", a larger cg.spacing or fewer --jobs" : "");
-    throw Error(b);
+    std::string message = b;
+    const double outputs = full_box_outputs(c, field) * copies;
+    if (outputs > 0.1 * need)  // the wedge's run itself is small: say what the full-box files take
+      message += "; of that, about " + shortest_decimal(std::round(outputs / 1e8) / 10) + " GB unfolds the full box for " +
+                 (c.output.contacts && c.output.vtu ? "initial/final.contacts and the .vtu files (output.contacts = false "
+                                                      "and output.vtu = false turn them off)"
+                  : c.output.contacts ? "initial/final.contacts (output.contacts = false turns them off)"
+                                      : "the .vtu files (output.vtu = false turns them off)");
+    throw Error(message);
   }
 }
 
