@@ -132,10 +132,11 @@ std::vector<int> WedgeGeometry::stabiliser(Vec3 u) const {
   return s;
 }
 
-std::vector<int> WedgeGeometry::coset_representatives(Vec3 u) const {
+std::vector<int> WedgeGeometry::coset_representatives(Vec3 u) const { return coset_representatives(stabiliser(u)); }
+
+std::vector<int> WedgeGeometry::coset_representatives(const std::vector<int>& S) const {
   // g u = h u exactly when h is in the coset g S (S the stabiliser): g is its coset's lowest
   // element when no g s (s in S) has a lower index -- O(G |S|), not a comparison of G images
-  const std::vector<int> S = stabiliser(u);
   std::vector<int> reps;
   for (std::size_t g = 0; g < group.order(); ++g) {
     bool lowest = true;
@@ -280,21 +281,23 @@ OrbitTable decompose_orbits(const Particles& p, const WedgeGeometry& w) {
 namespace {
 
 // Owned particle K of OUT: representative X (its full-box id FULL_ID, radius, mass, velocity
-// and angular velocity), with its stabiliser, coset representatives and orbit size.
-void add_owned(WedgeSetup& out, const WedgeGeometry& geo, const Particles& from, std::size_t i, std::int64_t full_id,
-               int orbit_size) {
+// and angular velocity), with its stabiliser, coset representatives and orbit size; returns
+// the orbit size.
+int add_owned(WedgeSetup& out, const WedgeGeometry& geo, const Particles& from, std::size_t i, std::int64_t full_id) {
   const std::size_t k = out.owned.size();
   out.owned.push_back(from.position[i], from.radius[i], from.mass[i], std::int64_t(k));
   out.owned.velocity.back() = from.velocity[i];
   out.owned.omega.back() = from.omega[i];
   out.full_id.push_back(full_id);
-  const Vec3 u = geo.offset(from.position[i]);
-  for (int g : geo.stabiliser(u)) out.spec.stab_ops.push_back(g);
+  const std::vector<int> S = geo.stabiliser(geo.offset(from.position[i]));
+  for (int g : S) out.spec.stab_ops.push_back(g);
   out.spec.stab_offset.push_back(std::int32_t(out.spec.stab_ops.size()));
-  const auto cos = geo.coset_representatives(u);
+  const auto cos = geo.coset_representatives(S);
   for (std::size_t c = 1; c < cos.size(); ++c) out.spec.coset_ops.push_back(cos[c]);
   out.spec.coset_offset.push_back(std::int32_t(out.spec.coset_ops.size()));
+  const int orbit_size = int(geo.group.order() / S.size());
   out.spec.orbit_size.push_back(orbit_size);
+  return orbit_size;
 }
 
 WedgeSetup empty_setup(const WedgeGeometry& geo) {
@@ -312,7 +315,7 @@ WedgeSetup make_wedge_setup(const Particles& full, const Box& box, Vec3 c0, Symm
   WedgeSetup out = empty_setup(geo);
   out.orbits = decompose_orbits(full, geo);
   const OrbitTable& t = out.orbits;
-  for (std::size_t k = 0; k < t.rep.size(); ++k) add_owned(out, geo, full, t.rep[k], full.id[t.rep[k]], t.orbit_size[k]);
+  for (std::size_t k = 0; k < t.rep.size(); ++k) add_owned(out, geo, full, t.rep[k], full.id[t.rep[k]]);
   return out;
 }
 
@@ -340,12 +343,11 @@ WedgeSetup wedge_setup_from_representatives(const Particles& reps, std::size_t p
                             fmt_vec(reps.position[k]) + " has no image under " + op.str());
       member->push_back(m);
     }
-    const int stab = int(geo.stabiliser(u).size());
+    const int orbit = add_owned(out, geo, reps, k, reps.id[k]);
     t.rep.push_back(std::size_t(reps.id[k]));
-    t.stabiliser_order.push_back(stab);
-    t.orbit_size.push_back(int(G) / stab);
-    total += std::size_t(t.orbit_size.back());
-    add_owned(out, geo, reps, k, reps.id[k], t.orbit_size.back());
+    t.stabiliser_order.push_back(int(G) / orbit);
+    t.orbit_size.push_back(orbit);
+    total += std::size_t(orbit);
   }
   if (total != particles)
     throw SymmetryError("symmetry: the representatives' orbits hold " + std::to_string(total) + " particles, not the box's " +

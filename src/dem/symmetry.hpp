@@ -89,6 +89,8 @@ struct WedgeGeometry {
   // One element of each coset g S (S: the stabiliser of u), the lowest index of each;
   // the first is the identity. u's images in the box are g u for these g, each once.
   std::vector<int> coset_representatives(Vec3 u) const;
+  // the same from u's stabiliser S
+  std::vector<int> coset_representatives(const std::vector<int>& S) const;
 };
 
 // The orbit decomposition of a full-box particle set.

@@ -166,7 +166,11 @@ std::vector<std::size_t> source_on_wedge(const WedgeSetup& ws, const std::vector
   std::size_t held = 0;
   for (std::size_t k = 0; k < ws.owned.size(); ++k) {
     bool any = false, all = true;
-    for (std::size_t g = 0; g < ws.orbits.order; ++g) (in_cluster(ws.orbits.id(k, g)) ? any : all) = in_cluster(ws.orbits.id(k, g));
+    for (std::size_t g = 0; g < ws.orbits.order; ++g) {
+      const bool in = in_cluster(ws.orbits.id(k, g));
+      any = any || in;
+      all = all && in;
+    }
     if (any != all)
       throw SymmetryError(name + ": the swollen cluster holds particle " + std::to_string(ws.full_id[k]) +
                           " but not all its images (the swollen cluster cuts a distance shell, which breaks the symmetry)");
@@ -184,6 +188,17 @@ void check_first_swelling(const Start& st, const ProtocolParams& params, const B
   check_wedge_holds(q, box, params.engine.skin, name, s);
 }
 
+// The source on the listed particles P: c0, the cluster (indices into P), their ids and radius.
+void find_source(Start& st, const Particles& p, const Box& box, const ProtocolParams& params) {
+  st.c0 = centre_particle(p, box);
+  st.c0_id = p.id[st.c0];
+  st.centre = p.position[st.c0];
+  st.cluster = swelling_cluster(p, box, st.c0, params.cluster_radius, params.cluster_fraction);
+  st.cluster_ids.clear();
+  for (std::size_t i : st.cluster) st.cluster_ids.push_back(p.id[i]);
+  st.cluster_radius = cluster_radius(p, box, st.c0, st.cluster);
+}
+
 // The listed packing's start: its source, and the wedge when params ask for one and it holds
 // (`auto` falls back to the full box where the setup is not symmetric; an explicit group that
 // does not hold throws SymmetryError naming the cause).
@@ -191,12 +206,7 @@ Start listed_start(const Packing& packing, const ProtocolParams& params) {
   Start st;
   st.full = &packing.particles;
   const Particles& p = packing.particles;
-  st.c0 = centre_particle(p, packing.box);
-  st.c0_id = p.id[st.c0];
-  st.centre = p.position[st.c0];
-  st.cluster = swelling_cluster(p, packing.box, st.c0, params.cluster_radius, params.cluster_fraction);
-  for (std::size_t i : st.cluster) st.cluster_ids.push_back(p.id[i]);
-  st.cluster_radius = cluster_radius(p, packing.box, st.c0, st.cluster);
+  find_source(st, p, packing.box, params);
   const bool automatic = params.symmetry == "auto";
   const SymmetryKind asked = automatic ? SymmetryKind::cubic : parse_symmetry(params.symmetry);
   if (asked == SymmetryKind::full || params.external) return st;
@@ -362,15 +372,7 @@ static ProtocolResult run_protocol_from(Start& start, const Box& box, const Prot
     base.emplace(*start.full, box, params.engine);
     out.initial_relax = relax_at_rest(*base, params, observer);
     out.initial = snapshot(*base);
-    // the source again on the relaxed state
-    const Particles& p = base->particles();
-    start.c0 = centre_particle(p, box);
-    start.cluster = swelling_cluster(p, box, start.c0, params.cluster_radius, params.cluster_fraction);
-    start.centre = p.position[start.c0];
-    start.c0_id = p.id[start.c0];
-    start.cluster_radius = cluster_radius(p, box, start.c0, start.cluster);
-    start.cluster_ids.clear();
-    for (std::size_t i : start.cluster) start.cluster_ids.push_back(p.id[i]);
+    find_source(start, base->particles(), box, params);  // the source again on the relaxed state
   }
   if (out.initial.contact_count() == 0)
     throw Error("the unperturbed packing has no contacts: nothing carries a force, so a perturbation has no response "
