@@ -29,7 +29,6 @@ add_library(greenpack
   perturb/sliding_record.cpp
   cg/direct.cpp
   cg/fft_stress.cpp
-  cg/deposit_order.cpp
   cg/symmetric_fill.cpp
   cg/field_view.cpp
   analysis/response.cpp

@@ -155,15 +155,16 @@ TEST(Cli, PrintConfigLoadsBackAndDryRunWritesNothing) {
   EXPECT_NE(s.out.find("N = 256000 particles"), std::string::npos) << s.out;
   EXPECT_NE(s.out.find("disk for the points to run: about"), std::string::npos) << s.out;
   EXPECT_FALSE(std::filesystem::exists(d + "/sw"));
-  // the N ~ 10^8 preset: one point on the wedge, its estimate (measured 12.76 GB) between 10 and 14 GB
+  // the N ~ 10^8 preset: one point on the wedge, its estimate (measured 12.76 GB before the states'
+  // rows were released for the field; 9.04 GB estimated since) between 7 and 11 GB
   const test::Cli hg = test::run_cli("sweep " + std::string(GREENPACK_SOURCE_DIR) + "/examples/paper_huge.toml --dry-run -o " + d + "/hg");
   ASSERT_EQ(hg.rc, 0) << hg.out;
   EXPECT_NE(hg.out.find("N = 99588352 particles"), std::string::npos) << hg.out;
   const std::size_t at = hg.out.find("peak memory: about ");
   ASSERT_NE(at, std::string::npos) << hg.out;
   const double gb = std::stod(hg.out.substr(at + 19));
-  EXPECT_GT(gb, 10.0);
-  EXPECT_LT(gb, 14.0);
+  EXPECT_GT(gb, 7.0);
+  EXPECT_LT(gb, 11.0);
   const test::Cli r = test::run_cli("run --dry-run -o " + d + "/r --set packing.cells=400");
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("TOO MUCH"), std::string::npos) << r.out;

@@ -569,6 +569,17 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
     fq.longest_branch = longest;
     const StressField near = fft_stress({{&fin_near, +1.0}, {&ini_near, -1.0}}, r.box, all, fq);
     for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(max_diff(near, filled, k, k), 0.0) << symmetry_name(kind);
+    // the same branches as DepositBranch records (the sign on the force), made in another order
+    // (reversed) with ranks in the lists' order: bit for bit the same field again
+    std::vector<DepositBranch> branches;
+    std::uint64_t rank = 0;
+    for (const auto& c : fin_near) branches.push_back({c.xi, c.xj, c.force, rank++});
+    for (const auto& c : ini_near) branches.push_back({c.xi, c.xj, -c.force, rank++});
+    std::reverse(branches.begin(), branches.end());
+    FftTimings t_branches;
+    const StressField made = fft_stress(std::move(branches), r.box, all, fq, &t_branches);
+    EXPECT_EQ(t_branches.deposited, fin_near.size() + ini_near.size());
+    for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(max_diff(made, filled, k, k), 0.0) << symmetry_name(kind);
   }
   // components the group mixes with others not asked for: the full deposit
   const WedgeGeometry cubic(SymmetryKind::cubic, r.box, c0);
@@ -584,6 +595,14 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
   EXPECT_TRUE(components_closed({StressComponent::xy, StressComponent::yz, StressComponent::xz}, SymmetryKind::cubic));
   EXPECT_FALSE(components_closed({StressComponent::xx, StressComponent::xy}, SymmetryKind::cubic));
   EXPECT_TRUE(components_closed({StressComponent::xx}, SymmetryKind::octant));
+  // a state's contacts released (a run's, once its field has read them): the count stays, a read is an error
+  ProtocolResult q = r;
+  const std::size_t count = q.final_state.contact_count();
+  q.final_state.release_contacts();
+  EXPECT_EQ(q.final_state.contact_count(), count);
+  EXPECT_FALSE(q.final_state.wedge);
+  EXPECT_THROW(q.final_state.contact_source(), Error);
+  EXPECT_THROW(q.final_state.weighted_contact_source(), Error);
 }
 
 // The whole `greenpack run` on the wedge against the full box, as a user runs

@@ -99,10 +99,10 @@ struct Depositor {
   const std::vector<StressComponent>& comps;
   const Sink& sink;
 
-  void deposit(const ContactRecord& c, double sign) const {
+  void deposit(const DepositBranch& c) const {
     const Vec3 b = c.xi - c.xj;  // the branch runs from xi to xj = xi - b
     double moment[6];
-    for (std::size_t k = 0; k < comps.size(); ++k) moment[k] = sign * contact_moment(c.force, b, comps[k]);
+    for (std::size_t k = 0; k < comps.size(); ++k) moment[k] = contact_moment(c.force, b, comps[k]);
     segment(c.xi, b, 0.0, 1.0, moment);
   }
 
@@ -160,28 +160,28 @@ struct Depositor {
   }
 };
 
-template <int P, class Sink>
-void deposit_all(double h, const Sink& sink, const QuadratureRule& rule, const std::vector<StressComponent>& comps,
-                 const std::vector<std::pair<const ContactRecord*, double>>& lines, const std::vector<std::size_t>& start,
-                 const std::vector<std::size_t>& order, int slabs, int nt) {
+template <int P, class Sink, class At>
+void deposit_all(double h, const Sink& sink, const QuadratureRule& rule, const std::vector<StressComponent>& comps, const At& at,
+                 const SlabOrder& so, int nt) {
   const Depositor<P, Sink> dep{1.0 / h, rule, comps, sink};
   for (int phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (int s = phase; s < slabs; s += 2)
-      for (std::size_t m = start[s]; m < start[s + 1]; ++m) dep.deposit(*lines[order[m]].first, lines[order[m]].second);
-    if (slabs == 1) break;
+    for (int s = phase; s < so.slabs; s += 2)
+      for (std::size_t m = so.start[s]; m < so.start[s + 1]; ++m) dep.deposit(at(so.order[m]));
+    if (so.slabs == 1) break;
   }
 }
 
-template <class Sink>
+// the deposit of branch AT(k) for each k of SO, with splines of order P
+template <class Sink, class At>
 void deposit_with(int p, double h, const Sink& sink, const QuadratureRule& rule, const std::vector<StressComponent>& comps,
-                  const std::vector<std::pair<const ContactRecord*, double>>& lines, const SlabOrder& so, int nt) {
+                  const At& at, const SlabOrder& so, int nt) {
   switch (p) {
-    case 2: deposit_all<2>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
-    case 4: deposit_all<4>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
-    case 6: deposit_all<6>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
-    case 8: deposit_all<8>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
-    default: deposit_all<10>(h, sink, rule, comps, lines, so.start, so.order, so.slabs, nt); break;
+    case 2: deposit_all<2>(h, sink, rule, comps, at, so, nt); break;
+    case 4: deposit_all<4>(h, sink, rule, comps, at, so, nt); break;
+    case 6: deposit_all<6>(h, sink, rule, comps, at, so, nt); break;
+    case 8: deposit_all<8>(h, sink, rule, comps, at, so, nt); break;
+    default: deposit_all<10>(h, sink, rule, comps, at, so, nt); break;
   }
 }
 
@@ -372,23 +372,28 @@ bool deposits_wedge_only(const FftParams& params, const Box& box, const std::vec
          wedge_reach(params, box).reach + longest < 0.25 * box.length;
 }
 
-bool WedgeReach::operator()(const ContactRecord& c) const {
-  const double near = std::min(wedge->outside(wedge->offset(c.xi)), wedge->outside(wedge->offset(c.xj)));
-  return !(near > reach + 0.5 * norm(c.xi - c.xj));
+bool WedgeReach::operator()(Vec3 xi, Vec3 xj) const {
+  const double near = std::min(wedge->outside(wedge->offset(xi)), wedge->outside(wedge->offset(xj)));
+  return !(near > reach + 0.5 * norm(xi - xj));
 }
 
-StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
-                       const std::vector<StressComponent>& components, const FftParams& params,
-                       FftTimings* timings) {
-  const double t_start = omp_get_wtime();
+namespace {
+
+void check_fft_params(const std::vector<StressComponent>& components, const FftParams& params) {
   if (!(params.width > 0)) throw Error("cg.width must be > 0 (got " + std::to_string(params.width) + ")");
   if (params.spline_order < 2 || params.spline_order > max_spline_order || params.spline_order % 2)
     throw Error("cg.spline_order must be even, 2.." + std::to_string(max_spline_order) + " (got " +
                 std::to_string(params.spline_order) + ")");
   if (components.empty() || components.size() > 6) throw Error("cg.components must name 1 to 6 components");
-  double longest = params.longest_branch;
-  for (const auto& st : states)
-    for (const auto& c : *st.contacts) longest = std::max(longest, norm(c.xi - c.xj));
+}
+
+// The field of the COUNT branches AT(k) (each a DepositBranch), LONGEST the longest branch of
+// all the states': deposited (on the octant, filled from the wedge, where the group allows),
+// smoothed.
+template <class At>
+StressField field_of_branches(std::size_t count, const At& at, double longest, const Box& box,
+                              const std::vector<StressComponent>& components, const FftParams& params, double t_start,
+                              FftTimings* timings) {
   const QuadratureRule rule = gauss_legendre(params.line_points > 0 ? params.line_points
                                                                     : auto_line_points(longest, params.width));
   const CgGrid grid = make_grid(box, params.spacing);
@@ -402,16 +407,7 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
   std::optional<GridWedge> fill;
   if (params.symmetry && components_closed(components, params.symmetry->group.kind))
     fill = grid_wedge(grid, *params.symmetry);
-  // every branch of every state, in order, with its sign; with the fill only
-  // those that reach the wedge (deposits_wedge_only)
-  std::optional<WedgeReach> select;
-  if (deposits_wedge_only(params, box, components, longest)) select = wedge_reach(params, box);
-  std::vector<std::pair<const ContactRecord*, double>> lines;
-  for (const auto& st : states)
-    for (const auto& c : *st.contacts)
-      if (!select || (*select)(c)) lines.push_back({&c, st.sign});
-
-  const SlabOrder so = slab_order(lines, n, h, p);
+  const SlabOrder so = slab_order(count, at, n, h, p);
   std::optional<FieldLayout> octant;
   if (fill && !params.keep_whole_grid) octant = octant_layout(*fill);
   std::vector<AlignedVector<double>> grids(components.size());
@@ -419,7 +415,7 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
     // the octant only: deposited (what falls outside it is dropped), filled from the wedge, smoothed
     const std::size_t stored = octant->stored_points(n);
     for (auto& g : grids) g.assign(stored, 0.0);
-    deposit_with(p, h, OctantSink{n, octant->centre, grids}, rule, components, lines, so, nt);
+    deposit_with(p, h, OctantSink{n, octant->centre, grids}, rule, components, at, so, nt);
     if (fill->permute) fill_octant_from_wedge(components, grids, FieldLayout::side(n), nt);
   } else {
     for (auto& g : grids) {
@@ -428,7 +424,7 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
 #pragma omp parallel for schedule(static) num_threads(nt)
       for (int z = 0; z < n; ++z) std::memset(a + std::size_t(z) * lay.plane, 0, lay.plane * sizeof(double));
     }
-    deposit_with(p, h, WholeGridSink{n, lay, grids}, rule, components, lines, so, nt);
+    deposit_with(p, h, WholeGridSink{n, lay, grids}, rule, components, at, so, nt);
     if (fill) {
       std::vector<double*> ptr;
       for (auto& g : grids) ptr.push_back(g.data());
@@ -441,7 +437,7 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
   else
     smooth_in_fourier(grids, grid, box, lay, params, nt);
   if (timings)
-    *timings = {t_deposited - t_start, omp_get_wtime() - t_deposited, int(rule.s.size()), so.slabs, fill.has_value(), lines.size()};
+    *timings = {t_deposited - t_start, omp_get_wtime() - t_deposited, int(rule.s.size()), so.slabs, fill.has_value(), count};
   StressField field;
   field.grid = grid;
   field.width = params.width;
@@ -449,6 +445,49 @@ StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box
   field.data = std::move(grids);
   if (octant) field.layout = *octant;
   return field;
+}
+
+}  // namespace
+
+StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
+                       const std::vector<StressComponent>& components, const FftParams& params,
+                       FftTimings* timings) {
+  const double t_start = omp_get_wtime();
+  check_fft_params(components, params);
+  double longest = params.longest_branch;
+  for (const auto& st : states) {
+    if (st.sign != 1.0 && st.sign != -1.0)  // (the sign goes onto the force: exact for +-1 only)
+      throw Error("fft_stress: a state's sign must be +1 or -1 (got " + std::to_string(st.sign) + ")");
+    for (const auto& c : *st.contacts) longest = std::max(longest, norm(c.xi - c.xj));
+  }
+  // every branch of every state, in order, with its sign; with the fill only
+  // those that reach the wedge (deposits_wedge_only)
+  std::optional<WedgeReach> select;
+  if (deposits_wedge_only(params, box, components, longest)) select = wedge_reach(params, box);
+  std::vector<std::pair<const ContactRecord*, double>> lines;
+  for (const auto& st : states)
+    for (const auto& c : *st.contacts)
+      if (!select || (*select)(c.xi, c.xj)) lines.push_back({&c, st.sign});
+  // ties of the deposit order in the order given
+  auto at = [&](std::size_t k) {
+    const ContactRecord& c = *lines[k].first;
+    return DepositBranch{c.xi, c.xj, c.force * lines[k].second, std::uint64_t(k)};
+  };
+  return field_of_branches(lines.size(), at, longest, box, components, params, t_start, timings);
+}
+
+StressField fft_stress(std::vector<DepositBranch> branches, const Box& box, const std::vector<StressComponent>& components,
+                       const FftParams& params, FftTimings* timings) {
+  const double t_start = omp_get_wtime();
+  check_fft_params(components, params);
+  double longest = params.longest_branch;
+  for (const auto& b : branches) longest = std::max(longest, norm(b.xi - b.xj));
+  if (deposits_wedge_only(params, box, components, longest)) {
+    const WedgeReach select = wedge_reach(params, box);
+    std::erase_if(branches, [&](const DepositBranch& b) { return !select(b.xi, b.xj); });
+  }
+  auto at = [&](std::size_t k) -> const DepositBranch& { return branches[k]; };
+  return field_of_branches(branches.size(), at, longest, box, components, params, t_start, timings);
 }
 
 }  // namespace greenpack

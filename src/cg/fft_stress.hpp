@@ -17,6 +17,7 @@
 #include <mutex>
 #include <vector>
 
+#include "cg/deposit_order.hpp"
 #include "cg/field.hpp"
 #include "dem/contact_forces.hpp"
 #include "dem/symmetry.hpp"
@@ -57,7 +58,8 @@ bool deposits_wedge_only(const FftParams& params, const Box& box, const std::vec
 struct WedgeReach {
   const WedgeGeometry* wedge;
   double reach;  // how far from the closed wedge a branch's spline footprint reaches
-  bool operator()(const ContactRecord& c) const;
+  bool operator()(Vec3 xi, Vec3 xj) const;  // the branch from xi to xj
+  bool operator()(const ContactRecord& c) const { return (*this)(c.xi, c.xj); }
 };
 WedgeReach wedge_reach(const FftParams& params, const Box& box);  // params.symmetry must be set
 
@@ -81,5 +83,12 @@ std::mutex& fftw_planner_mutex();
 StressField fft_stress(const std::vector<SignedContacts>& states, const Box& box,
                        const std::vector<StressComponent>& components, const FftParams& params = {},
                        FftTimings* timings = nullptr);
+// The same from the branches themselves (cg/deposit_order.hpp: each with its state's sign on
+// its force and a distinct rank), what a caller that generates its contacts passes instead of
+// holding them as lists (80 B a branch instead of a 120 B record and a pointer; those that do not reach the
+// wedge may be left out, with params.longest_branch, as above). With the ranks in the order
+// of the lists, bit for bit the field of the lists.
+StressField fft_stress(std::vector<DepositBranch> branches, const Box& box, const std::vector<StressComponent>& components,
+                       const FftParams& params = {}, FftTimings* timings = nullptr);
 
 }  // namespace greenpack

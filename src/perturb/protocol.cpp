@@ -30,17 +30,32 @@ double virial_zz(const ContactSource& contacts) {
   return v;
 }
 
+namespace {
+void check_held(const StateSnapshot& st) {
+  if (st.released) throw Error("a state's contacts were read after they were released (internal error)");
+}
+}  // namespace
+
+void StateSnapshot::release_contacts() {
+  released = contact_count();
+  wedge.reset();
+  contacts = {};
+}
+
 ContactSource StateSnapshot::contact_source() const {
+  check_held(*this);
   if (wedge) return [w = wedge](const ContactVisitor& f) { w->for_each(f); };
   return source_of(contacts);
 }
 
 WeightedContactSource StateSnapshot::weighted_contact_source() const {
+  check_held(*this);
   if (wedge) return [w = wedge](const WeightedContactVisitor& f) { w->for_each_weighted(f); };
   return weighted(source_of(contacts));
 }
 
 const std::vector<ContactRecord>& StateSnapshot::contact_list(std::vector<ContactRecord>& storage) const {
+  check_held(*this);
   if (!wedge) return contacts;
   storage = wedge->unfolded();
   return storage;
@@ -288,9 +303,11 @@ StateSnapshot initial_on_wedge(WedgeSetup& ws, const ProtocolParams& params, con
   return unfolded_snapshot(sys, ws);
 }
 
-// One swollen relaxation on the wedge, SOURCE its owned particles to swell by s.
+// One swollen relaxation on the wedge, SOURCE its owned particles to swell by s; RELAXED is called
+// once it has relaxed, before its state is taken (the caller drops the state it kept till then:
+// a run holds two states beside the engine, not three).
 Relaxed relax_on_wedge(const WedgeSetup& wedge, const std::vector<std::size_t>& source, double s, const ProtocolParams& params,
-                       const Box& box, int relaxation, const ProtocolObserver& observer) {
+                       const Box& box, int relaxation, const ProtocolObserver& observer, const std::function<void()>& relaxed) {
   // the swollen copy of the representatives goes into the engine (no copy of the setup beside it)
   System sys = [&] {
     Particles owned = wedge.owned;
@@ -299,6 +316,7 @@ Relaxed relax_on_wedge(const WedgeSetup& wedge, const std::vector<std::size_t>& 
     return System(std::move(owned), box, params.engine, wedge.spec);
   }();
   RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
+  relaxed();
   return {std::move(rec), unfolded_snapshot(sys, wedge)};
 }
 
@@ -344,6 +362,7 @@ void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::fun
     } catch (const WedgeTooSmall&) {
       throw;  // `auto` runs the point again on the full box
     } catch (const Error& e) {
+      if (out.final_state.particle_count() == 0) throw;  // it relaxed, and the kept state was dropped: not a failed swelling
       out.calibration_note = "the target F_app = " + shortest_decimal(T) + " k d is out of reach: the swelling s = " +
                              shortest_decimal(s_next) + " it called for failed (" + e.what() + "); " + reached() +
                              " (at s = " + shortest_decimal(out.swelling) + ", the state kept)";
@@ -398,12 +417,15 @@ static ProtocolResult run_protocol_from(Start& start, const Box& box, const Prot
       near_initial = out.initial.contacts_where(near);
       return {std::move(x.relax), std::move(x.final_state)};
     }
-    if (start.wedge) return relax_on_wedge(*start.wedge, cluster, s, params, box, relaxation, observer);
+    // once relaxed, the state kept so far goes before the new one is taken
+    const auto drop_kept = [&] { out.final_state = StateSnapshot{}; };
+    if (start.wedge) return relax_on_wedge(*start.wedge, cluster, s, params, box, relaxation, observer, drop_kept);
     System sys = *base;
     sys.clear_slid();  // the slid record covers this relaxation only
     swell(sys.particles_mut(), cluster, s, params.density);
     sys.invalidate();
     RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
+    drop_kept();
     return {std::move(rec), snapshot(sys)};
   };
   // a relaxation's result kept, with its F_app (from the contacts that reach the window)

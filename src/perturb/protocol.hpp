@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,7 +82,12 @@ struct StateSnapshot {
   // the particle with full-box id ID (an Error when there is none)
   ParticleRecord particle(std::int64_t id) const;
 
-  std::size_t contact_count() const { return wedge ? wedge->size() : contacts.size(); }
+  // closed contacts (kept after release_contacts)
+  std::size_t contact_count() const { return released ? *released : wedge ? wedge->size() : contacts.size(); }
+  // drops the contacts (their memory: 1.2 kB a simulated particle on a wedge) once nothing reads
+  // them again; the count stays, and reading them after is an internal error
+  void release_contacts();
+  std::optional<std::size_t> released;  // the count, once released
   // every contact once (a wedge's in the order it generates them)
   ContactSource contact_source() const;
   // the same, a wedge's as one record per row weighted by the images it stands for

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include "core/decimal.hpp"
@@ -84,15 +85,15 @@ std::vector<StressComponent> deposited_components(const CgSettings& s, const Wed
 
 namespace {
 
-// The FFT field of the asked components. On a wedge the components the group mixes them with are
-// deposited too (the wedge's fill needs them: 3 components from 1/48 of the branches beat 1 from
-// all), then dropped.
-StressField fft_field(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s, const WedgeGeometry* symmetry,
-                      FftTimings* tm) {
+// The FFT field of the asked components from INPUT (the states' lists, or their branches). On a
+// wedge the components the group mixes them with are deposited too (the wedge's fill needs them:
+// 3 components from 1/48 of the branches beat 1 from all), then dropped.
+template <class Input>
+StressField fft_field(Input&& input, const Box& box, const CgSettings& s, const WedgeGeometry* symmetry, FftTimings* tm) {
   FftParams fp = s.fft;
   fp.symmetry = symmetry;
   const std::vector<StressComponent> comps = deposited_components(s, symmetry);
-  StressField f = fft_stress(states, box, comps, fp, tm);
+  StressField f = fft_stress(std::forward<Input>(input), box, comps, fp, tm);
   if (comps == s.components) return f;
   StressField asked;
   asked.grid = f.grid;
@@ -104,13 +105,16 @@ StressField fft_field(const std::vector<SignedContacts>& states, const Box& box,
   return asked;
 }
 
-}  // namespace
-
-namespace {
+// The largest force of what made a field, and the contact that carries it ("" when unknown), for
+// the message of a field that overflowed.
+struct LargestForce {
+  double force = 0;
+  std::string contact;
+};
 
 // A field that overflowed (its own arithmetic, or float32 on the way to the file) is never
 // written: the contacts that made it are named instead, by their largest force.
-void check_field_finite(const StressField& f, const std::vector<SignedContacts>& states, FieldPrecision precision) {
+void check_field_finite(const StressField& f, FieldPrecision precision, const std::function<LargestForce()>& largest) {
   const double limit = precision == FieldPrecision::float32 ? 3.4e38 : std::numeric_limits<double>::max();
   std::size_t bad_c = f.components.size();
   for (std::size_t k = 0; k < f.components.size() && bad_c == f.components.size(); ++k)
@@ -120,21 +124,34 @@ void check_field_finite(const StressField& f, const std::vector<SignedContacts>&
         break;
       }
   if (bad_c == f.components.size()) return;
-  double fmax = 0;
-  const ContactRecord* worst = nullptr;
-  for (const auto& st : states)
-    for (const auto& c : *st.contacts)
-      if (norm(c.force) >= fmax) fmax = norm(c.force), worst = &c;
+  const LargestForce worst = largest();
   char b[128];
-  std::snprintf(b, sizeof b, "%.3g", fmax);
+  std::snprintf(b, sizeof b, "%.3g", worst.force);
   throw Error(std::string("the coarse-grained field overflows (") + component_name(f.components[bad_c]) + " is not finite" +
               (precision == FieldPrecision::float32 ? " in float32, cg.precision" : "") + "): the contacts' forces are too large " +
-              "for it; the largest is " + b + " k d" +
-              (worst ? " (particles " + std::to_string(worst->id_i) + " and " + std::to_string(worst->id_j) + ")" : std::string()) +
+              "for it; the largest is " + b + " k d" + (worst.contact.empty() ? std::string() : " (" + worst.contact + ")") +
               ", where the packing's forces are of order kn times an overlap");
 }
 
+// The field's files written to DIR/STEM.* and its record (FIELD: the field, T0 and T1 the times
+// before and after it was made, TM the FFT's timings).
+nlohmann::json field_record(StressField&& f, const FftTimings& tm, double t0, double t1, const CgSettings& s,
+                            const std::string& dir, const std::string& stem, bool response, StressField* out);
+
 }  // namespace
+
+nlohmann::json coarse_grain_step(std::vector<DepositBranch> branches, const Box& box, const CgSettings& s, const std::string& dir,
+                                 const std::string& stem, StressField* out, const WedgeGeometry* symmetry) {
+  if (s.method != "fft") throw Error("the field of branches is the FFT method's (internal error)");
+  const double t0 = omp_get_wtime();
+  LargestForce worst;
+  for (const auto& b : branches) worst.force = std::max(worst.force, norm(b.force));
+  FftTimings tm;
+  StressField f = fft_field(std::move(branches), box, s, symmetry, &tm);
+  const double t1 = omp_get_wtime();
+  check_field_finite(f, s.precision, [&] { return worst; });
+  return field_record(std::move(f), tm, t0, t1, s, dir, stem, true, out);
+}
 
 nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s,
                                  const std::string& dir, const std::string& stem, StressField* out,
@@ -151,11 +168,25 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
     f = direct_field(st, box, s.components, s.direct, s.fft.spacing, s.fft.threads);
   }
   const double t1 = omp_get_wtime();
-  check_field_finite(f, states, s.precision);
-  nlohmann::json files = nlohmann::json::array();
-  namespace fs = std::filesystem;
+  check_field_finite(f, s.precision, [&] {
+    LargestForce worst;
+    for (const auto& st : states)
+      for (const auto& c : *st.contacts)
+        if (norm(c.force) >= worst.force)
+          worst = {norm(c.force), "particles " + std::to_string(c.id_i) + " and " + std::to_string(c.id_j)};
+    return worst;
+  });
   bool response = false;  // a signed pair of states: sigma_f - sigma_i
   for (const auto& x : states) response = response || x.sign < 0;
+  return field_record(std::move(f), tm, t0, t1, s, dir, stem, response, out);
+}
+
+namespace {
+
+nlohmann::json field_record(StressField&& f, const FftTimings& tm, double t0, double t1, const CgSettings& s,
+                            const std::string& dir, const std::string& stem, bool response, StressField* out) {
+  nlohmann::json files = nlohmann::json::array();
+  namespace fs = std::filesystem;
   const std::string what = response ? "sigma_f - sigma_i (stress response)" : "sigma (stress)";
   // the files keep s.saved, in that order (read from the field: no copy of its arrays)
   const std::vector<StressComponent>& saved = s.saved.empty() ? f.components : s.saved;
@@ -203,5 +234,7 @@ nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, cons
   if (out) *out = std::move(f);
   return j;
 }
+
+}  // namespace
 
 }  // namespace greenpack

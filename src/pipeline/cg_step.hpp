@@ -40,5 +40,9 @@ std::vector<StressComponent> deposited_components(const CgSettings& s, const Wed
 nlohmann::json coarse_grain_step(const std::vector<SignedContacts>& states, const Box& box, const CgSettings& s,
                                  const std::string& dir, const std::string& stem, StressField* field = nullptr,
                                  const WedgeGeometry* symmetry = nullptr);
+// The same from the branches of the states (the FFT method; cg/fft_stress.hpp): what a wedge's
+// run passes, made from its rows instead of held as lists.
+nlohmann::json coarse_grain_step(std::vector<DepositBranch> branches, const Box& box, const CgSettings& s, const std::string& dir,
+                                 const std::string& stem, StressField* field = nullptr, const WedgeGeometry* symmetry = nullptr);
 
 }  // namespace greenpack

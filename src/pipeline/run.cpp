@@ -126,6 +126,38 @@ double longest_branch(const StateSnapshot& st) {
   return longest;
 }
 
+// The response's branches from a symmetry-reduced run's states, made from their rows (never held
+// as lists), each state's rows released once read: the final state's with +f, the initial's with
+// -f, those that reach the wedge where fft_stress deposits only those (with FP's group and
+// COMPONENTS); LONGEST gets the longest branch of all. Counted first, so the list is allocated
+// once (a growing one briefly holds up to three times its size). Their ranks put the deposit's
+// ties in the order of the sorted lists, state by state: the field of the lists, bit for bit.
+std::vector<DepositBranch> take_response_branches(ProtocolResult& r, const FftParams& fp,
+                                                  const std::vector<StressComponent>& components, double* longest) {
+  const WedgeReach reach = wedge_reach(fp, r.box);
+  StateSnapshot* const states[2] = {&r.final_state, &r.initial};
+  std::size_t reaching = 0, all = 0;
+  for (StateSnapshot* st : states)
+    st->contact_source()([&](const ContactRecord& c) {
+      *longest = std::max(*longest, norm(c.xi - c.xj));
+      reaching += reach(c);
+      ++all;
+    });
+  const bool wedge_only = deposits_wedge_only(fp, r.box, components, *longest);
+  constexpr std::int64_t id_limit = std::int64_t(1) << 28;  // ranks of 1 + 28 + 28 bits
+  std::vector<DepositBranch> out;
+  out.reserve(wedge_only ? reaching : all);
+  for (std::uint64_t state = 0; state < 2; ++state) {
+    states[state]->contact_source()([&](const ContactRecord& c) {
+      if (wedge_only && !reach(c)) return;
+      if (c.id_i >= id_limit || c.id_j >= id_limit) throw Error("a particle id beyond 2^28 in the field's deposit (internal error)");
+      out.push_back({c.xi, c.xj, state == 0 ? c.force : -c.force, state << 56 | std::uint64_t(c.id_i) << 28 | std::uint64_t(c.id_j)});
+    });
+    states[state]->release_contacts();
+  }
+  return out;
+}
+
 // What the field and analysis stages give the record.
 struct ResponseStages {
   nlohmann::json cg_record;                // null for cg.method = none
@@ -135,37 +167,47 @@ struct ResponseStages {
 };
 
 // The response field sigma_f - sigma_i (both states in one pass, opposite signs), the sliding
-// record and the analysis of the field, their files written to DIR.
-ResponseStages response_stages(const Config& cfg, const RunSettings& settings, const ProtocolResult& r, const std::filesystem::path& dir) {
-  const auto t0 = std::chrono::steady_clock::now();
+// record and the analysis of the field, their files written to DIR. The states' contacts are
+// released once read (the record needs only their counts): a wedge's before its field is made.
+ResponseStages response_stages(const Config& cfg, const RunSettings& settings, ProtocolResult& r, const std::filesystem::path& dir) {
   ResponseStages out;
   StressField field;
   const Vec3 c0 = centre_position(r);
-  // the contacts of a symmetry-reduced run have its group about c0 (which the
-  // symmetry keeps in place): the field deposits the wedge only
-  std::optional<WedgeGeometry> group;
-  if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
-  if (settings.cg.method != "none") {  // (no field: the contact lists are not unfolded for it)
-    CgSettings cg = settings.cg;
-    cg.fft.longest_branch = std::max(longest_branch(r.final_state), longest_branch(r.initial));
-    FftParams fp = cg.fft;
-    fp.symmetry = group ? &*group : nullptr;
-    std::optional<WedgeReach> reaches;  // the branches fft_stress will take (deposits_wedge_only)
-    if (cg.method == "fft" && deposits_wedge_only(fp, r.box, deposited_components(cg, fp.symmetry), cg.fft.longest_branch))
-      reaches = wedge_reach(fp, r.box);
-    // a wedge state passes only the branches fft_stress will take (1/48 of its list or so: the
-    // same field as from all of them), a full-box state its own list
-    std::vector<ContactRecord> fin_kept, ini_kept;
-    const auto& fin = reaches ? (fin_kept = r.final_state.contacts_where(*reaches)) : r.final_state.contact_list(fin_kept);
-    const auto& ini = reaches ? (ini_kept = r.initial.contacts_where(*reaches)) : r.initial.contact_list(ini_kept);
-    out.cg_record = coarse_grain_step({{&fin, +1.0}, {&ini, -1.0}}, r.box, cg, dir.string(), "response", &field, fp.symmetry);
-  }
-  out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // the per-contact force changes too when the run keeps its contact lists (their memory is then spent anyway)
   // (a wedge's from its rows, each weighted by the full-box contacts it stands for: the full box's
   // pairs of both states would be 32 B a contact)
   out.sliding = sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box,
                                cfg.output.contacts);
+  auto release = [&] {
+    r.initial.release_contacts();
+    r.final_state.release_contacts();
+  };
+  // the contacts of a symmetry-reduced run have its group about c0 (which the
+  // symmetry keeps in place): the field deposits the wedge only
+  std::optional<WedgeGeometry> group;
+  if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
+  const auto t_field = std::chrono::steady_clock::now();
+  if (settings.cg.method != "none") {  // (no field: the contact lists are not unfolded for it)
+    CgSettings cg = settings.cg;
+    FftParams fp = cg.fft;
+    fp.symmetry = group ? &*group : nullptr;
+    if (group && cg.method == "fft") {
+      // a wedge state passes only the branches fft_stress will take (1/48 of its list or so:
+      // the same field as from all of them), made from its rows, which go as they are read
+      double longest = 0;
+      std::vector<DepositBranch> branches = take_response_branches(r, fp, deposited_components(cg, fp.symmetry), &longest);
+      cg.fft.longest_branch = longest;
+      out.cg_record = coarse_grain_step(std::move(branches), r.box, cg, dir.string(), "response", &field, fp.symmetry);
+    } else {
+      cg.fft.longest_branch = std::max(longest_branch(r.final_state), longest_branch(r.initial));
+      std::vector<ContactRecord> fin_kept, ini_kept;
+      const auto& fin = r.final_state.contact_list(fin_kept);
+      const auto& ini = r.initial.contact_list(ini_kept);
+      out.cg_record = coarse_grain_step({{&fin, +1.0}, {&ini, -1.0}}, r.box, cg, dir.string(), "response", &field, fp.symmetry);
+    }
+  }
+  release();
+  out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_field).count();
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field.view(StressComponent::zz), c0, r.cluster_radius, r.apparent.apparent_force};
     ain.unperturbed_stress = r.background_stress_zz();

@@ -77,11 +77,12 @@ double simulated_particles(const Config& c) {
 
 // Measured (peak RSS of `greenpack run`): the full box costs ~4 kB per particle (the engine, its
 // contact list and both states' contact lists). A wedge run holds nothing of the full box but the
-// orbit table (8 B a particle); per simulated particle, the engine (~1.4 kB) and the states (~1.23
-// kB each: the representatives and the contact rows) -- the unperturbed one, the relaxation's and,
-// while a calibration relaxes the next swelling, the last one kept; after the relaxations the two
-// states, the branches that reach the wedge (~1.6 kB) and the field: its deposited components and
-// the reference, on the octant (N = 256 000 to 99 588 352: docs/validation.md).
+// orbit table (8 B a particle) beside the program's own ~30 MB. Per simulated particle: while relaxing, the engine (~0.9 kB) and
+// two states (~1.48 kB each: the representatives and the contact rows); then the branches that
+// reach the wedge (88 B each with their deposit order, b of them a simulated particle: 24.8 and
+// 17.8 measured at N = 256 000 and 2 048 000, b = 10.8 + 888 N^(-1/3)) made from the rows, which go
+// as they are read; then the field (its deposited components on the octant); then the analysis
+// (the field's asked components and about 1.3 components' worth of its own).
 std::uint64_t estimated_peak_memory(const Config& c, bool field) {
   const bool wedge = field && runs_on_wedge(c);
   const double n = particle_count(c);
@@ -93,21 +94,23 @@ std::uint64_t estimated_peak_memory(const Config& c, bool field) {
     }
     return std::uint64_t(bytes);
   }
-  const double held = 64e6 + 8.3 * n + full_box_outputs(c, field), owned = simulated_particles(c);
-  const double engine = 1400, state = 1230, reaching = 1600;
-  const double states_relaxing = c.perturbation.force > 0 ? 3 : 2;
-  const double relaxing = held + owned * (engine + states_relaxing * state);
-  double after = held + owned * (2 * state + (c.cg.method != "none" ? reaching : 0));
+  const double held = 30e6 + 8.3 * n + full_box_outputs(c, field), owned = simulated_particles(c);
+  const double engine = 900, state = 1480;
+  double peak = held + owned * (engine + 2 * state);
   if (c.cg.method != "none") {
+    const double branches = 88 * (10.8 + 888 / std::cbrt(n));  // a simulated particle's
     std::vector<StressComponent> comps = cg_settings(c).components;
+    const double asked = double(comps.size());
     double side = grid_side(c), pad = 1.05;
     if (c.cg.method == "fft") {  // the octant (c0 is a node of the lattice's even grid), the group's closure deposited
       comps = component_closure(comps, c.packing.symmetry == "octant" ? SymmetryKind::octant : SymmetryKind::cubic);
       side = std::floor(side / 2) + 1, pad = 1.0;
     }
-    after += 8.0 * double(comps.size() + 1) * pad * side * side * side;
+    const double array = 8.0 * pad * side * side * side;
+    peak = std::max({peak, held + owned * (2 * state + 0.5 * branches), held + owned * branches + double(comps.size()) * array,
+                     held + (asked + 1.3) * array});
   }
-  return std::uint64_t(std::max(relaxing, after));
+  return std::uint64_t(peak);
 }
 
 std::uint64_t estimated_disk(const Config& c) {
