@@ -4,6 +4,9 @@
 // the address-space and data-segment limits (ulimit -v, -d).
 #include <sys/resource.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdint>
 #include <fstream>
@@ -26,6 +29,15 @@ inline std::uint64_t memory_available() {
     if (getrlimit(r, &l) == 0 && l.rlim_cur != RLIM_INFINITY && std::uint64_t(l.rlim_cur) < m) m = std::uint64_t(l.rlim_cur);
   }
   return m;
+}
+
+// Hands the heap memory freed so far back to the system. Between stages whose large objects were
+// made by several threads (the engine's lists) and the next stage's arrays (which the allocator
+// maps afresh), glibc keeps the freed heap: at N = 16 384 000 about 0.4 GB beside the field.
+inline void return_freed_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace greenpack

@@ -17,6 +17,7 @@
 #include "pipeline/cg_step.hpp"
 #include "core/decimal.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/progress.hpp"
 #include "greenpack_version.hpp"
 #include "io/config.hpp"
@@ -155,6 +156,7 @@ std::vector<DepositBranch> take_response_branches(ProtocolResult& r, const FftPa
     });
     states[state]->release_contacts();
   }
+  return_freed_memory();  // (before the field's arrays)
   return out;
 }
 
@@ -354,6 +356,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   const auto t_relax = clock::now();
   std::vector<std::string> files = write_state_files(cfg, r, dir);
   const auto t_out = clock::now();
+  return_freed_memory();  // the engines' (the field and the analysis need none of it)
   ResponseStages st;
   try {
     st = response_stages(cfg, settings, r, dir);

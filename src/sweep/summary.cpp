@@ -245,7 +245,9 @@ std::string headline_line(const std::string& what, const std::string& symbol, co
     }
   };
   if (!h.systematics.empty()) {
-    std::snprintf(b, sizeof b, " +- %.3f (estimators:", std::isfinite(h.spread) ? h.spread : 0.0);
+    // no other estimator refitted: the spread is unmeasured, not zero
+    if (std::isfinite(h.spread)) std::snprintf(b, sizeof b, " +- %.3f (estimators:", h.spread);
+    else std::snprintf(b, sizeof b, " +- ? (spread not measured: no other estimator fits the window; estimators:");
     line += b;
     list(h.systematics);
     line += ")";
