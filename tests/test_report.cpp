@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,32 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   EXPECT_NE(f11.find("max(2 combined standard errors, 0.05 sigma(r, theta_max))"), std::string::npos) << f11;
   EXPECT_NE(f11.find("xi_half = "), std::string::npos) << f11;
   EXPECT_NE(f11.find("xi_cross = "), std::string::npos) << f11;
+  // its lower panel: D over sigma(r, theta_max) = sigma(r, theta_max) - sigma(r, 0) over it, beside the tolerance band
+  EXPECT_NE(f11.find("Bottom, on a linear scale: D / sigma_max"), std::string::npos) << f11;
+  {
+    std::ifstream dat(d + "/report/fig11_xi.dat");
+    std::string line;
+    std::size_t rows = 0, ratios = 0;
+    while (std::getline(dat, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream in(line);
+      std::vector<double> v;
+      std::string w;
+      while (in >> w) v.push_back(w == "nan" ? std::nan("") : std::stod(w));
+      ASSERT_EQ(v.size(), 10u) << line;
+      ++rows;
+      if (v[3] > 0) {
+        // (the stresses are written to 6 digits, the ratio to 10)
+        EXPECT_NEAR(v[6], (v[3] - v[2]) / v[3], 2e-6 * (1 + std::fabs(v[2] / v[3]))) << line;
+        EXPECT_GT(v[7], 0) << line;  // the tolerance band over the same stress
+        ++ratios;
+      } else {
+        EXPECT_TRUE(std::isnan(v[6])) << line;
+      }
+    }
+    EXPECT_GT(rows, 0u);
+    EXPECT_GT(ratios, 0u);
+  }
   // the point shown has a finite xi_mu if the sweep has one (this box, 8.5 d wide, may not); the caption says which
   bool finite = false;
   const nlohmann::json summary = nlohmann::json::parse(test::slurp(d + "/summary.json"));  // held for the loop

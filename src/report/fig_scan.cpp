@@ -125,21 +125,40 @@ void Report::fig11_xi() {
   } else if (!has_mu_column) {
     missing(f, "the point " + plain(*xp) + " was analysed by an older greenpack (no sigma_theta_mu in shells.csv): rerun greenpack analyze on it");
   } else {
-    const std::string name = dat(f.name + ".dat", "r sigma(r, theta_mu) sigma(r, 0) sigma(r, theta_max(r)) anisotropic in_zone; " + plain(*xp),
+    // D and the tolerances as fractions of the stress they are read against: where the upper
+    // panel's curves merge, the lower panel's points enter their band (1/0 where that stress is not positive)
+    auto ratio = [&](const char* num, const char* den, std::size_t i) {
+      const double d = t[den][i];
+      return d > 0 ? t[num][i] / d : std::nan("");
+    };
+    const std::string name = dat(f.name + ".dat", "r sigma(r, theta_mu) sigma(r, 0) sigma(r, theta_max(r)) anisotropic in_zone "
+                                 "D/sigma(r, theta_max) tolerance/sigma(r, theta_max) D_theta_mu/sigma(r, theta_mu) "
+                                 "tolerance_theta_mu/sigma(r, theta_mu); " + plain(*xp),
                                  [&](std::ostream& o) {
+                                   auto num = [&](double v) { return std::isfinite(v) ? fmt(v, 10) : std::string("nan"); };
                                    for (std::size_t i = 0; i < t.rows(); ++i)
                                      o << t["r"][i] << " " << t["sigma_theta_mu"][i] << " " << t["sigma_axis"][i] << " "
-                                       << t["sigma_peak"][i] << " " << t["anisotropic"][i] << " " << t["in_zone"][i] << "\n";
+                                       << t["sigma_peak"][i] << " " << t["anisotropic"][i] << " " << t["in_zone"][i] << " "
+                                       << num(ratio("D", "sigma_peak", i)) << " " << num(ratio("tolerance", "sigma_peak", i)) << " "
+                                       << num(ratio("D_theta_mu", "sigma_theta_mu", i)) << " "
+                                       << num(ratio("tolerance_theta_mu", "sigma_theta_mu", i)) << "\n";
                                  });
     const AnalysisRecord& a = xp->analysis();
     const double xi = a.xi_mu, th = a.theta_mu, xh = a.xi_half, xc = a.xi_cross;
+    // the largest D/sigma(r, theta_max) in the anisotropic zone: xi_half is read at half of it
+    double zone_max = 0;
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (t["in_zone"][i] > 0 && std::isfinite(ratio("D", "sigma_peak", i))) zone_max = std::max(zone_max, ratio("D", "sigma_peak", i));
     // a log scale when both curves are positive throughout, else r^2 sigma on a linear scale
     bool logy = true;
     for (std::size_t i = 0; i < t.rows(); ++i) logy = logy && t["sigma_theta_mu"][i] > 0 && t["sigma_axis"][i] > 0;
     const std::string yv = logy ? "" : "$1*$1*";
-    // the estimators' labels on an opaque ground: their lines may lie a fraction of a d apart
-    std::string body = "set style textbox opaque noborder\nset xlabel 'r (d)'\nset key outside right top box\nset title " + gq(label(*xp)) + "\nset xrange [" +
-                       fmt(a.r_min, 6) + ":" + fmt(a.scan_limit, 6) + "]\n" +
+    // two panels on one r axis: the stresses (top), and D over the stress it is read against with
+    // the tolerance band (bottom), so the reader sees where each xi is read off
+    std::string body = "set multiplot\nset style textbox opaque noborder\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
+                       "set key at screen 0.74, screen 0.93 left top box reverse Left\nset title " + gq(label(*xp)) + "\nset xrange [" +
+                       fmt(a.r_min, 6) + ":" + fmt(a.scan_limit, 6) + "]\nset tmargin at screen 0.93\nset bmargin at screen 0.50\n"
+                       "set format x ''\n" +
                        (logy ? "set logscale y\nset format y '10^{%T}'\nset ylabel '" + zz_label_ + " (k/d)'\n"
                              : "set ylabel 'r^2 (" + zz_label_ + ") (k d)'\nset xzeroaxis\n");
     auto vline = [&](double x, const std::string& style, const std::string& text, double at) {
@@ -158,7 +177,18 @@ void Report::fig11_xi() {
     body += "plot " + gq(name) + " u " + col(2, "") + " w lp pt 7 lc rgb 'red' t '{/Symbol s}(r, {/Symbol q}_{/Symbol m} = " + fmt(th) + "°)', "
             "'' u " + col(3, "") + " w lp pt 6 lc rgb 'black' t '{/Symbol s}(r, 0)', "
             "'' u " + col(4, "") + " w l dt 3 lc rgb 'gray40' t '{/Symbol s}(r, {/Symbol q}_{max}(r))', "
-            "'' u " + col(4, "$6 > 0 && ") + " w p pt 5 ps 0.7 lc rgb '#e69f00' t 'anisotropic zone'";
+            "'' u " + col(4, "$6 > 0 && ") + " w p pt 5 ps 0.7 lc rgb '#e69f00' t 'anisotropic zone'\n";
+    body += "unset title\nunset logscale y\nunset label\nunset xzeroaxis\nset format x '%g'\nset format y '%g'\nset xlabel 'r (d)'\n"
+            "set ylabel 'D / {/Symbol s} (dimensionless)'\nset tmargin at screen 0.48\nset bmargin at screen 0.1\n"
+            "set key at screen 0.74, screen 0.48 left top box reverse Left\nset yrange [0:*]\n";
+    if (zone_max > 0)
+      body += "set arrow from graph 0, first " + fmt(0.5 * zone_max, 6) + " to graph 1, first " + fmt(0.5 * zone_max, 6) +
+              " nohead dt 2 lc rgb 'blue'\nset label 'half the zone maximum' at graph 0.98, first " + fmt(0.5 * zone_max, 6) +
+              " right offset 0,0.6 font ',9' tc rgb 'blue'\n";
+    body += "plot " + gq(name) + " u 1:(0):8 w filledcurves fs transparent solid 0.25 noborder lc rgb '#e69f00' t 'tolerance / {/Symbol s}_{max}', "
+            "'' u 1:7 w lp pt 7 ps 0.8 lc rgb '#d55e00' t 'D / {/Symbol s}_{max}: {/Symbol x}_{/Symbol m}, {/Symbol x}_{half}', "
+            "'' u 1:10 w l dt 4 lw 1.5 lc rgb 'gray30' t 'tolerance_{/Symbol m} / {/Symbol s}_{/Symbol m}', "
+            "'' u 1:9 w lp pt 6 ps 0.8 dt 4 lc rgb '#009e73' t 'D_{/Symbol m} / {/Symbol s}_{/Symbol m}: {/Symbol x}_{cross}'\n";
     const std::string te = fmt(setting(*xp, "tolerance_errors")), tf = fmt(setting(*xp, "tolerance_fraction"));
     std::string notes;
     if (a.box_limited)
@@ -176,11 +206,16 @@ void Report::fig11_xi() {
                 "the tolerance at the zone's outer end; xi_half = " + fmt(xh) + " d (dashed), where D/sigma(r, theta_max) falls to half its "
                 "largest value in the zone; xi_cross = " + fmt(xc) + " d (dash-dotted), where sigma(r, theta_mu) falls within the same "
                 "tolerance of sigma(r, 0)." + notes +
-                (logy ? " Log scale." : " Shown as r^2 sigma on a linear scale (sigma changes sign within the scan).") + " " + plain(*xp) +
+                (logy ? " Top: log scale." : " Top: shown as r^2 sigma on a linear scale (sigma changes sign within the scan).") +
+                " Bottom, on a linear scale: D / sigma_max, sigma_max = sigma(r, theta_max) (vermilion), with the tolerance as the same "
+                "fraction (shaded) -- xi_mu is where the points enter the band at the zone's outer end, xi_half where they cross half "
+                "their zone maximum (dashed) -- and D_mu / sigma_mu, D_mu = sigma(r, theta_mu) - sigma(r, 0), sigma_mu = sigma(r, theta_mu) "
+                "(green), with its own tolerance over sigma_mu (grey dash-dotted line), which it meets at xi_cross; layers where the stress divided "
+                "by is not positive are left out. " + plain(*xp) +
                 (kind(*xp) == 0 ? " (the point with a finite xi_mu, not box-limited where the sweep has one, then friction nearest 0.05, then the largest F_app)"
                  : kind(*xp) == 1 ? " (no point of the sweep has a finite xi_mu: this one spans the domain)"
                                   : " (no point of the sweep is anisotropic: this one is isotropic)") + ".";
-    render(f, 860, 560, body);
+    render(f, 900, 760, body);
     use(f, {name});
   }
 }
