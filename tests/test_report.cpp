@@ -35,6 +35,20 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // every figure 2..16 is there, drawn or explained
   for (int k = 2; k <= 16; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no power-law fit qualifies"), std::string::npos);  // Fig. 12 on 2 mu > 0
+  // Figs. 15 and 16 draw mu = 0 apart (every contact free to slide: R_s is no friction's reach), and 16 shades r < r_min
+  {
+    const std::size_t a15 = html.find("<h2>Figure 15:"), a16 = html.find("<h2>Figure 16:");
+    ASSERT_NE(a15, std::string::npos);
+    ASSERT_NE(a16, std::string::npos);
+    const std::string f15 = html.substr(a15, html.find("</figure>", a15) - a15), f16 = html.substr(a16, html.find("</figure>", a16) - a16);
+    EXPECT_NE(f15.find("mu = 0 is drawn apart"), std::string::npos) << f15;
+    EXPECT_EQ(f15.find("mu = 0: "), std::string::npos) << f15;  // not labelled among the friction series
+    EXPECT_NE(f16.find("mu = 0 is drawn apart"), std::string::npos) << f16;
+    EXPECT_NE(f16.find("Shaded: r &lt; r_min = "), std::string::npos) << f16;  // (as the page escapes it)
+    const std::string gp = test::slurp(d + "/report/fig16_slid_fraction.gp");
+    EXPECT_NE(gp.find("set object 1 rect from graph 0, graph 0 to first "), std::string::npos) << gp;
+    EXPECT_NE(gp.find("fig16_slid_fraction_mu0_0.dat"), std::string::npos) << gp;
+  }
   // Fig. 18, the mechanism, is drawn from the points' kept contact lists (output.contacts = true by default)
   const std::size_t f18 = html.find("<h2>Figure 18:");
   ASSERT_NE(f18, std::string::npos);

@@ -56,6 +56,14 @@ void Report::find_phase_boundary() {
                        });
   boundary_text_.clear();
   for (const auto& t : texts) boundary_text_ += (boundary_text_.empty() ? "" : "; ") + t;
+  // the boundary's line through the brackets' midpoints (those with a friction > 0 on both sides)
+  std::vector<double> bf, bm;
+  for (const auto& b : boundary_)
+    if (b.mu_aniso > 0) bf.push_back(b.force), bm.push_back(b.drawn_at(mu_floor_));
+  boundary_fit_ = fit_power_law(bf, bm);
+  double lx = 0;
+  for (std::size_t k = 0; k < bf.size(); ++k) lx += std::log(bm[k] / bf[k]);
+  boundary_x_ = bf.empty() ? std::nan("") : std::exp(lx / double(bf.size()));
 }
 
 void Report::fig13_14_phase(Figure f, const std::string& column, const std::string& title_text, const std::string& plain_name, bool shows_xi) {
@@ -131,9 +139,17 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
           " lw 1.5 lc rgb 'black' t 'twin-peak bottom profile'";
   bool boxed = false;
   for (const auto& p : points_) boxed = boxed || row_flag(p, "box_limited");
+  // a white cross outlined in black: visible on the darkest and the lightest fill
   if (shows_xi && boxed)
-    plot += ", '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " + fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'white' notitle, keyentry w p pt 2 ps " +
-            fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'black' t '×: box-limited {/Symbol x}_{/Symbol m} (a lower bound)'";
+    plot += ", '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " + fmt(ps * 0.8, 3) + " lw 4 lc rgb 'black' notitle, '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " +
+            fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'white' notitle, keyentry w p pt 2 ps " + fmt(ps * 0.8, 3) +
+            " lw 1.5 lc rgb 'black' t '×: box-limited {/Symbol x}_{/Symbol m} (a lower bound)'";
+  // the boundary's fitted line mu_c = C F^s, drawn as F = (mu / C)^(1/s)
+  const double slope = -boundary_fit_.exponent;
+  const bool line = boundary_fit_.valid && std::fabs(slope) > 1e-3;
+  if (line)
+    plot += ", (x / " + fmt(boundary_fit_.prefactor, 9) + ")**(1.0 / " + fmt(slope, 9) + ") w l lw 1.5 dt 4 lc rgb 'gray20' t " +
+            gq("fit {/Symbol m}_c = C F_{app}^{s}, s = " + fmt(slope) + " ± " + fmt(boundary_fit_.exponent_error, 2));
   body += "plot " + plot;
   f.caption = "Phase diagram of " + plain_name + " over friction and F_app" +
               (has_zero ? " (mu = 0 in its own column, left of the axis break)" : std::string("")) +
@@ -143,7 +159,14 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
               (boundary_text_.empty() ? std::string("nowhere: no point has a xi_mu") : boundary_text_) +
               (boundary_.empty() ? std::string(".")
                                  : std::string("; each bar spans that bracket, its marker at the geometric mean") +
-                                       (boundary_.size() > 1 ? ", joined by the dashed line." : "."));
+                                       (boundary_.size() > 1 ? ", joined by the dashed line." : ".")) +
+              (line ? " The midpoints follow mu_c = C F_app^s with s = " + fmt(slope) + " +- " + fmt(boundary_fit_.exponent_error, 2) +
+                          " and C = " + fmt(boundary_fit_.prefactor) + " (dash-dotted grey line, least squares in log-log over " +
+                          std::to_string(boundary_fit_.points) + " brackets); s = 1 is a boundary at fixed x = mu / F_app, here x_c = " +
+                          fmt(boundary_x_) + " (the geometric mean of mu_c / F_app)."
+                    : std::isfinite(boundary_x_) ? " Too few brackets with a friction > 0 on both sides for the boundary's line "
+                                                   "(three are needed); their mu_c / F_app has the geometric mean x_c = " + fmt(boundary_x_) + "."
+                                                 : std::string(""));
   render(f, 820, 640, body);
   use(f, {name, boundary_file_});
 }

@@ -14,14 +14,17 @@ namespace greenpack::report_detail {
 // Long because it is one figure: its data files, gnuplot script and caption together (the parts share their locals).
 void Report::fig15_xi_vs_sliding_radius() {
   Figure f{15, "fig15_xi_vs_sliding_radius", "xi_mu, xi_half and xi_cross against the sliding radius R_s (not in the paper)", "", ""};
-  std::vector<const Point*> drawn, none_slid;
-  for (const auto& p : points_) (p.run.R_s ? drawn : none_slid).push_back(&p);
+  // mu = 0 is drawn apart: every contact is free to slide there, so its R_s measures the
+  // extent of the response, not a friction's reach (its xi are lines across the panels)
+  std::vector<const Point*> drawn, none_slid, frictionless;
+  for (const auto& p : points_) (p.mu == 0 ? frictionless : p.run.R_s ? drawn : none_slid).push_back(&p);
   std::string left_out;
   if (!none_slid.empty()) left_out += " Not drawn, nothing slid (R_s undefined): " + point_list(none_slid) + ".";
   if (points_.empty()) {
     missing(f, "no point in the sweep");
   } else if (drawn.empty()) {
-    missing(f, "no point has slid contacts, so R_s is undefined throughout (" + point_list(none_slid) + ")");
+    missing(f, none_slid.empty() ? "only mu = 0 points, where every contact is free to slide and R_s is not a friction's reach"
+                                 : "no point with friction has slid contacts, so R_s is undefined throughout (" + point_list(none_slid) + ")");
   } else {
     struct Est {
       std::string key, box, ylabel;
@@ -40,6 +43,9 @@ void Report::fig15_xi_vs_sliding_radius() {
       if (std::isnan(limit)) limit = s;
       one_limit = one_limit && s == limit;
     }
+    for (const Point* p : frictionless)
+      for (const auto& e : ests)
+        if (std::isfinite(row_num(*p, e.key)) && !(one_limit && row_num(*p, e.key) > limit)) top = std::max(top, row_num(*p, e.key));
     if (one_limit) top = std::max(top, limit);
     top = top > 0 ? 1.08 * top : 1;
     // each point's friction as a label in each panel, but points that fall on an earlier one
@@ -112,8 +118,19 @@ void Report::fig15_xi_vs_sliding_radius() {
         items += ", " + gq(name) + idx + " u 1:(strcol(" + lcol + ") eq '-' ? 1/0 : $" + c + "):(strcol(" + lcol +
                  ")) w labels left offset char 0.9,0.35 font ',7' tc rgb '" + series_colours[k % n_series_colours] + "' notitle";
       }
+      // the mu = 0 points' xi across the panel (a label per line, at its right end)
+      std::string zero;
+      int zk = 0;
+      for (const Point* p : frictionless) {
+        const double y = row_num(*p, ests[e].key);
+        if (!std::isfinite(y)) continue;
+        zero += ", " + fmt(y, 6) + " w l dt 4 lw 1.5 lc rgb 'gray35' " + (zk++ ? std::string("notitle") : std::string("t '{/Symbol m} = 0 (drawn apart)'"));
+        body += "set label " + std::to_string(20 + zk) + " " + gq("{/Symbol m} = 0, F_{app} = " + fmt(p->force)) + " at graph 0.98, first " +
+                fmt(y, 6) + " right offset 0,0.5 font ',7' tc rgb 'gray35'\n";
+      }
       body += "set ylabel '" + ests[e].ylabel + "'\nplot " + (items.empty() ? "" : items + ", ") +
-              "keyentry w p pt 6 ps 1.4 lc rgb 'black' t 'open: box-limited', x w l dt 2 lc rgb 'black' t '{/Symbol x} = R_s'\n";
+              "keyentry w p pt 6 ps 1.4 lc rgb 'black' t 'open: box-limited', x w l dt 2 lc rgb 'black' t '{/Symbol x} = R_s'" + zero + "\n";
+      for (int k = 1; k <= zk; ++k) body += "unset label " + std::to_string(20 + k) + "\n";
     }
     // what the numbers say: xi_mu / R_s over the points with a finite xi_mu > 0, not box-limited
     double rlo = 1e300, rhi = -1e300;
@@ -142,6 +159,16 @@ void Report::fig15_xi_vs_sliding_radius() {
                 "xi = 0: isotropic. Dashed: xi = R_s" + (one_limit ? "; dotted: the scan limit " + fmt(limit) + " d" : "") + ". " + ratio +
                 "; of the points drawn, " + std::to_string(boxed) + " have xi_mu box-limited and " + std::to_string(isotropic) +
                 " are isotropic (xi_mu = 0)." + left_out;
+    if (!frictionless.empty()) {
+      f.caption += " mu = 0 is drawn apart, each point's xi as a grey dash-dotted line across the panel: without friction every "
+                   "contact is free to slide, so its R_s measures the extent of the response, not how far friction lets contacts slide (";
+      for (std::size_t k = 0; k < frictionless.size(); ++k) {
+        const Point& p = *frictionless[k];
+        f.caption += (k ? "; " : "") + plain(p) + ": xi_mu = " + nan_or(row_num(p, "xi_mu")) + " d, R_s = " +
+                     (p.run.R_s ? fmt(*p.run.R_s) + " d" : std::string("undefined"));
+      }
+      f.caption += ").";
+    }
     render(f, 1500, 540, body);
     use(f, {name});
   }
@@ -190,12 +217,29 @@ void Report::fig16_slid_fraction() {
     missing(f, "no point of the sweep has a slid fraction (no slid_fraction column in analysis/shells.csv, or only NaN: analysed before "
                "greenpack recorded sliding, or from contact files without the slid flag; rerun the points)");
   } else {
-    std::vector<const Point*> pts;
+    // mu = 0 apart (every contact is free to slide: a grey line, not one of the friction series)
+    std::vector<const Point*> pts, frictionless;
     for (const Point* p : at_force(Fs))
-      if (frac.count(p)) pts.push_back(p);
+      if (frac.count(p)) (p->mu == 0 ? frictionless : pts).push_back(p);
+    if (pts.empty()) std::swap(pts, frictionless);  // (a series of mu = 0 only: drawn as the series)
     std::vector<std::string> files;
+    // the source and its first layers, r < r_min, which the analysis leaves out: shaded
+    const double r_min = (pts.empty() ? frictionless[0] : pts[0])->analysis().r_min;
     std::string body = "set xlabel 'r (d)'\nset ylabel 'slid fraction of the contacts (dimensionless)'\nset key outside right top box font ',9'\nset yrange [-0.04:1.1]\n"
-                       "set ytics 0, 0.2, 1\nplot ";
+                       "set ytics 0, 0.2, 1\nset xrange [0:*]\n";
+    if (r_min > 0)
+      body += "set object 1 rect from graph 0, graph 0 to first " + fmt(r_min, 6) + ", graph 1 fc rgb 'gray88' fs solid noborder behind\n"
+              "set label 1 'r < r_{min}' at first " + fmt(0.5 * r_min, 6) + ", graph 0.5 center rotate by 90 font ',9' tc rgb 'gray30'\n";
+    body += "plot ";
+    for (std::size_t k = 0; k < frictionless.size(); ++k) {
+      const Point& p = *frictionless[k];
+      const std::string name = dat(f.name + "_mu0_" + std::to_string(k) + ".dat", "r slid_fraction per radial layer; " + plain(p),
+                                   [&](std::ostream& o) {
+                                     for (const auto& [r, q] : frac[&p]) o << r << " " << nan_or(q) << "\n";
+                                   });
+      files.push_back(name);
+      body += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb 'gray35' t '{/Symbol m} = 0 (drawn apart)', \\\n     ";
+    }
     std::string per, marks, rs_marks;
     const std::string mname = f.name + "_xi.dat";
     for (std::size_t k = 0; k < pts.size(); ++k) {
@@ -254,6 +298,10 @@ void Report::fig16_slid_fraction() {
                 (tie ? ", a tie broken by the most points with a finite xi_mu, " + std::to_string(most_finite) + ", then the larger F_app" : "") +
                 "), one curve per friction; large circles mark xi_mu on each curve where it is finite (> 0 and not spanning the domain; "
                 "open: box-limited); triangles along the top: each curve's R_s. " + per + "." +
+                (frictionless.empty() ? std::string("")
+                                      : " mu = 0 is drawn apart (grey dash-dotted): without friction every contact is free to slide, so its "
+                                        "fraction is not a friction's reach and it has no R_s to compare.") +
+                (r_min > 0 ? " Shaded: r < r_min = " + fmt(r_min) + " d, the source and the layers next to it, which the analysis leaves out." : "") +
                 (others.empty() ? "" : " Not drawn at this F_app, no slid fraction in shells.csv (analysed before the sliding record): " +
                                            others + ".");
     render(f, 900, 540, body);

@@ -22,6 +22,7 @@
 #include "io/summary_record.hpp"
 #include "report/escape.hpp"
 #include "report/report.hpp"
+#include "sweep/power_law.hpp"
 
 namespace greenpack::report_detail {
 
@@ -221,6 +222,10 @@ class Report {
   };
   std::vector<PhaseBracket> boundary_;
   std::string boundary_file_, boundary_text_;
+  // the brackets' midpoints (mu > 0) fitted as mu_c = C F_app^s (PowerLaw's exponent is -s), and
+  // their geometric-mean mu_c / F_app: the boundary's x = mu / F_app if s = 1 (NaN without one)
+  PowerLaw boundary_fit_;
+  double boundary_x_ = 0;
   std::string collapse_caption_;
   // the response's name in labels (gnuplot) and captions: sigma_zz - <sigma_zz>, or sigma_zz where
   // every point was analysed with analysis.background = keep
