@@ -35,6 +35,17 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   // every figure 2..16 is there, drawn or explained
   for (int k = 2; k <= 16; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no power-law fit qualifies"), std::string::npos);  // Fig. 12 on 2 mu > 0
+  // Fig. 5: the profiles over their F_app, at a friction the caption names and argues for
+  {
+    const std::size_t a5 = html.find("<h2>Figure 5:");
+    ASSERT_NE(a5, std::string::npos);
+    const std::string f5 = html.substr(a5, html.find("</figure>", a5) - a5);
+    EXPECT_EQ(f5.find("Not drawn"), std::string::npos) << f5;
+    EXPECT_NE(f5.find("each over its F_app (sigma / F_app"), std::string::npos) << f5;
+    EXPECT_TRUE(f5.find("at which the force changes the response") != std::string::npos ||
+                f5.find("No friction of the sweep changes between a single and a twin peak") != std::string::npos) << f5;
+    EXPECT_NE(test::slurp(d + "/report/fig05_profiles_force.gp").find("($2 / "), std::string::npos);
+  }
   // Figs. 15 and 16 draw mu = 0 apart (every contact free to slide: R_s is no friction's reach), and 16 shades r < r_min
   {
     const std::size_t a15 = html.find("<h2>Figure 15:"), a16 = html.find("<h2>Figure 16:");

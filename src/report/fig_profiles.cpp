@@ -11,12 +11,12 @@
 namespace greenpack::report_detail {
 
 void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std::string& key_of, bool with_boussinesq,
-                      const std::string& caption) {
+                      const std::string& caption, bool per_force) {
   if (pts.size() < 2) return missing(f, "needs at least two points (" + key_of + ")");
   std::vector<std::string> files;
   // the key outside the frame, on the right, so that no curve is hidden
-  std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '" + zz_label_ + " (k/d)'\n"
-                     "set key outside right top box opaque spacing 1.2\nset xzeroaxis lt 0\nset autoscale xfix\nplot ";
+  std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '" + (per_force ? "(" + zz_label_ + ") / F_{app} (1/d^2)" : zz_label_ + " (k/d)") +
+                     "'\nset key outside right top box opaque spacing 1.2\nset xzeroaxis lt 0\nset autoscale xfix\nplot ";
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
     const std::string name = f.name + "_" + std::to_string(k) + ".dat";
@@ -25,8 +25,11 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
     });
     files.push_back(name);
     const std::string title = key_of == "mu" ? "{/Symbol m} = " + fmt(pts[k]->mu) : "F_{app} = " + fmt(pts[k]->force);
-    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:2 w l lw 2" + series_colour(k) + " t " + gq(title);
-    if (with_boussinesq) body += ", " + gq(name) + " u 1:3 w l lw 1.5 dt 2" + series_colour(k) + " notitle";
+    const std::string y = per_force ? "($2 / " + fmt(pts[k]->force, 9) + ")" : "2", yb = per_force ? "($3 / " + fmt(pts[k]->force, 9) + ")" : "3";
+    const bool twin = pts[k]->row.twin_peak();
+    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:" + y + " w l lw 2" + series_colour(k) + " t " +
+            gq(title + (per_force ? (twin ? ", twin peak" : ", single peak") : ""));
+    if (with_boussinesq) body += ", " + gq(name) + " u 1:" + yb + " w l lw 1.5 dt 2" + series_colour(k) + " notitle";
   }
   if (with_boussinesq)
     body += ", \\\n     keyentry w l lw 2 lc rgb 'gray40' t 'solid: simulation', keyentry w l lw 1.5 dt 2 lc rgb 'gray40' t 'dashed: Boussinesq'";
@@ -43,9 +46,26 @@ void Report::fig04_profiles_mu() {
 }
 
 void Report::fig05_profiles_force() {
-  const double m = nearest_mu(0.01);
+  // a friction at which the force changes the response (single peak at some F_app, twin at
+  // others), the one nearest the paper's 0.01 among them; failing that, the friction nearest 0.01
+  double m = -1;
+  for (const auto& p : points_) {
+    const auto series = at_friction(p.mu);
+    const bool twin = std::any_of(series.begin(), series.end(), [](const Point* q) { return q->row.twin_peak(); });
+    const bool single = std::any_of(series.begin(), series.end(), [](const Point* q) { return q->row.response && !q->row.twin_peak(); });
+    auto dist = [](double mu) { return mu > 0 ? std::fabs(std::log(mu / 0.01)) : 1e100; };
+    if (twin && single && (m < 0 || dist(p.mu) < dist(m))) m = p.mu;
+  }
+  const bool changes = m >= 0;
+  if (!changes) m = nearest_mu(0.01);
   profiles({5, "fig05_profiles_force", "bottom-layer profiles against F_app", "", ""}, at_friction(m), "F", false,
-           "Bottom-layer profiles at mu = " + fmt(m) + " (the sweep's friction nearest the paper's 0.01) for every F_app.");
+           "Bottom-layer profiles at mu = " + fmt(m) + ", each over its F_app (sigma / F_app: a response linear in the force gives one "
+           "curve), for every F_app; each key names the profile's class. " +
+               (changes ? "mu = " + fmt(m) + " is the friction of the sweep nearest the paper's 0.01 at which the force changes the "
+                          "response between a single and a twin peak."
+                        : "No friction of the sweep changes between a single and a twin peak with the force; mu = " + fmt(m) +
+                              " is the friction nearest the paper's 0.01."),
+           true);
 }
 
 void Report::fig07_boussinesq() {

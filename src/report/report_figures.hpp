@@ -133,7 +133,9 @@ class Report {
   std::string sweep_name() const;            // the sweep directory as a relative path (its name)
 
   // the bottom-layer profiles of a list of points (Figs. 4, 5, 7)
-  void profiles(Figure f, const std::vector<const Point*>& pts, const std::string& key_of, bool with_boussinesq, const std::string& caption);
+  // PER_FORCE: each profile over its F_app (sigma / F_app), so profiles of different forces compare in shape
+  void profiles(Figure f, const std::vector<const Point*>& pts, const std::string& key_of, bool with_boussinesq, const std::string& caption,
+                bool per_force = false);
   // the point that shows the angular construction (Figs. 9, 10): mu nearest 0.05 at the largest F_app
   // the point of Figs. 9-10: at the largest F_app, the friction nearest the paper's mu = 0.05 among
   // the anisotropic points (xi_mu > 0: Fig. 10 averages their anisotropic layers), else among all
