@@ -159,6 +159,41 @@ TEST(Dilatation, StrengthAndModulus) {
   EXPECT_NEAR(dilatation_strength_from_swelling(1e-3, 13, 1.0, a), 1e-3 * 13 * vp / (4 * pi * l), 1e-18);
 }
 
+// The reference's profile at the deepest layer (bottom_references.csv's dilatation_reference, Fig. 7) is
+// averaged on the measured profile's bins the way the layers are: a measured field that is the
+// reference itself gives the same profile, with the box mean subtracted or, plus a uniform part,
+// kept (analysis.background = keep: the reference then carries the measured mean).
+TEST(Dilatation, BottomProfileOfTheReferenceIsAveragedAsTheLayers) {
+  const CgGrid g{48, 24.0};
+  const Vec3 c0{12, 12, 12};  // a node
+  const double G = 1.3, A = 2e-5, w = 1.0, L = g.length;
+  const std::vector<double> ref = dilatation_reference(g, c0, w, G, A, StressComponent::zz, 2);
+  for (const bool keep : {false, true}) {
+    std::vector<double> field = ref;
+    const double uniform = keep ? 3e-7 : 0.0;
+    for (double& v : field) v += uniform;
+    AnalysisInput in{g, FieldView(g, field.data()), c0, 1.0, 1e-3};
+    in.width = w;
+    in.shear_modulus = G;
+    for (double r = 2; r <= 4 + 1e-9; r += 0.25)
+      in.hemisphere_radius.push_back(r), in.hemisphere_force.push_back(4 * pi * G * A / r * hemisphere_periodic_factor(r, L));
+    AnalysisParams p;
+    p.subtract_background = !keep;
+    const AnalysisResult res = analyze_response(in, p);
+    const DilatationResult dref = analyze_dilatation(in, res, p);
+    ASSERT_TRUE(dref.available) << dref.note;
+    EXPECT_NEAR(dref.strength, A, 1e-9 * A);
+    const Profile& measured = res.bottom_layer().profile;
+    ASSERT_EQ(dref.bottom_profile.size(), measured.mean.size());
+    ASSERT_GT(measured.mean.size(), 3u);
+    double scale = 0;
+    for (double v : measured.mean) scale = std::max(scale, std::fabs(v));
+    ASSERT_GT(scale, 0);
+    for (std::size_t k = 0; k < measured.mean.size(); ++k)
+      EXPECT_NEAR(dref.bottom_profile[k], measured.mean[k], 1e-12 * scale) << "keep " << keep << ", bin " << k;
+  }
+}
+
 // A no-slip greenpack run (mu = 10, s = 1e-5: nothing slides or opens) against
 // the reference, every shell beyond R_c + 2 d, and F_hemi(R) R over the F_app
 // window. Measured (N = 4 000, 10^3 cells, R_c = 1 d, 13 particles, grid 72^3):

@@ -259,7 +259,22 @@ TEST(HostileIo, AnalyzeReadsACOrderNpyAsTheSameFieldAndRefusesAnotherGrid) {
   const auto after = nlohmann::json::parse(test::slurp(d + "/run.json"))["analysis"];
   for (const char* k : {"response", "theta_mu", "xi_mu", "theta_mu_left", "theta_mu_right", "fwhm_ratio"})
     EXPECT_EQ(after[k], before[k]) << k;
-  EXPECT_EQ(test::slurp(d + "/analysis/bottom_references.csv"), profile);
+  {  // the measured columns to the last digit; the periodic dilatation reference is computed on the
+     // field's layout (the run's octant, the file's whole grid), so to round-off
+    const std::string again = d + "/analysis/bottom_references.csv";
+    put(base + "/before.csv", profile);
+    const CsvTable t0 = read_csv(base + "/before.csv"), t1 = read_csv(again);
+    ASSERT_EQ(t0.names, t1.names);
+    ASSERT_EQ(t0.rows(), t1.rows());
+    for (const std::string& c : t0.names) {
+      double scale = 0;
+      for (double x : t0[c]) scale = std::max(scale, std::fabs(x));
+      for (std::size_t i = 0; i < t0.rows(); ++i) {
+        if (c == "dilatation_reference") EXPECT_NEAR(t1[c][i], t0[c][i], 1e-12 * scale) << c << " " << i;
+        else EXPECT_EQ(t1[c][i], t0[c][i]) << c << " " << i;
+      }
+    }
+  }
 
   // a field of another grid (its header consistent with its data): a clear error, no crash
   const std::size_t n = shape[0];

@@ -46,6 +46,16 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
                 f5.find("No friction of the sweep changes between a single and a twin peak") != std::string::npos) << f5;
     EXPECT_NE(test::slurp(d + "/report/fig05_profiles_force.gp").find("($2 / "), std::string::npos);
   }
+  // Fig. 7 draws the periodic dilatation reference beside Boussinesq; Fig. 8 is unshifted, one series per F_app
+  for (int k : {7, 8}) {
+    const std::size_t a = html.find("<h2>Figure " + std::to_string(k) + ":");
+    ASSERT_NE(a, std::string::npos) << k;
+    const std::string fk = html.substr(a, html.find("</figure>", a) - a);
+    if (fk.find("Not drawn") != std::string::npos) continue;  // (too few points of the kind in this tiny sweep)
+    EXPECT_NE(fk.find(k == 7 ? "Dash-dotted: the parameter-free periodic dilatation reference" : "One series per F_app against friction, unshifted"),
+              std::string::npos) << fk;
+    if (k == 7) EXPECT_NE(test::slurp(d + "/report/fig07_boussinesq.gp").find(" u 1:4 w l lw 1.5 dt 4"), std::string::npos);
+  }
   // Figs. 15 and 16 draw mu = 0 apart (every contact free to slide: R_s is no friction's reach), and 16 shades r < r_min
   {
     const std::size_t a15 = html.find("<h2>Figure 15:"), a16 = html.find("<h2>Figure 16:");

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <mutex>
 
+#include "analysis/response_stages.hpp"
 #include "cg/fft_stress.hpp"
 #include "core/error.hpp"
 
@@ -278,8 +279,17 @@ DilatationResult analyze_dilatation(const AnalysisInput& in, const AnalysisResul
   const FieldLayout& layout = in.sigma_zz.layout();
   const std::vector<double> ref = dilatation_reference(in.grid, in.origin, in.width, in.shear_modulus, out.strength,
                                                        StressComponent::zz, p.threads, layout);
-  out.shells = compare_by_shell(in.sigma_zz, FieldView(in.grid, ref.data(), layout, StressComponent::zz), in.origin, centres,
-                                p.shell_width, p.threads);
+  const FieldView ref_view(in.grid, ref.data(), layout, StressComponent::zz);
+  out.shells = compare_by_shell(in.sigma_zz, ref_view, in.origin, centres, p.shell_width, p.threads);
+  {  // its profile at the deepest layer, averaged as the layers are; the reference has zero mean,
+     // so where the measured profiles keep the box mean (analysis.background = keep) it is added
+    AnalysisInput ri = in;
+    ri.sigma_zz = ref_view;
+    response_stages::Binning B = response_stages::make_binning(ri, p);
+    B.sub = p.subtract_background ? 0.0 : -res.background;
+    const std::size_t deepest = std::size_t(std::max_element(p.layer_depths.begin(), p.layer_depths.end()) - p.layer_depths.begin());
+    out.bottom_profile = response_stages::layer(ri, p, B, deepest, 1.0).profile.mean;
+  }
   out.available = true;
   return out;
 }

@@ -130,6 +130,9 @@ struct DilatationResult {
   double force_times_radius_rel_std = 0;                                // std / mean
   double mean_radial_force = std::numeric_limits<double>::quiet_NaN(); // mean F_rad over the window
   ShellComparison shells;             // shell centres = the valid shells of the angular scan, in order
+  // the reference's circular average at the deepest layer, on the measured profile's bins (the
+  // layers' own averaging, no background subtracted: the reference has zero mean); empty if not available
+  std::vector<double> bottom_profile;
 };
 DilatationResult analyze_dilatation(const AnalysisInput& in, const AnalysisResult& res, const AnalysisParams& p);
 

@@ -128,15 +128,18 @@ nlohmann::json write_layer_tables(AnalysisTables& t, const AnalysisInput& in, co
 }
 
 // the bottom layer against its references, and the (rho, z) map
-void write_reference_tables(AnalysisTables& t, const AnalysisResult& r) {
+void write_reference_tables(AnalysisTables& t, const AnalysisResult& r, const DilatationResult& dref) {
   auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) { t.csv(name, what, cols); };
   const LayerResult& bottom = r.bottom_layer();
   {
     std::vector<double> fit(bottom.profile.x.size());
     for (std::size_t i = 0; i < fit.size(); ++i) fit[i] = boussinesq_zz(r.boussinesq.fitted, bottom.profile.x[i], bottom.depth);
-    csv("bottom_references.csv", "bottom-layer profile against Boussinesq (F = F_app and fitted) and the fitted centre of dilatation",
+    std::vector<double> periodic = dref.bottom_profile;
+    periodic.resize(bottom.profile.x.size(), NAN);  // NaN without the reference
+    csv("bottom_references.csv", "bottom-layer profile against Boussinesq (F = F_app and fitted), the fitted centre of dilatation, "
+                                 "and the parameter-free periodic dilatation reference (zero mean; NaN where it is not available)",
         {{"rho", &bottom.profile.x}, {"sigma_zz", &bottom.profile.mean}, {"boussinesq", &r.boussinesq.values},
-         {"boussinesq_fit", &fit}, {"dilatation_fit", &r.dilatation.values}});
+         {"boussinesq_fit", &fit}, {"dilatation_fit", &r.dilatation.values}, {"dilatation_reference", &periodic}});
   }
   csv("rho_z_map.csv", "azimuthal average sigma(rho, z) about the z axis through c0",
       {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}});
@@ -309,7 +312,7 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
   std::filesystem::remove_all(tables.dir);
   std::filesystem::create_directories(tables.dir);
   const nlohmann::json layers = write_layer_tables(tables, in, r, p);
-  write_reference_tables(tables, r);
+  write_reference_tables(tables, r, dref);
   write_scan_tables(tables, r, p, dref, sliding);
   write_hemisphere_table(tables, dref);
   const nlohmann::json dil = dilatation_record(dref, r, in);

@@ -14,14 +14,26 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
                       const std::string& caption, bool per_force) {
   if (pts.size() < 2) return missing(f, "needs at least two points (" + key_of + ")");
   std::vector<std::string> files;
+  bool with_periodic = false;  // some point has the periodic dilatation reference
   // the key outside the frame, on the right, so that no curve is hidden
   std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '" + (per_force ? "(" + zz_label_ + ") / F_{app} (1/d^2)" : zz_label_ + " (k/d)") +
                      "'\nset key outside right top box opaque spacing 1.2\nset xzeroaxis lt 0\nset autoscale xfix\nplot ";
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
+    // the parameter-free periodic dilatation reference, where the analysis has it (NaN otherwise)
+    bool periodic = std::find(t.names.begin(), t.names.end(), "dilatation_reference") != t.names.end();
+    if (periodic) {
+      bool any = false;
+      for (double v : t["dilatation_reference"]) any = any || std::isfinite(v);
+      periodic = any;
+    }
+    with_periodic = with_periodic || (with_boussinesq && periodic);
     const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-    dat(name, "rho sigma_zz boussinesq(F_app) at the bottom layer; " + plain(*pts[k]), [&](std::ostream& o) {
-      for (std::size_t i = 0; i < t.rows(); ++i) o << t["rho"][i] << " " << t["sigma_zz"][i] << " " << t["boussinesq"][i] << "\n";
+    dat(name, "rho sigma_zz boussinesq(F_app) dilatation_reference (periodic, parameter-free; NaN: none) at the bottom layer; " +
+                  plain(*pts[k]), [&](std::ostream& o) {
+      for (std::size_t i = 0; i < t.rows(); ++i)
+        o << t["rho"][i] << " " << t["sigma_zz"][i] << " " << t["boussinesq"][i] << " "
+          << (periodic ? nan_or(t["dilatation_reference"][i]) : std::string("NaN")) << "\n";
     });
     files.push_back(name);
     const std::string title = key_of == "mu" ? "{/Symbol m} = " + fmt(pts[k]->mu) : "F_{app} = " + fmt(pts[k]->force);
@@ -29,11 +41,21 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
     const bool twin = pts[k]->row.twin_peak();
     body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:" + y + " w l lw 2" + series_colour(k) + " t " +
             gq(title + (per_force ? (twin ? ", twin peak" : ", single peak") : ""));
-    if (with_boussinesq) body += ", " + gq(name) + " u 1:" + yb + " w l lw 1.5 dt 2" + series_colour(k) + " notitle";
+    if (with_boussinesq) {
+      const std::string yd = per_force ? "($4 / " + fmt(pts[k]->force, 9) + ")" : "4";
+      body += ", " + gq(name) + " u 1:" + yb + " w l lw 1.5 dt 2" + series_colour(k) + " notitle";
+      if (periodic) body += ", " + gq(name) + " u 1:" + yd + " w l lw 1.5 dt 4" + series_colour(k) + " notitle";
+    }
   }
   if (with_boussinesq)
-    body += ", \\\n     keyentry w l lw 2 lc rgb 'gray40' t 'solid: simulation', keyentry w l lw 1.5 dt 2 lc rgb 'gray40' t 'dashed: Boussinesq'";
-  f.caption = caption + profile_bin_text(*pts[0]);
+    body += ", \\\n     keyentry w l lw 2 lc rgb 'gray40' t 'solid: simulation', keyentry w l lw 1.5 dt 2 lc rgb 'gray40' t 'dashed: Boussinesq'" +
+            std::string(with_periodic ? ", keyentry w l lw 1.5 dt 4 lc rgb 'gray40' t 'dash-dotted: dilatation reference'" : "");
+  f.caption = caption +
+              (with_periodic ? " Dash-dotted: the parameter-free periodic dilatation reference (a centre of dilatation in the periodic "
+                               "isotropic-elastic box, its strength from the measured F_hemi(R) R and G of the lattice, zero mean like "
+                               "the data it is compared with; no fitted amplitude)."
+                             : std::string("")) +
+              profile_bin_text(*pts[0]);
   render(f, 760, 520, body);
   use(f, files);
 }
@@ -87,49 +109,77 @@ void Report::fig07_boussinesq() {
                                      "the dashed curve lies above the data by its inverse."));
 }
 
+// Delta over the width of the reference that fits the point's bottom profile better: Boussinesq's
+// Delta_B = 1.1305 z, or the centre of dilatation's 1.00137 z (run.json analysis.better_reference)
+struct WidthRatio {
+  double ratio = std::nan("");
+  bool dilatation = false;
+};
+static WidthRatio width_over_fitting_reference(const Point& p) {
+  WidthRatio w;
+  if (!std::isfinite(p.row.fwhm_ratio)) return w;
+  const json& d = p.analysis().detail;
+  w.dilatation = d.value("better_reference", std::string()) == "dilatation";
+  const double db = d.value("delta_b_over_z", 1.1305);
+  const double dd = d.contains("dilatation") && d["dilatation"].is_object() ? d["dilatation"].value("fwhm_over_z", 1.00137) : 1.00137;
+  w.ratio = w.dilatation ? p.row.fwhm_ratio * db / dd : p.row.fwhm_ratio;
+  return w;
+}
+
 void Report::fig08_fwhm() {
-  Figure f{8, "fig08_fwhm", "full width at half height over the Boussinesq width", "", ""};
-  std::map<double, std::vector<const Point*>> by_mu;
+  Figure f{8, "fig08_fwhm", "full width at half height over the width of the fitting reference", "", ""};
+  std::map<double, std::vector<const Point*>> by_force;  // single-peak points with friction, per F_app
+  std::vector<const Point*> frictionless;
   for (const auto& p : points_)
-    if (std::isfinite(p.row.fwhm_ratio)) by_mu[p.mu].push_back(&p);
-  if (by_mu.empty()) {
-    missing(f, "no single-peak point in the sweep");
+    if (std::isfinite(p.row.fwhm_ratio)) (p.mu > 0 ? by_force[p.force] : frictionless).push_back(&p);
+  if (by_force.empty()) {
+    missing(f, frictionless.empty() ? "no single-peak point in the sweep" : "single-peak points at mu = 0 only (a log friction axis has no 0)");
   } else {
-    const std::string name = dat(f.name + ".dat", "mu F_app Delta/Delta_B shifted (index of mu) Delta/Delta_B", [&](std::ostream& o) {
-      int shift = 0;
-      for (const auto& [mu, pts] : by_mu) {
-        for (const Point* p : pts) o << mu << " " << p->force << " " << p->row.fwhm_ratio + shift << " "
-                                     << p->row.fwhm_ratio << "\n";
-        o << "\n\n";
-        ++shift;
-      }
-    });
+    const std::string name = dat(f.name + ".dat", "per F_app block: mu F_app Delta/Delta_ref fitting_reference (0 Boussinesq, 1 dilatation) Delta/Delta_B",
+                                 [&](std::ostream& o) {
+                                   for (const auto& [F2, pts] : by_force) {
+                                     for (const Point* p : pts) {
+                                       const WidthRatio w = width_over_fitting_reference(*p);
+                                       o << p->mu << " " << F2 << " " << nan_or(w.ratio) << " " << (w.dilatation ? 1 : 0) << " "
+                                         << p->row.fwhm_ratio << "\n";
+                                     }
+                                     o << "\n\n";
+                                   }
+                                 });
     // ranges with margins about the data, so that no point sits on the frame
-    double flo = 1e300, fhi = 0, ylo = 1e300, yhi = -1e300;
-    int shift = 0;
-    for (const auto& [mu, pts] : by_mu) {
+    double mlo = 1e300, mhi = 0, ylo = 1.0, yhi = 1.0;
+    int boussinesq = 0, dilatation = 0;
+    for (const auto& [F2, pts] : by_force)
       for (const Point* p : pts) {
-        flo = std::min(flo, p->force), fhi = std::max(fhi, p->force);
-        const double y = p->row.fwhm_ratio + shift;
-        ylo = std::min({ylo, y, 1.0 + shift}), yhi = std::max({yhi, y, 1.0 + shift});
+        const WidthRatio w = width_over_fitting_reference(*p);
+        mlo = std::min(mlo, p->mu), mhi = std::max(mhi, p->mu);
+        if (std::isfinite(w.ratio)) ylo = std::min(ylo, w.ratio), yhi = std::max(yhi, w.ratio);
+        (w.dilatation ? dilatation : boussinesq)++;
       }
-      ++shift;
-    }
-    const double fpad = fhi > flo ? std::pow(fhi / flo, 0.08) : 1.5;
-    std::string body = "set logscale x\nset xlabel 'F_{app} (k d)'\n"
-                       "set ylabel '{/Symbol D}/{/Symbol D}_B + shift (dimensionless; shifted by one per {/Symbol m})'\n"
-                       "set key outside right top box\nset xrange [" + fmt(flo / fpad, 6) + ":" + fmt(fhi * fpad, 6) + "]\nset xtics (" +
-                       log_tics(flo / fpad, fhi * fpad) + ")\nset yrange [" +
-                       fmt(ylo - 0.4, 6) + ":" + fmt(yhi + 0.4, 6) + "]\nplot ";
+    const double mpad = mhi > mlo ? std::pow(mhi / mlo, 0.08) : 1.5, ypad = 0.08 * std::max(yhi - ylo, 0.2);
+    std::string body = "set logscale x\nset xlabel '{/Symbol m} (dimensionless)'\n"
+                       "set ylabel '{/Symbol D} / {/Symbol D}_{ref} (dimensionless)'\n"
+                       "set key outside right top box\nset xrange [" + fmt(mlo / mpad, 6) + ":" + fmt(mhi * mpad, 6) + "]\nset xtics (" +
+                       log_tics(mlo / mpad, mhi * mpad) + ")\nset yrange [" + fmt(ylo - ypad, 6) + ":" + fmt(yhi + ypad, 6) + "]\n"
+                       "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 3 lc rgb 'gray40'\nplot ";
     int k = 0;
-    for (const auto& [mu, pts] : by_mu) {
-      body += std::string(k ? ", \\\n     " : "") + gq(name) + " index " + std::to_string(k) + " u 2:3 w lp pt 7 ps 1.2" + series_colour(k) +
-              " t " + gq("{/Symbol m} = " + fmt(mu)) + ", " + std::to_string(k + 1) + " w l dt 3" + series_colour(k) + " notitle";
+    for (const auto& [F2, pts] : by_force) {
+      const std::string idx = " index " + std::to_string(k);
+      body += std::string(k ? ", \\\n     " : "") + gq(name) + idx + " u 1:($4 > 0 ? 1/0 : $3) w lp pt 7 ps 1.2" + series_colour(k) +
+              " t " + gq("F_{app} = " + fmt(F2)) + ", " + gq(name) + idx + " u 1:($4 > 0 ? $3 : 1/0) w p pt 6 ps 1.4 lw 1.5" +
+              series_colour(k) + " notitle";
       ++k;
     }
-    f.caption = "Delta/Delta_B of the single-peak bottom profiles, Delta_B = 2z sqrt(2^{2/5} - 1) = 1.1305 z (the paper prints "
-                "1.113 z); each friction shifted by one unit, dotted lines at ratio 1.";
-    render(f, 760, 520, body);
+    body += ", \\\n     keyentry w p pt 7 ps 1.2 lc rgb 'gray30' t 'filled: over {/Symbol D}_B (Boussinesq fits better)', "
+            "keyentry w p pt 6 ps 1.4 lw 1.5 lc rgb 'gray30' t 'open: over {/Symbol D}_D (dilatation fits better)'";
+    f.caption = "The full width at half height Delta of the single-peak bottom profiles over the width of the reference that fits the "
+                "profile better (the smaller relative L2 error of a one-amplitude fit, run.json analysis.better_reference): filled, "
+                "Boussinesq, Delta_B = 2z sqrt(2^{2/5} - 1) = 1.1305 z (the paper prints 1.113 z); open, the centre of dilatation, "
+                "Delta_D = 1.00137 z. One series per F_app against friction, unshifted; dotted: ratio 1 (the width of the reference). " +
+                std::to_string(boussinesq) + " point(s) over Delta_B, " + std::to_string(dilatation) + " over Delta_D. The .dat file "
+                "keeps Delta/Delta_B beside each." +
+                (frictionless.empty() ? std::string("") : " Not drawn, on no log axis: mu = 0, " + point_list(frictionless) + ".");
+    render(f, 820, 520, body);
     use(f, {name});
   }
 }
