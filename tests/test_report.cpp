@@ -46,6 +46,13 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
                 f5.find("No friction of the sweep changes between a single and a twin peak") != std::string::npos) << f5;
     EXPECT_NE(test::slurp(d + "/report/fig05_profiles_force.gp").find("($2 / "), std::string::npos);
   }
+  // Fig. 3's middle row is chosen by where its xi_mu ends against the layers, and says so
+  {
+    const std::size_t a3 = html.find("<h2>Figure 3:");
+    ASSERT_NE(a3, std::string::npos);
+    const std::string f3 = html.substr(a3, html.find("</figure>", a3) - a3);
+    EXPECT_NE(f3.find("between the two deepest layers"), std::string::npos) << f3;
+  }
   // Fig. 7 draws the periodic dilatation reference beside Boussinesq; Fig. 8 is unshifted, one series per F_app
   for (int k : {7, 8}) {
     const std::size_t a = html.find("<h2>Figure " + std::to_string(k) + ":");

@@ -76,11 +76,25 @@ void Report::fig03_xy_maps() {
   const double F = fmax();
   const auto series = at_force(F);
   Figure f{3, "fig03_xy_maps", "stress response in planes normal to the force", "", ""};
-  std::vector<const Point*> rows;
-  for (double m : {0.0, 0.05, 10.0}) {
-    const Point* p = find(nearest_mu(m), F);
-    if (p && std::find(rows.begin(), rows.end(), p) == rows.end()) rows.push_back(p);
+  // rows: the frictions nearest 0 and 10, and between them a point whose xi_mu lies between the
+  // middle and the deepest layer's depth (the anisotropy ends between those panels), the one
+  // nearest their geometric mean; failing that, the friction nearest 0.05
+  const Point* middle = nullptr;
+  double middle_lo = 0, middle_hi = 0;
+  for (const Point* p : series) {
+    const auto& ls = p->analysis().layers;
+    if (ls.size() < 2) continue;
+    std::vector<double> depths;
+    for (const auto& l : ls) depths.push_back(l.depth);
+    std::sort(depths.begin(), depths.end());
+    const double lo = depths[depths.size() - 2], hi = depths.back(), xi = p->analysis().xi_mu;
+    if (!(xi > lo && xi < hi) || p->analysis().spans_domain) continue;
+    const double mid = std::sqrt(lo * hi);
+    if (!middle || std::fabs(std::log(xi / mid)) < std::fabs(std::log(middle->analysis().xi_mu / mid))) middle = p, middle_lo = lo, middle_hi = hi;
   }
+  std::vector<const Point*> rows;
+  for (const Point* p : {find(nearest_mu(0.0), F), middle ? middle : find(nearest_mu(0.05), F), find(nearest_mu(10.0), F)})
+    if (p && std::find(rows.begin(), rows.end(), p) == rows.end()) rows.push_back(p);
   if (rows.empty()) {
     missing(f, "no point at the largest F_app");
   } else {
@@ -133,7 +147,10 @@ void Report::fig03_xy_maps() {
     for (std::size_t r = 0; r < rows.size(); ++r) frictions += (r ? ", " : "") + fmt(rows[r]->mu);
     f.caption = zz_text_ + " in the planes normal to the force at the depths from the source of the columns: " + planes +
                 (fractions.empty() ? std::string("") : " (analysis.layers = " + fractions + " of L/2)") +
-                " (the +z and -z halves folded); rows: mu = " + frictions + " (the sweep's frictions nearest 0, 0.05 and 10) at F_app = " + fmt(F) +
+                " (the +z and -z halves folded); rows: mu = " + frictions + " at F_app = " + fmt(F) + " (the sweep's frictions nearest 0 and 10, and " +
+                (middle ? "between them the point whose xi_mu = " + fmt(middle->analysis().xi_mu) + " d lies between the two deepest layers (" +
+                              fmt(middle_lo) + " and " + fmt(middle_hi) + " d): the anisotropy ends between those panels)"
+                        : "between them the friction nearest 0.05: no point's xi_mu lies between the two deepest layers)") +
                 "; each panel has its own colour scale, symmetric about zero (white): red above the box mean, blue below (stress positive in compression).";
     render(f, 450 * int(layers.size()), 340 * int(rows.size()), body);
     use(f, files);
