@@ -22,20 +22,24 @@ void Report::fig02_snapshots() {
     missing(f, "no point in the sweep");
   } else {
     std::vector<std::string> files;
+    // coloured by r^2 |u| / <|u|>: constant for a centre of dilatation (u ~ 1/r^2), so what
+    // departs from it is what friction does; r < r_min (the source, which would set the scale) grey
     std::string body = "set multiplot layout 1," + std::to_string(pick.size()) +
-                       "\nset size ratio -1\nset xlabel 'x (d)'\nset ylabel 'z (d)'\nset cblabel '|u| / <|u|> (dimensionless)'\n" +
+                       "\nset size ratio -1\nset xlabel 'x (d)'\nset ylabel 'z (d)'\nset cblabel 'r^2 |u| / <|u|> (d^2)'\n" +
                        viridis_palette + "set offsets 0.5, 0.5, 0.5, 0.5\nset autoscale fix\nset cbrange [0:*]\n";
+    double window = 12;  // half the side shown: out to the scan limit (12 d if the record has none)
     for (std::size_t k = 0; k < pick.size(); ++k) {
       // (offset from c0, |u| / <|u|>) of the particles within 0.5 d of the xz plane: from the run's
       // slab file, or, for runs made before it existed, from its contact lists
       std::vector<std::pair<Vec3, double>> slab;
       const fs::path slab_file = pick[k]->dir / "displacement_slab.csv";
       const fs::path ci = pick[k]->dir / "initial.contacts", cf = pick[k]->dir / "final.contacts";
+      window = pick[k]->analysis().scan_limit > 0 ? pick[k]->analysis().scan_limit : 12.0;
       if (fs::exists(slab_file)) {
         const CsvTable t = read_csv(slab_file.string());
         for (std::size_t r = 0; r < t.rows(); ++r) {
           const Vec3 d{t["x"][r], 0.0, t["z"][r]};
-          if (std::fabs(d.x) < 12 && std::fabs(d.z) < 12) slab.push_back({d, t["u_rel"][r]});
+          if (std::fabs(d.x) < window && std::fabs(d.z) < window) slab.push_back({d, t["u_rel"][r]});
         }
       } else if (fs::exists(ci) && fs::exists(cf)) {
         Box box;
@@ -49,7 +53,7 @@ void Report::fig02_snapshots() {
           const double u = norm(box.min_image(x, it->second));
           mean += u / double(b.size());
           const Vec3 d = box.min_image(x, c0);
-          if (std::fabs(d.y) < 0.5 && std::fabs(d.x) < 12 && std::fabs(d.z) < 12) slab.push_back({d, u});
+          if (std::fabs(d.y) < 0.5 && std::fabs(d.x) < window && std::fabs(d.z) < window) slab.push_back({d, u});
         }
         for (auto& e : slab) e.second /= mean;
       } else {
@@ -57,16 +61,26 @@ void Report::fig02_snapshots() {
                    "(run before greenpack 0.2.0 with output.contacts = false)");
         return;
       }
+      const double r_min = pick[k]->analysis().r_min;
       const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-      dat(name, "x z |u|/<|u|> of the particles within 0.5 d of the xz plane through c0; " + plain(*pick[k]), [&](std::ostream& o) {
-        for (const auto& [d, u] : slab) o << d.x << " " << d.z << " " << u << "\n";
-      });
+      dat(name, "x z |u|/<|u|> r r^2|u|/<|u|> (d^2) of the particles within 0.5 d of the xz plane through c0; " + plain(*pick[k]),
+          [&](std::ostream& o) {
+            for (const auto& [d, u] : slab) {
+              const double r = std::hypot(d.x, d.z);
+              o << d.x << " " << d.z << " " << u << " " << r << " " << r * r * u << "\n";
+            }
+          });
       files.push_back(name);
-      body += "set title " + gq(label(*pick[k]) + " (" + gnuplot_plain_text(pick[k]->analysis().response) + ")") +
-              "\nplot " + gq(name) + " u 1:2:3 with points pt 7 ps 0.9 lc palette notitle\n";
+      const std::string rm = fmt(r_min, 6);
+      body += "set title " + gq(label(*pick[k]) + " (" + gnuplot_plain_text(pick[k]->analysis().response) + ")") + "\nplot " + gq(name) +
+              " u 1:($4 < " + rm + " ? $2 : 1/0) with points pt 7 ps 0.6 lc rgb 'gray75' notitle, '' u 1:($4 < " + rm +
+              " ? 1/0 : $2):5 with points pt 7 ps 0.6 lc palette notitle\n";
     }
-    f.caption = "Particles within 0.5 d of the xz plane through the source, shaded by |u|/<|u|> (the displacement from the "
-                "unperturbed state over its mean); F_app = " + fmt(F) + ", lowest and highest friction of the sweep.";
+    f.caption = "Particles within 0.5 d of the xz plane through the source, out to the scan limit, shaded by r^2 |u| / <|u|> (the "
+                "displacement from the unperturbed state over its mean, times the squared distance r from the source): a centre of "
+                "dilatation, u ~ 1/r^2, is one colour, so the shading shows where and how the response departs from it. Grey: r < r_min = " +
+                fmt(pick[0]->analysis().r_min) + " d, the source and its first layers, which would set the scale. F_app = " + fmt(F) +
+                ", lowest and highest friction of the sweep.";
     render(f, 560 * int(pick.size()), 520, body);
     use(f, files);
   }
