@@ -46,6 +46,23 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
                 f5.find("No friction of the sweep changes between a single and a twin peak") != std::string::npos) << f5;
     EXPECT_NE(test::slurp(d + "/report/fig05_profiles_force.gp").find("($2 / "), std::string::npos);
   }
+  // Fig. 2 is shaded by r^2 |u| / <|u|>: its data say so, particle by particle
+  {
+    std::ifstream dat(d + "/report/fig02_snapshots_0.dat");
+    std::string line;
+    std::size_t rows = 0;
+    while (std::getline(dat, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream in(line);
+      double x, z, u, r, w;
+      ASSERT_TRUE(in >> x >> z >> u >> r >> w) << line;
+      EXPECT_NEAR(r, std::hypot(x, z), 1e-5 * (1 + r)) << line;
+      EXPECT_NEAR(w, r * r * u, 1e-5 * (1 + std::fabs(w))) << line;
+      ++rows;
+    }
+    EXPECT_GT(rows, 10u);
+    EXPECT_NE(html.find("shaded by r^2 |u| / &lt;|u|&gt;"), std::string::npos);
+  }
   // Fig. 3's middle row is chosen by where its xi_mu ends against the layers, and says so
   {
     const std::size_t a3 = html.find("<h2>Figure 3:");
