@@ -20,6 +20,7 @@
 #include "io/csv.hpp"
 #include "io/json_file.hpp"
 #include "report/report.hpp"
+#include "report/report_figures.hpp"
 
 using namespace greenpack;
 
@@ -578,4 +579,22 @@ TEST(Report, OneRunDirectoryGetsTheFiguresOnePointAllowsAndOtherDirectoriesAreRe
   EXPECT_EQ(bad.rc, 2) << bad.out;
   EXPECT_NE(bad.out.find("is neither a sweep directory"), std::string::npos) << bad.out;
   EXPECT_TRUE(std::filesystem::is_empty(other));
+}
+
+// Friction series are coloured in log mu: the ends of viridis (its light yellow end left out), distinct
+// colours for distinct frictions in the order of the frictions, mu = 0 black.
+TEST(Report, FrictionColoursAreSequentialInLogMu) {
+  using greenpack::report_detail::friction_colour;
+  EXPECT_EQ(friction_colour(0.0, 0.001, 10), " lc rgb '#000000'");
+  EXPECT_EQ(friction_colour(0.001, 0.001, 10), " lc rgb '#440154'");  // viridis' dark end
+  auto green = [](const std::string& c) { return std::stoi(c.substr(c.find('#') + 3, 2), nullptr, 16); };
+  std::set<std::string> seen;
+  int last = -1;
+  for (double mu : {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 10.0}) {
+    const std::string c = friction_colour(mu, 0.001, 10);
+    EXPECT_TRUE(seen.insert(c).second) << mu << c;
+    EXPECT_GT(green(c), last) << mu << c;  // viridis' green channel rises along the map
+    last = green(c);
+  }
+  EXPECT_NE(friction_colour(10, 0.001, 10), " lc rgb '#fde725'");  // the yellow end is not used
 }

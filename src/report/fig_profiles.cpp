@@ -18,6 +18,11 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
   // the key outside the frame, on the right, so that no curve is hidden
   std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '" + (per_force ? "(" + zz_label_ + ") / F_{app} (1/d^2)" : zz_label_ + " (k/d)") +
                      "'\nset key outside right top box opaque spacing 1.2\nset xzeroaxis lt 0\nset autoscale xfix\nplot ";
+  // a friction series in the sequential log-mu colours, an F_app series in the distinct ones
+  double mu_lo = 1e300, mu_hi = 0;
+  for (const Point* p : pts)
+    if (p->mu > 0) mu_lo = std::min(mu_lo, p->mu), mu_hi = std::max(mu_hi, p->mu);
+  auto colour = [&](std::size_t k) { return key_of == "mu" ? friction_colour(pts[k]->mu, mu_lo, mu_hi) : series_colour(k); };
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
     // the parameter-free periodic dilatation reference, where the analysis has it (NaN otherwise)
@@ -39,12 +44,12 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
     const std::string title = key_of == "mu" ? "{/Symbol m} = " + fmt(pts[k]->mu) : "F_{app} = " + fmt(pts[k]->force);
     const std::string y = per_force ? "($2 / " + fmt(pts[k]->force, 9) + ")" : "2", yb = per_force ? "($3 / " + fmt(pts[k]->force, 9) + ")" : "3";
     const bool twin = pts[k]->row.twin_peak();
-    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:" + y + " w l lw 2" + series_colour(k) + " t " +
+    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:" + y + " w l lw 2" + colour(k) + " t " +
             gq(title + (per_force ? (twin ? ", twin peak" : ", single peak") : ""));
     if (with_boussinesq) {
       const std::string yd = per_force ? "($4 / " + fmt(pts[k]->force, 9) + ")" : "4";
-      body += ", " + gq(name) + " u 1:" + yb + " w l lw 1.5 dt 2" + series_colour(k) + " notitle";
-      if (periodic) body += ", " + gq(name) + " u 1:" + yd + " w l lw 1.5 dt 4" + series_colour(k) + " notitle";
+      body += ", " + gq(name) + " u 1:" + yb + " w l lw 1.5 dt 2" + colour(k) + " notitle";
+      if (periodic) body += ", " + gq(name) + " u 1:" + yd + " w l lw 1.5 dt 4" + colour(k) + " notitle";
     }
   }
   if (with_boussinesq)

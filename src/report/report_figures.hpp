@@ -74,6 +74,11 @@ inline std::string series_colour(std::size_t k) { return std::string(" lc rgb '"
 // the same colour as an integer 0xRRGGBB, for `lc rgb variable` columns
 inline std::string series_colour_number(std::size_t k) { return std::to_string(std::stol(series_colours[k % n_series_colours] + 1, nullptr, 16)); }
 
+// A friction series' colour: sequential in log mu from MU_LO to MU_HI (viridis, its light yellow
+// end left out so every curve stays visible on white), mu = 0 black; distinct frictions get
+// distinct colours, and the order of the colours is the order of the frictions.
+std::string friction_colour(double mu, double mu_lo, double mu_hi);
+
 inline bool is_number(const json& o, const char* k) { return o.is_object() && o.contains(k) && o[k].is_number(); }
 
 // particle positions by id from a contact list (every particle of a dense packing has contacts)
