@@ -155,8 +155,8 @@ TEST(Cli, PrintConfigLoadsBackAndDryRunWritesNothing) {
   EXPECT_NE(s.out.find("N = 256000 particles"), std::string::npos) << s.out;
   EXPECT_NE(s.out.find("disk for the points to run: about"), std::string::npos) << s.out;
   EXPECT_FALSE(std::filesystem::exists(d + "/sw"));
-  // the N ~ 10^8 preset: one point on the wedge, its estimate (measured 12.76 GB before the states'
-  // rows were released for the field; 9.04 GB estimated since) between 7 and 11 GB
+  // the N ~ 10^8 preset: one point on the wedge, its estimate (measured 8.82 GB; docs/validation.md)
+  // between 7 and 11 GB
   const test::Cli hg = test::run_cli("sweep " + std::string(GREENPACK_SOURCE_DIR) + "/examples/paper_huge.toml --dry-run -o " + d + "/hg");
   ASSERT_EQ(hg.rc, 0) << hg.out;
   EXPECT_NE(hg.out.find("N = 99588352 particles"), std::string::npos) << hg.out;
