@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "core/constants.hpp"
 #include "cg/direct.hpp"
 #include "cg/fft_stress.hpp"
@@ -332,4 +334,24 @@ TEST(CoarseGraining, GaussLegendreIntegratesPolynomialsOfDegree2QMinus1Exactly) 
     for (int k = 2; k <= 2 * q; ++k) f2q *= k;
     EXPECT_NEAR(1.0 / (2 * q + 1) - s, std::pow(fq, 4) / ((2 * q + 1) * f2q * f2q), 1e-12) << q;
   }
+}
+
+// The deposit's tie-break rank of a contact: ordered as (state, id_i, id_j), and the ids read back from it.
+TEST(Cg, PairRankOrdersByStateThenPairAndDecodes) {
+  const std::int64_t big = rank_id_limit - 1;
+  const std::vector<std::tuple<std::uint64_t, std::int64_t, std::int64_t>> in_order = {
+      {0, 0, 1}, {0, 0, big}, {0, 1, 0}, {0, big, big}, {1, 0, 0}, {1, 5, 7}, {1, big, 0}};
+  for (std::size_t k = 0; k < in_order.size(); ++k) {
+    const auto [s, i, j] = in_order[k];
+    ASSERT_TRUE(rankable(i, j));
+    const std::uint64_t r = pair_rank(s, i, j);
+    EXPECT_EQ(rank_id_i(r), i);
+    EXPECT_EQ(rank_id_j(r), j);
+    if (k) {
+      const auto [s0, i0, j0] = in_order[k - 1];
+      EXPECT_LT(pair_rank(s0, i0, j0), r) << k;
+    }
+  }
+  EXPECT_FALSE(rankable(-1, 0));
+  EXPECT_FALSE(rankable(0, rank_id_limit));
 }

@@ -20,6 +20,16 @@ struct DepositBranch {
   std::uint64_t rank = 0;
 };
 
+// The rank of the contact (ID_I, ID_J) of state STATE (0 or 1) among the sorted lists of two
+// states, the first state's first: ids below 2^31 (pair_rank refuses others), 1 + 31 + 31 bits.
+constexpr std::int64_t rank_id_limit = std::int64_t(1) << 31;
+inline bool rankable(std::int64_t id_i, std::int64_t id_j) { return id_i >= 0 && id_j >= 0 && id_i < rank_id_limit && id_j < rank_id_limit; }
+inline std::uint64_t pair_rank(std::uint64_t state, std::int64_t id_i, std::int64_t id_j) {
+  return state << 62 | std::uint64_t(id_i) << 31 | std::uint64_t(id_j);
+}
+inline std::int64_t rank_id_i(std::uint64_t rank) { return std::int64_t((rank >> 31) & (std::uint64_t(rank_id_limit) - 1)); }
+inline std::int64_t rank_id_j(std::uint64_t rank) { return std::int64_t(rank & (std::uint64_t(rank_id_limit) - 1)); }
+
 // j mod n in [0, n)
 inline int wrap_index(long j, int n) {
   j %= n;

@@ -358,7 +358,7 @@ void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::fun
     s_prev = s;
     f_prev = f;
     try {
-      relax(s_next);  // OUT changes only when the relaxation succeeds
+      relax(s_next);  // OUT keeps its state when the relaxation fails (a failure after it, taking its state, ends the run)
     } catch (const WedgeTooSmall&) {
       throw;  // `auto` runs the point again on the full box
     } catch (const Error& e) {

@@ -144,8 +144,12 @@ nlohmann::json coarse_grain_step(std::vector<DepositBranch> branches, const Box&
                                  const std::string& stem, StressField* out, const WedgeGeometry* symmetry) {
   if (s.method != "fft") throw Error("the field of branches is the FFT method's (internal error)");
   const double t0 = omp_get_wtime();
-  LargestForce worst;
-  for (const auto& b : branches) worst.force = std::max(worst.force, norm(b.force));
+  LargestForce worst;  // the branch of the largest force, named by the contact its rank encodes
+  std::uint64_t worst_rank = 0;
+  for (const auto& b : branches)
+    if (norm(b.force) >= worst.force) worst.force = norm(b.force), worst_rank = b.rank;
+  if (!branches.empty())
+    worst.contact = "particles " + std::to_string(rank_id_i(worst_rank)) + " and " + std::to_string(rank_id_j(worst_rank));
   FftTimings tm;
   StressField f = fft_field(std::move(branches), box, s, symmetry, &tm);
   const double t1 = omp_get_wtime();

@@ -145,14 +145,14 @@ std::vector<DepositBranch> take_response_branches(ProtocolResult& r, const FftPa
       ++all;
     });
   const bool wedge_only = deposits_wedge_only(fp, r.box, components, *longest);
-  constexpr std::int64_t id_limit = std::int64_t(1) << 28;  // ranks of 1 + 28 + 28 bits
   std::vector<DepositBranch> out;
   out.reserve(wedge_only ? reaching : all);
   for (std::uint64_t state = 0; state < 2; ++state) {
     states[state]->contact_source()([&](const ContactRecord& c) {
       if (wedge_only && !reach(c)) return;
-      if (c.id_i >= id_limit || c.id_j >= id_limit) throw Error("a particle id beyond 2^28 in the field's deposit (internal error)");
-      out.push_back({c.xi, c.xj, state == 0 ? c.force : -c.force, state << 56 | std::uint64_t(c.id_i) << 28 | std::uint64_t(c.id_j)});
+      if (!rankable(c.id_i, c.id_j))
+        throw Error("the contact " + std::to_string(c.id_i) + "-" + std::to_string(c.id_j) + " has an id outside [0, 2^31) (internal error)");
+      out.push_back({c.xi, c.xj, state == 0 ? c.force : -c.force, pair_rank(state, c.id_i, c.id_j)});
     });
     states[state]->release_contacts();
   }
