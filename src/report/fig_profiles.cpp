@@ -170,9 +170,10 @@ void Report::fig08_fwhm() {
     int k = 0;
     for (const auto& [F2, pts] : by_force) {
       const std::string idx = " index " + std::to_string(k);
-      body += std::string(k ? ", \\\n     " : "") + gq(name) + idx + " u 1:($4 > 0 ? 1/0 : $3) w lp pt 7 ps 1.2" + series_colour(k) +
-              " t " + gq("F_{app} = " + fmt(F2)) + ", " + gq(name) + idx + " u 1:($4 > 0 ? $3 : 1/0) w p pt 6 ps 1.4 lw 1.5" +
-              series_colour(k) + " notitle";
+      // one line through the series, whichever reference each point is over; the markers say which
+      body += std::string(k ? ", \\\n     " : "") + gq(name) + idx + " u 1:3 w l lw 1.5" + series_colour(k) + " t " +
+              gq("F_{app} = " + fmt(F2)) + ", " + gq(name) + idx + " u 1:($4 > 0 ? 1/0 : $3) w p pt 7 ps 1.2" + series_colour(k) +
+              " notitle, " + gq(name) + idx + " u 1:($4 > 0 ? $3 : 1/0) w p pt 6 ps 1.4 lw 1.5" + series_colour(k) + " notitle";
       ++k;
     }
     body += ", \\\n     keyentry w p pt 7 ps 1.2 lc rgb 'gray30' t 'filled: over {/Symbol D}_B (Boussinesq fits better)', "
