@@ -228,7 +228,7 @@ void Report::fig16_slid_fraction() {
     std::string body = "set xlabel 'r (d)'\nset ylabel 'slid fraction of the contacts (dimensionless)'\nset key outside right top box font ',9'\nset yrange [-0.04:1.1]\n"
                        "set ytics 0, 0.2, 1\nset xrange [0:*]\n";
     if (r_min > 0)
-      body += "set object 1 rect from graph 0, graph 0 to first " + fmt(r_min, 6) + ", graph 1 fc rgb 'gray88' fs solid noborder behind\n"
+      body += "set object 1 rect from graph 0, graph 0 to first " + fmt(r_min, 6) + ", graph 1 fc rgb '#e8e8e8' fs solid noborder behind\n"
               "set label 1 'r < r_{min}' at first " + fmt(0.5 * r_min, 6) + ", graph 0.5 center rotate by 90 font ',9' tc rgb 'gray30'\n";
     body += "plot ";
     for (std::size_t k = 0; k < frictionless.size(); ++k) {
