@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "cg/fft_stress.hpp"
 #include "cg/symmetric_fill.hpp"
 #include "dem/relaxation.hpp"
@@ -595,6 +597,23 @@ TEST(Symmetry, FieldFilledFromTheWedgeEqualsTheFullDeposit) {
   EXPECT_TRUE(components_closed({StressComponent::xy, StressComponent::yz, StressComponent::xz}, SymmetryKind::cubic));
   EXPECT_FALSE(components_closed({StressComponent::xx, StressComponent::xy}, SymmetryKind::cubic));
   EXPECT_TRUE(components_closed({StressComponent::xx}, SymmetryKind::octant));
+  // one particle of a wedge state by its full-box id: the record the state's particles give for it
+  ASSERT_TRUE(r.initial.wedge_particles);
+  for (const std::int64_t id : {std::int64_t(0), r.c0_id, std::int64_t(r.initial.particle_count()) - 1}) {
+    std::optional<ParticleRecord> seen;
+    r.final_state.for_each_particle([&](const ParticleRecord& p) {
+      if (p.id == id) seen = p;
+    });
+    ASSERT_TRUE(seen) << id;
+    const ParticleRecord got = r.final_state.particle(id);
+    EXPECT_EQ(got.id, id);
+    auto same = [](Vec3 u, Vec3 v) { return u.x == v.x && u.y == v.y && u.z == v.z; };
+    EXPECT_TRUE(same(got.position, seen->position)) << id;
+    EXPECT_TRUE(same(got.velocity, seen->velocity)) << id;
+    EXPECT_TRUE(same(got.omega, seen->omega)) << id;
+    EXPECT_EQ(got.radius, seen->radius);
+  }
+  EXPECT_THROW(r.final_state.particle(-5), Error);
   // a state's contacts released (a run's, once its field has read them): the count stays, a read is an error
   ProtocolResult q = r;
   const std::size_t count = q.final_state.contact_count();

@@ -105,6 +105,15 @@ ParticleRecord WedgeParticles::record(std::size_t k, int g, std::int64_t id) con
   return r;
 }
 
+std::optional<ParticleRecord> WedgeParticles::find(std::int64_t id) const {
+  std::optional<ParticleRecord> out;
+  for (std::size_t k = 0; k < owned_.size() && !out; ++k)
+    images(k, [&](std::int64_t i, int g) {
+      if (i == id && !out) out = record(k, g, i);
+    });
+  return out;
+}
+
 void WedgeParticles::for_each(const ParticleVisitor& f) const {
   for (std::size_t k = 0; k < owned_.size(); ++k) images(k, [&](std::int64_t id, int g) { f(record(k, g, id)); });
 }

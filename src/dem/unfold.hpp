@@ -4,6 +4,7 @@
 // removed. What every stage after the engine consumes.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dem/contact_forces.hpp"
@@ -40,6 +41,8 @@ class WedgeParticles {
                             const std::function<void(const ParticleRecord&, const ParticleRecord&)>& f);
   // all of them, indexed by full-box id
   Particles unfolded() const;
+  // the particle with full-box id ID, if any (a scan of the ids: no record made but its own)
+  std::optional<ParticleRecord> find(std::int64_t id) const;
 
  private:
   template <class F>

@@ -92,9 +92,12 @@ const Particles& StateSnapshot::particle_list(Particles& storage) const {
 
 ParticleRecord StateSnapshot::particle(std::int64_t id) const {
   std::optional<ParticleRecord> found;
-  for_each_particle([&](const ParticleRecord& r) {
-    if (r.id == id) found = r;
-  });
+  if (wedge_particles) {
+    found = wedge_particles->find(id);
+  } else {
+    for (std::size_t i = 0; i < particles.size() && !found; ++i)
+      if (particles.id[i] == id) found = record_of(particles, i);
+  }
   if (!found) throw Error("state has no particle with id " + std::to_string(id));
   return *found;
 }
