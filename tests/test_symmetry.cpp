@@ -712,7 +712,10 @@ TEST(Symmetry, WedgeFromTheLatticeEqualsTheOneFoundOnTheFullBox) {
     const Packing pk = make_fcc(l);
     const Particles& p = pk.particles;
     const std::size_t c0 = centre_particle(p, pk.box);
-    for (const auto& [radius, fraction] : std::vector<std::pair<double, double>>{{1.0, 0}, {1.6, 0}, {0, 0.003}, {0, 0.02}, {0, 4e-4}}) {
+    // radii of exactly one and two lattice constants: shells on the edge of the block searched
+    // about c0's cell (taken from its id, not from its rounded position)
+    for (const auto& [radius, fraction] :
+         std::vector<std::pair<double, double>>{{1.0, 0}, {1.6, 0}, {l.a, 0}, {2 * l.a, 0}, {0, 0.003}, {0, 0.02}, {0, 4e-4}}) {
       const auto cl = swelling_cluster(p, pk.box, c0, radius, fraction, true);
       if (cl.empty()) continue;
       const std::optional<LatticeSource> src = lattice_source(l, radius, fraction);

@@ -1,6 +1,7 @@
 #include "perturb/swelling.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -81,14 +82,10 @@ std::vector<std::size_t> cluster_by_fraction(const Particles& p, const Box& box,
 
 namespace {
 
-// The lattice's sites in the cells within REACH cells of the cell holding X, ascending by id;
+// The lattice's sites in the cells within REACH cells of cell C (per axis), ascending by id;
 // none when that block would wrap onto itself.
-std::optional<Particles> sites_near(const FccLattice& l, Vec3 x, int reach) {
+std::optional<Particles> sites_near(const FccLattice& l, const std::array<int, 3>& c, int reach) {
   if (2 * reach + 1 > l.cells) return std::nullopt;
-  const Box box = l.box();
-  int c[3];
-  const double xs[3] = {x.x, x.y, x.z};
-  for (int k = 0; k < 3; ++k) c[k] = int(std::floor(box.wrap(xs[k]) / l.a));
   std::vector<std::int64_t> ids;
   auto cell = [&](int i) { return ((i % l.cells) + l.cells) % l.cells; };
   for (int dz = -reach; dz <= reach; ++dz)
@@ -99,6 +96,22 @@ std::optional<Particles> sites_near(const FccLattice& l, Vec3 x, int reach) {
   Particles p;
   for (std::int64_t id : ids) p.push_back(l.position(id), l.radius, l.mass, id);
   return p;
+}
+
+// ... about the cell that holds X (a position: floor(x / a), which a rounding may put one cell off;
+// with REACH >= 1 the block still holds the sites within a/2 of X)
+std::optional<Particles> sites_near(const FccLattice& l, Vec3 x, int reach) {
+  const Box box = l.box();
+  const double xs[3] = {x.x, x.y, x.z};
+  std::array<int, 3> c;
+  for (int k = 0; k < 3; ++k) c[k] = int(std::floor(box.wrap(xs[k]) / l.a));
+  return sites_near(l, c, reach);
+}
+
+// the cell of site ID (id = 4 ((iz n + iy) n + ix) + b)
+std::array<int, 3> cell_of(const FccLattice& l, std::int64_t id) {
+  const std::int64_t c = id / 4, n = l.cells;
+  return {int(c % n), int(c / n % n), int(c / (n * n))};
 }
 
 std::size_t index_of(const Particles& p, std::int64_t id) {
@@ -118,8 +131,9 @@ std::optional<LatticeSource> lattice_source(const FccLattice& l, double radius, 
   out.centre = middle->position[m];
   // the cluster: every site within the reach of a ball about c0 that holds all of it
   for (double reach_d = radius > 0 ? radius : l.a;; reach_d *= 1.5) {
-    // c0 sits at its cell's lower corner or half a cell in: REACH cells each way hold the ball
-    const auto near = sites_near(l, out.centre, int(std::ceil(reach_d / l.a)));
+    // c0 sits at its cell's lower corner or half a cell in: REACH cells each way about its own
+    // cell (from its id, never from a rounded position) hold the ball
+    const auto near = sites_near(l, cell_of(l, out.c0), int(std::ceil(reach_d / l.a)));
     if (!near) return std::nullopt;
     const std::size_t c0 = index_of(*near, out.c0);
     std::vector<std::size_t> cluster;
