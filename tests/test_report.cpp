@@ -79,7 +79,9 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
     if (fk.find("Not drawn") != std::string::npos) continue;  // (too few points of the kind in this tiny sweep)
     EXPECT_NE(fk.find(k == 7 ? "Dash-dotted: the parameter-free periodic dilatation reference" : "One series per F_app against friction, unshifted"),
               std::string::npos) << fk;
-    if (k == 7) EXPECT_NE(test::slurp(d + "/report/fig07_boussinesq.gp").find(" u 1:4 w l lw 1.5 dt 4"), std::string::npos);
+    if (k == 7) {
+      EXPECT_NE(test::slurp(d + "/report/fig07_boussinesq.gp").find(" u 1:4 w l lw 1.5 dt 4"), std::string::npos);
+    }
   }
   // Figs. 15 and 16 draw mu = 0 apart (every contact free to slide: R_s is no friction's reach), and 16 shades r < r_min
   {
@@ -109,7 +111,9 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   EXPECT_NE(html.find("<caption>The points: lengths in d"), std::string::npos);
   EXPECT_NE(html.find("<tr><td>1</td><td>0.01</td>"), std::string::npos);
   const std::size_t iso = html.find("<tr><td>1</td><td>0.01</td>");
-  if (iso != std::string::npos) EXPECT_NE(html.substr(iso, html.find("</tr>", iso) - iso).find("&mdash;"), std::string::npos);
+  if (iso != std::string::npos) {
+    EXPECT_NE(html.substr(iso, html.find("</tr>", iso) - iso).find("&mdash;"), std::string::npos);
+  }
   // the headline exponents' table: one row for x and one per F_app, each saying why it has no fit here
   EXPECT_NE(html.find("<caption>Headline exponents"), std::string::npos);
   EXPECT_NE(html.find("<td>against mu at F_app = 0.05</td><td>no fit</td>"), std::string::npos) << html.substr(html.find("Headline"), 2000);

@@ -173,15 +173,11 @@ void tangential_change_per_shell(const SlidingRecord& r, const std::vector<doubl
     const double dt = r.tangential_change[k];
     if (!std::isfinite(dt) || !shell_of(r.radius[k], width, &i)) continue;
     if (i >= n_t.size()) sum_t.resize(i + 1, 0.0), sum_q.resize(i + 1, 0.0), max_q.resize(i + 1, 0.0), n_t.resize(i + 1, 0), n_q.resize(i + 1, 0);
-    if (r.weight.empty() || r.weight[k] == 1) {
-      sum_t[i] += dt, ++n_t[i];
-    } else {
-      sum_t[i] += double(r.weight[k]) * dt, n_t[i] += r.weight[k];
-    }
+    const std::size_t w = r.weight.empty() ? 1 : r.weight[k];  // (1.0 * x is x exactly)
+    sum_t[i] += double(w) * dt, n_t[i] += w;
     if (r.normal_initial[k] > 0) {
       const double q = dt / r.normal_initial[k];
-      if (r.weight.empty() || r.weight[k] == 1) sum_q[i] += q, ++n_q[i];
-      else sum_q[i] += double(r.weight[k]) * q, n_q[i] += r.weight[k];
+      sum_q[i] += double(w) * q, n_q[i] += w;
       max_q[i] = std::max(max_q[i], q);
     }
   }

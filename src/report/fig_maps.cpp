@@ -27,14 +27,14 @@ void Report::fig02_snapshots() {
     std::string body = "set multiplot layout 1," + std::to_string(pick.size()) +
                        "\nset size ratio -1\nset xlabel 'x (d)'\nset ylabel 'z (d)'\nset cblabel 'r^2 |u| / <|u|> (d^2)'\n" +
                        viridis_palette + "set offsets 0.5, 0.5, 0.5, 0.5\nset autoscale fix\nset cbrange [0:*]\n";
-    double window = 12;  // half the side shown: out to the scan limit (12 d if the record has none)
     for (std::size_t k = 0; k < pick.size(); ++k) {
       // (offset from c0, |u| / <|u|>) of the particles within 0.5 d of the xz plane: from the run's
       // slab file, or, for runs made before it existed, from its contact lists
       std::vector<std::pair<Vec3, double>> slab;
       const fs::path slab_file = pick[k]->dir / "displacement_slab.csv";
       const fs::path ci = pick[k]->dir / "initial.contacts", cf = pick[k]->dir / "final.contacts";
-      window = pick[k]->analysis().scan_limit > 0 ? pick[k]->analysis().scan_limit : 12.0;
+      // half the side shown: out to the scan limit (12 d if the record has none)
+      const double window = pick[k]->analysis().scan_limit > 0 ? pick[k]->analysis().scan_limit : 12.0;
       if (fs::exists(slab_file)) {
         const CsvTable t = read_csv(slab_file.string());
         for (std::size_t r = 0; r < t.rows(); ++r) {

@@ -164,7 +164,7 @@ void Report::fig15_xi_vs_sliding_radius() {
                    "contact is free to slide, so its R_s measures the extent of the response, not how far friction lets contacts slide (";
       for (std::size_t k = 0; k < frictionless.size(); ++k) {
         const Point& p = *frictionless[k];
-        f.caption += (k ? "; " : "") + plain(p) + ": xi_mu = " + nan_or(row_num(p, "xi_mu")) + " d, R_s = " +
+        f.caption += (k ? "; " : "") + plain(p) + ": xi_mu = " + fmt(row_num(p, "xi_mu")) + " d, R_s = " +
                      (p.run.R_s ? fmt(*p.run.R_s) + " d" : std::string("undefined"));
       }
       f.caption += ").";

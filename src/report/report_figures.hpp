@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <ostream>
 #include <string>
@@ -56,9 +57,18 @@ std::string file_safe(const std::string& s);
 
 // Colour maps: magnitudes on viridis (perceptually uniform), signed quantities on a blue-white-red
 // diverging map whose white is zero (with a symmetric cbrange, symmetric_cbrange).
-inline constexpr const char* viridis_palette =
-    "set palette defined (0 '#440154', 1 '#482878', 2 '#3e4989', 3 '#31688e', 4 '#26828e', 5 '#1f9e89', 6 '#35b779', "
-    "7 '#6ece58', 8 '#b5de2b', 9 '#fde725')\n";
+inline constexpr unsigned viridis_stops[] = {0x440154, 0x482878, 0x3e4989, 0x31688e, 0x26828e,
+                                             0x1f9e89, 0x35b779, 0x6ece58, 0xb5de2b, 0xfde725};
+inline const std::string viridis_palette = [] {
+  std::string s = "set palette defined (";
+  char b[24];
+  for (std::size_t k = 0; k < std::size(viridis_stops); ++k) {
+    std::snprintf(b, sizeof b, "%s%zu '#%06x'", k ? ", " : "", k, viridis_stops[k]);
+    s += b;
+  }
+  s += ")\n";  // (append: gcc 12's -Wrestrict misfires on s + "...")
+  return s;
+}();
 inline constexpr const char* diverging_palette =
     "set palette defined (0 '#053061', 1 '#2166ac', 2 '#4393c3', 3 '#92c5de', 4 '#d1e5f0', 5 '#f7f7f7', 6 '#fddbc7', "
     "7 '#f4a582', 8 '#d6604d', 9 '#b2182b', 10 '#67001f')\n";

@@ -80,8 +80,8 @@ std::string log_tics(double lo, double hi) {
 
 std::string friction_colour(double mu, double mu_lo, double mu_hi) {
   if (!(mu > 0)) return " lc rgb '#000000'";
-  // viridis at ten stops, from the dark end to 0.85 of the way (the yellow end is too light for lines)
-  static constexpr unsigned stops[] = {0x440154, 0x482878, 0x3e4989, 0x31688e, 0x26828e, 0x1f9e89, 0x35b779, 0x6ece58, 0xb5de2b, 0xfde725};
+  // viridis (its ten stops), from the dark end to 0.85 of the way (the yellow end is too light for lines)
+  const unsigned* stops = viridis_stops;
   const double t = mu_hi > mu_lo && mu_lo > 0 ? std::clamp(std::log(mu / mu_lo) / std::log(mu_hi / mu_lo), 0.0, 1.0) : 0.0;
   const double u = 0.85 * t * 9;
   const int a = std::min(int(u), 8);
