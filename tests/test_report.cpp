@@ -80,7 +80,7 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
     EXPECT_NE(fk.find(k == 7 ? "Dash-dotted: the parameter-free periodic dilatation reference" : "One series per F_app against friction, unshifted"),
               std::string::npos) << fk;
     if (k == 7) {
-      EXPECT_NE(test::slurp(d + "/report/fig07_boussinesq.gp").find(" u 1:4 w l lw 1.5 dt 4"), std::string::npos);
+      EXPECT_TRUE(std::regex_search(test::slurp(d + "/report/fig07_boussinesq.gp"), std::regex(R"( u 1:\(\$4 / [0-9.e+-]+\) w l lw 1\.5 dt 4)")));
     }
   }
   // Figs. 15 and 16 draw mu = 0 apart (every contact free to slide: R_s is no friction's reach), and 16 shades r < r_min
@@ -371,7 +371,8 @@ TEST(Report, SlidingFiguresShowTheRecordOrSayWhyNot) {
             std::string::npos) << f4;
   EXPECT_EQ(html.find("sigma_zz - &lt;sigma_zz&gt;"), std::string::npos);
   const std::string gp = test::slurp(d + "/report/fig04_profiles_mu.gp");
-  EXPECT_NE(gp.find("set ylabel '{/Symbol s}_{zz} (k/d)'"), std::string::npos) << gp;
+  // the axis in a power of ten of k/d, so that its tick labels stay short at print size
+  EXPECT_TRUE(std::regex_search(gp, std::regex(R"(set ylabel 'σ_\{zz\} \(10\^\{-[0-9]+\} k/d\)')"))) << gp;
 }
 
 namespace {
@@ -500,12 +501,12 @@ TEST(Report, FiguresHaveUnitsColourBarTitlesDistinctSeriesKeysClearOfTheDataAndP
     EXPECT_GT(n, 0) << name;
   }
   // Fig. 12 keys its fits with their exponents and errors; the phase diagrams show mu = 0 as its own labelled column
-  EXPECT_NE(scripts.at("fig12_power_laws.gp").find("fit: {/Symbol a} = 0.5 ± 0.012"), std::string::npos);
+  EXPECT_NE(scripts.at("fig12_power_laws.gp").find("'α = 0.5 ± 0.012'"), std::string::npos);
   for (const char* name : {"fig13_phase_xi.gp", "fig13_phase_theta.gp", "fig14_phase_ell.gp"}) {
     EXPECT_NE(scripts.at(name).find("set xtics ('0' "), std::string::npos) << name;
     EXPECT_EQ(scripts.at(name).find("at the left edge"), std::string::npos) << name;
   }
-  EXPECT_NE(scripts.at("fig14_phase_ell.gp").find("ℓ_{/Symbol m}"), std::string::npos);
+  EXPECT_NE(scripts.at("fig14_phase_ell.gp").find("ℓ_μ"), std::string::npos);
 
   // index.html: the header with N, the version and the sweep by a relative name; each figure names its paper figure
   const std::string html = test::slurp(rd + "/index.html");
@@ -601,4 +602,48 @@ TEST(Report, FrictionColoursAreSequentialInLogMu) {
     last = green(c);
   }
   EXPECT_NE(friction_colour(10, 0.001, 10), " lc rgb '#fde725'");  // the yellow end is not used
+}
+
+// Print size: every figure says the width it is laid out for (3.4 in, one column, or 7 in, two
+// columns), and at that width every text prints at 7 pt or more. pngcairo draws a font of F pt
+// at 96/72 F px times its fontscale S, so a W px wide image printed P in wide shows it at
+// 96 F S P / W pt; the svg terminal draws 1 pt as 1 px, so it needs 4/3 of the png's scale.
+TEST(Report, EveryTextPrintsAtLeastSevenPointsAtTheWidthTheFigureIsLaidOutFor) {
+  std::string d;
+  ASSERT_NO_FATAL_FAILURE(report_with_valid_fits("report_print", "0.01,0.05", &d));
+  const std::string rd = d + "/report";
+  const auto scripts = gnuplot_scripts(rd);
+  ASSERT_GE(scripts.size(), 14u);
+  std::set<double> widths;
+  for (const auto& [name, gp] : scripts) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(gp, m, std::regex(R"(# Laid out to be printed ([0-9.]+) in wide)"))) << name;
+    const double inches = std::stod(m[1]);
+    EXPECT_TRUE(inches == 3.4 || inches == 7.0) << name << ": " << inches;
+    widths.insert(inches);
+    ASSERT_TRUE(std::regex_search(gp, m, std::regex(R"re(set terminal pngcairo size ([0-9]+),([0-9]+) enhanced font "Sans,([0-9.]+)" fontscale ([0-9.]+))re")))
+        << name;
+    const double W = std::stod(m[1]), base = std::stod(m[3]), S = std::stod(m[4]);
+    EXPECT_NEAR(S, W / (96 * inches), 1e-4) << name;
+    std::smatch sv;
+    ASSERT_TRUE(std::regex_search(gp, sv, std::regex(R"re(set terminal svg size ([0-9]+),([0-9]+) enhanced font "Sans,([0-9.]+)" fontscale ([0-9.]+))re")))
+        << name;
+    EXPECT_EQ(sv[1].str(), m[1].str()) << name;
+    EXPECT_NEAR(std::stod(sv[4]), S * 4 / 3, 1e-3) << name;
+    // the smallest font of the script: the terminal's and every `font ',N'` / `font "Face,N"`
+    double smallest = base;
+    const std::regex font(R"re(font ['"][^'",]*,([0-9.]+)['"])re");
+    for (auto it = std::sregex_iterator(gp.begin(), gp.end(), font); it != std::sregex_iterator(); ++it)
+      smallest = std::min(smallest, std::stod((*it)[1]));
+    EXPECT_EQ(gp.find("{/="), std::string::npos) << name << ": an enhanced-text size change the check does not read";
+    EXPECT_EQ(gp.find("{/*"), std::string::npos) << name << ": an enhanced-text size change the check does not read";
+    EXPECT_GE(96 * smallest * S * inches / W, 7.0 - 1e-4) << name << ": a font of " << smallest << " pt";
+    // the image is the size the script says
+    const std::string png = rd + "/" + name.substr(0, name.size() - 3) + ".png";
+    std::ifstream in(png, std::ios::binary);
+    unsigned char h[24] = {};
+    ASSERT_TRUE(in.read(reinterpret_cast<char*>(h), 24)) << png;
+    EXPECT_EQ(double((h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19]), W) << png;
+  }
+  EXPECT_EQ(widths.size(), 2u) << "both single- and double-column figures";
 }

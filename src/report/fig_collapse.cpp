@@ -18,10 +18,10 @@ void Report::fig17_collapse() {
   struct Panel {
     std::string key, ylabel, greek, box;  // box: the row's box-limited flag ("" for R_s)
   };
-  const std::vector<Panel> panels = {{"xi_mu", "{/Symbol x}_{/Symbol m} (d)", "{/Symbol a}", "box_limited"},
-                                     {"xi_half", "{/Symbol x}_{half} (d)", "{/Symbol a}", "xi_half_box_limited"},
-                                     {"xi_cross", "{/Symbol x}_{cross} (d)", "{/Symbol a}", "xi_cross_box_limited"},
-                                     {"theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "{/Symbol b}", "theta_box_limited"},
+  const std::vector<Panel> panels = {{"xi_mu", "ξ_μ (d)", "α", "box_limited"},
+                                     {"xi_half", "ξ_{half} (d)", "α", "xi_half_box_limited"},
+                                     {"xi_cross", "ξ_{cross} (d)", "α", "xi_cross_box_limited"},
+                                     {"theta_mu", "θ_μ (degrees)", "β", "theta_box_limited"},
                                      {"R_s", "R_s (d)", "a_R", ""}};
   auto x_of = [](const Point& p) { return p.row.mu_over_force; };
   bool any = false;
@@ -36,10 +36,26 @@ void Report::fig17_collapse() {
   }
   std::vector<std::string> files;
   std::string caption;
-  std::string body = "set multiplot layout 2,3 spacing 0.09,0.16\nset logscale xy\nset xlabel 'x = {/Symbol m} / F_{app} (dimensionless)'\n"
+  const int width = 1500, height = 1150;
+  std::string body = std::string(six_panels) + "set logscale xy\nset xlabel 'x = μ / F_{app} (dimensionless)'\n"
                      "set xrange [" + fmt(xlo / 1.4, 6) + ":" + fmt(xhi * 1.4, 6) + "]\nset xtics (" + log_tics(xlo / 1.4, xhi * 1.4) +
-                     ")\nset format y '%g'\nset key inside bottom left box opaque font ',8' samplen 2\n"
-                     "set autoscale yfix\nset offsets 0, 0, graph 0.06, graph 0.32\n";
+                     ")\nset format y '%g'\nunset key\nset autoscale yfix\nset offsets 0, 0, graph 0.2, graph 0.06\n";
+  // the legend of every series and symbol, drawn with the first panel
+  {
+    bool boxed = false, outside = false, fitted = false;
+    for (const auto& p : points_) {
+      outside = outside || !p.row.in_collapse_window.value_or(true);
+      for (const auto& pn : panels) boxed = boxed || (!pn.box.empty() && x_of(p) > 0 && row_num(p, pn.key) > 0 && row_flag(p, pn.box));
+    }
+    for (const auto& pn : panels) fitted = fitted || (c.fits.count(pn.key) && c.fits.at(pn.key).valid);
+    std::vector<LegendEntry> legend;
+    for (std::size_t k = 0; k < forces_.size(); ++k) legend.push_back({"pt 7 ps 1.2" + series_colour(k), false, "F_{app} = " + fmt(forces_[k])});
+    legend.push_back({"pt 6 ps 1.2 lc rgb 'black'", false, "open: not in the fit"});
+    if (outside) legend.push_back({"pt 1 ps 1.2 lc rgb 'black'", false, "+: F_{app} outside the window"});
+    if (boxed) legend.push_back({"pt 2 ps 1.6 lc rgb 'black'", false, "×: box-limited"});
+    if (fitted) legend.push_back({"lw 2 lc rgb 'black'", true, "fit against x"});
+    body += legend_across_top(legend, width, height, font_px(width, Print::double_column));
+  }
   for (const auto& pn : panels) {
     // per F_app block: x value in_x_fit box_limited outside_window
     const std::string pname = dat(f.name + "_" + pn.key + ".dat", "per F_app block: x " + pn.key + " used_in_fit box_limited outside_window",
@@ -61,35 +77,35 @@ void Report::fig17_collapse() {
     std::string items;
     for (std::size_t k = 0; k < forces_.size(); ++k) {
       const std::string lc = series_colour(k), idx = " index " + std::to_string(k);
-      items += std::string(items.empty() ? "" : ", ") + gq(pname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 7 ps 1.2" + lc + " t " +
-               gq("F_{app} = " + fmt(forces_[k])) + ", " + gq(pname) + idx + " u 1:($3 > 0 || $5 > 0 ? 1/0 : $2) w p pt 6 ps 1.2" + lc +
+      items += std::string(items.empty() ? "" : ", ") + gq(pname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 7 ps 1.2" + lc + " notitle, " +
+               gq(pname) + idx + " u 1:($3 > 0 || $5 > 0 ? 1/0 : $2) w p pt 6 ps 1.2" + lc +
                " notitle, " + gq(pname) + idx + " u 1:($5 > 0 ? $2 : 1/0) w p pt 1 ps 1.2" + lc + " notitle, " + gq(pname) + idx +
                " u 1:($4 > 0 ? $2 : 1/0) w p pt 2 ps 1.6" + lc + " notitle";
     }
     const auto it = c.fits.find(pn.key);
+    std::string label;
     if (it != c.fits.end() && it->second.valid) {
       const FitRecord& j = it->second;
       items += ", (x >= " + fmt(j.mu_lo, 9) + " && x <= " + fmt(j.mu_hi, 9) + " ? " + fmt(j.prefactor, 9) + "*x**(-" + fmt(j.exponent, 9) +
-               ") : 1/0) w l lw 2 lc rgb 'black' t " + gq("fit: " + pn.greek + " = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2));
+               ") : 1/0) w l lw 2 lc rgb 'black' notitle";
+      label = fit_labels({{pn.greek + " = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2), "black"}});
       caption += pn.key + " = C x^-a: a = " + fmt(j.exponent) + " +- " + fmt(j.exponent_error, 2) + " (bootstrap +- " +
                  fmt(j.bootstrap_error, 2) + "), " + std::to_string(j.points) + " points, x in [" + fmt(j.mu_lo) + ", " + fmt(j.mu_hi) +
                  "], scatter of ln " + pn.key + " " + fmt(c.scatter.count(pn.key) ? c.scatter.at(pn.key) : NAN, 2) + "; ";
     } else {
       caption += pn.key + ": no fit against x (" + (it == c.fits.end() ? std::string("no collapse record") : it->second.reason) + "); ";
     }
-    items += ", keyentry w p pt 6 ps 1.2 lc rgb 'black' t 'open: not in the fit', keyentry w p pt 1 ps 1.2 lc rgb 'black' t "
-             "'+: F_{app} outside the window'";
-    if (!pn.box.empty()) items += ", keyentry w p pt 2 ps 1.6 lc rgb 'black' t '×: box-limited'";
     double vlo = 1e300, vhi = 0;
     for (const auto& p : points_)
       if (const double v = row_num(p, pn.key); x_of(p) > 0 && v > 0) vlo = std::min(vlo, v), vhi = std::max(vhi, v);
     body += "set ylabel '" + pn.ylabel + "'\n";
-    body += vhi > 0 ? "set ytics (" + log_tics(vlo / 1.15, vhi * 1.15) + ")\nplot " + items + "\n"
-                    : "set label 1 'no points' at graph 0.4, graph 0.5\nplot [1e-3:10] [1:10] 1e-9 notitle\nunset label 1\n";
+    body += vhi > 0 ? "set ytics (" + log_tics(vlo / 1.15, vhi * 1.15) + ")\n" + label + "plot " + items + "\n"
+                    : "set label 1 'no points' at graph 0.4, graph 0.5\nplot [] [1:10] 1e-9 notitle\n";
+    body += "unset label\nunset arrow\n";
   }
   // the local exponents: x_mid exponent error, one block per quantity
-  const std::vector<std::pair<std::string, std::string>> local = {{"xi_mu", "{/Symbol x}_{/Symbol m}"}, {"xi_half", "{/Symbol x}_{half}"},
-                                                                  {"theta_mu", "{/Symbol q}_{/Symbol m}"}, {"R_s", "R_s"}};
+  const std::vector<std::pair<std::string, std::string>> local = {{"xi_mu", "ξ_μ"}, {"xi_half", "ξ_{half}"},
+                                                                  {"theta_mu", "θ_μ"}, {"R_s", "R_s"}};
   const std::string lname = dat(f.name + "_local.dat", "per quantity block (xi_mu, xi_half, theta_mu, R_s): x_mid exponent error", [&](std::ostream& o) {
     for (const auto& [k, name] : local) {
       o << "NaN NaN NaN\n";
@@ -106,16 +122,16 @@ void Report::fig17_collapse() {
   for (std::size_t k = 0; k < local.size(); ++k)
     items += std::string(items.empty() ? "" : ", ") + gq(lname) + " index " + std::to_string(k) + " u 1:2:3 w yerrorlines pt 7 ps 1" +
              series_colour(k) + " t " + gq(local[k].second);
-  body += "unset logscale y\nset ytics auto\nset ylabel 'local exponent -d ln y / d ln x (dimensionless)'\n"
-          "set key top right box opaque font ',8'\nset offsets 0, 0, graph 0.1, graph 0.1\n";
+  body += "unset logscale y\nset ytics auto\nset ylabel 'local exponent (dimensionless)'\n"
+          "set key top right horizontal maxcols 2 box opaque samplen 1\nset offsets 0, 0, graph 0.3, graph 0.1\n";
   body += n_local ? "plot " + items + ", 0 w l lc rgb '#999999' notitle\n"
-                  : "set label 1 'no two x values to compare' at graph 0.2, graph 0.5\nplot [1e-3:10] [-1:1] -10 notitle\nunset label 1\n";
+                  : "set label 1 'no two x values to compare' at graph 0.05, graph 0.5\nplot [] [-1:1] -10 notitle\nunset label 1\n";
   f.caption = "The estimators against x = mu / F_app (F_app measured), one colour per F_app. Filled: in the fit y = C x^-a over the "
               "points with F_app <= " + fmt(c.force_max) + " k d (summary.json fits.collapse; the same admission rules as the mu fits: "
               "calibrated, converged, not box-limited); open: left out; plus: F_app outside that window (flagged, not in these fits); "
               "crosses: box-limited. Each line spans the x window its fit used. Bottom right: the local exponents -d ln y / d ln x "
               "between neighbouring x values (local_exponents.csv), with errors from the scatter of ln y about the fit. " + caption;
-  render(f, 1500, 1150, body);
+  render(f, width, height, Print::double_column, body);
   use(f, files);
 }
 

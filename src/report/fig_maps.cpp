@@ -81,7 +81,7 @@ void Report::fig02_snapshots() {
                 "dilatation, u ~ 1/r^2, is one colour, so the shading shows where and how the response departs from it. Grey: r < r_min = " +
                 fmt(pick[0]->analysis().r_min) + " d, the source and its first layers, which would set the scale. F_app = " + fmt(F) +
                 ", lowest and highest friction of the sweep.";
-    render(f, 560 * int(pick.size()), 520, body);
+    render(f, 560 * int(pick.size()), 520, Print::double_column, body);
     use(f, files);
   }
 }
@@ -166,7 +166,7 @@ void Report::fig03_xy_maps() {
                               fmt(middle_lo) + " and " + fmt(middle_hi) + " d): the anisotropy ends between those panels)"
                         : "between them the friction nearest 0.05: no point's xi_mu lies between the two deepest layers)") +
                 "; each panel has its own colour scale, symmetric about zero (white): red above the box mean, blue below (stress positive in compression).";
-    render(f, 450 * int(layers.size()), 340 * int(rows.size()), body);
+    render(f, 450 * int(layers.size()), 340 * int(rows.size()), Print::double_column, body);
     use(f, files);
   }
 }
@@ -193,6 +193,7 @@ void Report::fig06_rho_z_maps() {
   const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
   double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
   double amax = 0;      // the one colour scale: the largest |r^2 sigma / F_app| beyond r_min over all panels
+  double reach = 0;     // the maps' largest rho or depth, for the tic spacing
   std::vector<std::map<double, std::map<double, double>>> grids;
   for (std::size_t k = 0; k < pick.size(); ++k) {
     const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
@@ -208,13 +209,26 @@ void Report::fig06_rho_z_maps() {
     if (k == 0 && !grid.empty() && grid.begin()->second.size() > 1) {
       const double zspan = grid.rbegin()->first - grid.begin()->first, rspan = 2 * grid.begin()->second.rbegin()->first;
       if (zspan > 0 && rspan > 0) aspect = std::clamp(zspan / rspan, 0.2, 2.0);
+      reach = std::max(zspan, 0.5 * rspan);
     }
     grids.push_back(std::move(grid));
   }
-  std::string body = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + "\nset size ratio -1\n" + diverging_palette +
-                     "unset key\nset autoscale fix\nset xlabel '{/Symbol r} (d)' offset 0,0.5\nset ylabel 'z (d)' offset 1,0\n"
-                     "set yrange [*:*] reverse\nset rmargin 10\nset cblabel 'r^2 " + zz_label_ + " / F_{app} (dimensionless)' font ',8' offset -0.5,0\n"
-                     "set cbtics font ',8'\n" + symmetric_cbrange(amax > 0 ? amax : 1);
+  // The panels placed by hand (px, then screen fractions): the y label and tics on the first
+  // column only, the x label and tics on the last row only, one colour bar for all at the right.
+  const int W = 1400;
+  const double line = 9 * 96.0 / 72 * png_scale(W, Print::double_column) * 1.2;  // a line of 9 pt text, px
+  const double left = 4.2 * line, right = 6.0 * line, gap = 0.8 * line, top = 0.3 * line, title_h = 1.5 * line, bottom = 2.8 * line;
+  const double pw = (W - left - right - (cols - 1) * gap) / cols, ph = pw * aspect;
+  const int H = int(std::ceil(top + rows * (title_h + ph) + (rows - 1) * 0.3 * line + bottom));
+  auto sx = [&](double px) { return fmt(px / W, 6); };
+  auto sy = [&](double px) { return fmt(1 - px / H, 6); };  // px from the top
+  std::string body = "set multiplot\nset size ratio -1\n" + std::string(diverging_palette) +
+                     "unset key\nset autoscale fix\nset yrange [*:*] reverse\n" +
+                     (reach > 25 ? "set xtics 20\nset ytics 10\n" : reach > 12 ? "set xtics 10\nset ytics 5\n" : "") +
+                     "set cblabel 'r^2 " + zz_label_ + " / F_{app} (dimensionless)'\n" + symmetric_cbrange(amax > 0 ? amax : 1) +
+                     "unset colorbox\n";
+  const std::string colour_bar = "set colorbox user origin screen " + sx(W - right + 0.9 * line) + ", screen " + sy(H - bottom) + " size screen " +
+                                 sx(0.9 * line) + ", screen " + fmt((H - bottom - top - title_h) / H, 6) + "\n";
   for (std::size_t k = 0; k < pick.size(); ++k) {
     const auto& grid = grids[k];
     const std::string name = f.name + "_" + std::to_string(k) + ".dat";
@@ -251,9 +265,17 @@ void Report::fig06_rho_z_maps() {
             }
         });
     files.push_back(over);
-    std::string title = label(*pick[k]);
-    if (a.xi_mu > 0) title += ", {/Symbol x}_{/Symbol m} = " + fmt(a.xi_mu, 3) + " d";
-    body += "set title " + gq(title) + " font ',9'\nplot " + gq(name) + " u 1:2:3 with image, " + gq(over) +
+    std::string title = "μ = " + fmt(pick[k]->mu);  // F_app is the caption's
+    if (a.xi_mu > 0) title += ", ξ_μ = " + fmt(a.xi_mu, 3) + " d";
+    const int r = int(k) / cols, c = int(k) % cols;
+    const double x0 = left + c * (pw + gap), y0 = top + r * (title_h + ph + 0.3 * line) + title_h;
+    const bool last_row = r == rows - 1 || int(k) + cols >= int(pick.size());
+    body += "set lmargin at screen " + sx(x0) + "\nset rmargin at screen " + sx(x0 + pw) + "\nset tmargin at screen " + sy(y0) +
+            "\nset bmargin at screen " + sy(y0 + ph) + "\n" +
+            (c == 0 ? "set ylabel 'z (d)'\nset format y '%g'\n" : "unset ylabel\nset format y ''\n") +
+            (last_row ? "set xlabel 'ρ (d)' offset 0,0.3\nset format x '%g'\n" : "unset xlabel\nset format x ''\n") +
+            (k + 1 == pick.size() ? colour_bar : std::string()) +
+            "set title " + gq(title) + " offset 0,-0.4\nplot " + gq(name) + " u 1:2:3 with image, " + gq(over) +
             " u 1:2 with lines lc rgb 'black' lw 1 dt 2\n";
   }
   const Point& p0 = *pick[0];
@@ -263,7 +285,7 @@ void Report::fig06_rho_z_maps() {
               " d = " + fmt(p0.analysis().r_min) + " d (" + plain(p0) + ") is masked (white; its dashed circle), and every panel shares "
               "one colour scale, symmetric about zero (red above the box mean, blue below), the largest |value| beyond r_min over "
               "the panels. Dashed: the arc at xi_mu and the rays at +-theta_mu, where the point has them." + profile_bin_text(p0);
-  render(f, 480 * cols, rows * (int(270 * aspect) + 110), body);
+  render(f, W, H, Print::double_column, body);
   use(f, files);
 }
 

@@ -82,7 +82,10 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
   const double ylo0 = *std::min_element(ys.begin(), ys.end()), yhi0 = *std::max_element(ys.begin(), ys.end());
   const double ypad = yhi0 > ylo0 ? std::max(1.15, std::pow(yhi0 / ylo0, 0.15)) : 1.5;
   const double ylo = ylo0 / ypad, yhi = yhi0 * ypad;
-  // markers as large as the closest neighbours allow (about 6 px per unit of point size, plot area about 540 x 400 px)
+  // markers as large as the closest neighbours allow (about 6 px per unit of point size before the
+  // terminal's point scale, plot area about 480 x 330 px)
+  const int width = 820, height = 700;
+  const double unit_px = 6 * 0.6 * png_scale(width, Print::single_column);
   auto min_gap = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -90,8 +93,8 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
     for (std::size_t k = 1; k < v.size(); ++k) g = std::min(g, std::log(v[k] / v[k - 1]));
     return g;
   };
-  const double px = std::min(540 * min_gap(xs) / std::log(xhi / xlo), 400 * min_gap(ys) / std::log(yhi / ylo));
-  const double ps = std::clamp(0.8 * px / 6, 0.8, 3.0);
+  const double px = std::min(480 * min_gap(xs) / std::log(xhi / xlo), 330 * min_gap(ys) / std::log(yhi / ylo));
+  const double ps = std::clamp(0.8 * px / unit_px, 0.5, 3.0);
   const std::string name = dat(f.name + ".dat", "mu (mu = 0 drawn at " + fmt(mu_floor_, 6) + ", left of the axis break) F_app " + column +
                                                     " twin_peak box_limited",
                                [&](std::ostream& o) {
@@ -114,11 +117,11 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
     }
   std::string ytics;  // F_app tics at the forces of the sweep
   for (double F2 : forces_) ytics += (ytics.empty() ? "'" : ", '") + fmt(F2) + "' " + fmt(F2, 9);
-  std::string body = "set logscale xy\nset xlabel '{/Symbol m} (dimensionless)'\nset ylabel 'F_{app} (k d)'\nset ytics (" + ytics + ")\n" +
+  std::string body = "set logscale xy\nset xlabel 'μ (dimensionless)'\nset ylabel 'F_{app} (k d)'\nset ytics (" + ytics + ")\n" +
                      std::string(viridis_palette) +
-                     "set cbrange [0:*]\nset rmargin 12\nset cblabel " + gq(title_text) + " offset 1.5,0\nset xrange [" + fmt(xlo, 9) + ":" + fmt(xhi, 9) + "]\nset yrange [" +
-                     fmt(ylo, 9) + ":" + fmt(yhi, 9) + "]\nunset mxtics\nset xtics (" + tics + ")\n"
-                     "set key outside top center horizontal box font ',9'\nset tmargin 6\n";
+                     "set cbrange [0:*]\nset cblabel " + gq(title_text) + "\nset xrange [" + fmt(xlo, 9) + ":" + fmt(xhi, 9) + "]\nset yrange [" +
+                     fmt(ylo, 9) + ":" + fmt(yhi, 9) + "]\nunset mxtics\nset xtics (" + tics + ")\n" +
+                     key_above;
   if (has_zero) {  // the break: a dotted line between the mu = 0 column and the rest, and // on both axes
     const double b = std::sqrt(mu_floor_ * mlo);
     body += "set arrow from " + fmt(b, 9) + ", graph 0 to " + fmt(b, 9) + ", graph 1 nohead dt 3 lc rgb 'gray50'\n";
@@ -132,24 +135,24 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
   // through their midpoints where there are two or more
   std::string plot;
   if (!boundary_.empty()) {
-    plot = gq(boundary_file_) + " u 1:2:3:4 w xerrorbars pt 7 ps 1 lw 2 lc rgb '#d55e00' t 'boundary: last {/Symbol x}_{/Symbol m} > 0 to first {/Symbol x}_{/Symbol m} = 0', ";
+    plot = gq(boundary_file_) + " u 1:2:3:4 w xerrorbars pt 7 ps 1 lw 2 lc rgb '#d55e00' t 'boundary', ";
     if (boundary_.size() > 1) plot += "'' u 1:2 w l lw 2 dt 2 lc rgb '#d55e00' notitle, ";
   }
   plot += gq(name) + " u 1:2:3 w p pt 5 ps " + pss + " lc palette notitle, '' u 1:($4 > 0 ? $2 : 1/0) w p pt 6 ps " + fmt(ps * 1.45, 3) +
-          " lw 1.5 lc rgb 'black' t 'twin-peak bottom profile'";
+          " lw 1.5 lc rgb 'black' t 'twin peak'";
   bool boxed = false;
   for (const auto& p : points_) boxed = boxed || row_flag(p, "box_limited");
   // a white cross outlined in black: visible on the darkest and the lightest fill
   if (shows_xi && boxed)
     plot += ", '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " + fmt(ps * 0.8, 3) + " lw 4 lc rgb 'black' notitle, '' u 1:($5 > 0 ? $2 : 1/0) w p pt 2 ps " +
             fmt(ps * 0.8, 3) + " lw 1.5 lc rgb 'white' notitle, keyentry w p pt 2 ps " + fmt(ps * 0.8, 3) +
-            " lw 1.5 lc rgb 'black' t '×: box-limited {/Symbol x}_{/Symbol m} (a lower bound)'";
+            " lw 1.5 lc rgb 'black' t 'box-limited ξ_μ'";
   // the boundary's fitted line mu_c = C F^s, drawn as F = (mu / C)^(1/s)
   const double slope = -boundary_fit_.exponent;
   const bool line = boundary_fit_.valid && std::fabs(slope) > 1e-3;
   if (line)
     plot += ", (x / " + fmt(boundary_fit_.prefactor, 9) + ")**(1.0 / " + fmt(slope, 9) + ") w l lw 1.5 dt 4 lc rgb 'gray20' t " +
-            gq("fit {/Symbol m}_c = C F_{app}^{s}, s = " + fmt(slope) + " ± " + fmt(boundary_fit_.exponent_error, 2));
+            gq("μ_c ∝ F_{app}^{s}, s = " + fmt(slope) + " ± " + fmt(boundary_fit_.exponent_error, 2));
   body += "plot " + plot;
   f.caption = "Phase diagram of " + plain_name + " over friction and F_app" +
               (has_zero ? " (mu = 0 in its own column, left of the axis break)" : std::string("")) +
@@ -167,7 +170,7 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
                     : std::isfinite(boundary_x_) ? " Too few brackets with a friction > 0 on both sides for the boundary's line "
                                                    "(three are needed); their mu_c / F_app has the geometric mean x_c = " + fmt(boundary_x_) + "."
                                                  : std::string(""));
-  render(f, 820, 640, body);
+  render(f, width, height, Print::single_column, body);
   use(f, {name, boundary_file_});
 }
 

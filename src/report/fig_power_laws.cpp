@@ -17,11 +17,11 @@ void Report::fig12_power_laws() {
   struct Panel {
     std::string key, symbol, ylabel, exponent, greek, box;  // box: the row's box-limited flag of this estimator
   };
-  const std::vector<Panel> panels = {{"xi_mu", "xi_mu", "{/Symbol x}_{/Symbol m} (d)", "alpha", "{/Symbol a}", "box_limited"},
-                                     {"xi_half", "xi_half", "{/Symbol x}_{half} (d)", "alpha", "{/Symbol a}", "xi_half_box_limited"},
-                                     {"xi_cross", "xi_cross", "{/Symbol x}_{cross} (d)", "alpha", "{/Symbol a}", "xi_cross_box_limited"},
-                                     {"theta_mu", "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)", "beta", "{/Symbol b}", "theta_box_limited"},
-                                     {"theta_first", "theta_first", "{/Symbol q}_{first} (degrees)", "beta", "{/Symbol b}", "theta_box_limited"}};
+  const std::vector<Panel> panels = {{"xi_mu", "xi_mu", "ξ_μ (d)", "alpha", "α", "box_limited"},
+                                     {"xi_half", "xi_half", "ξ_{half} (d)", "alpha", "α", "xi_half_box_limited"},
+                                     {"xi_cross", "xi_cross", "ξ_{cross} (d)", "alpha", "α", "xi_cross_box_limited"},
+                                     {"theta_mu", "theta_mu", "θ_μ (degrees)", "beta", "β", "theta_box_limited"},
+                                     {"theta_first", "theta_first", "θ_{first} (degrees)", "beta", "β", "theta_box_limited"}};
   const auto& per = summary_.per_force;
   const auto& rules = summary_.rules;
   // the fit KEY of a set of fits (none: not valid)
@@ -50,10 +50,8 @@ void Report::fig12_power_laws() {
     return sym + " = " + fmt(j.exponent) + " +- " + fmt(j.exponent_error, 2) + " (bootstrap +- " + fmt(j.bootstrap_error, 2) + "), " +
            std::to_string(j.points) + " points, mu in [" + fmt(j.mu_lo) + ", " + fmt(j.mu_hi) + "]";
   };
-  // the key's text of a fit: the exponent with its standard error, and the window
-  auto fit_key = [](const FitRecord& j, const std::string& greek) {
-    return greek + " = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2) + ", {/Symbol m} ∈ [" + fmt(j.mu_lo) + ", " + fmt(j.mu_hi) + "]";
-  };
+  // a fit's label in its panel: the exponent with its standard error (the window is the caption's)
+  auto fit_key = [](const FitRecord& j, const std::string& greek) { return greek + " = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2); };
   // the frictions drawn (mu > 0 and some panel's value > 0), for an x range about the data
   double mlo = 1e300, mhi = 0;
   for (const auto& p : points_) {
@@ -76,11 +74,12 @@ void Report::fig12_power_laws() {
     return lname;
   };
   // log axes spanning less than a decade get tics at 1-2-5 steps, not just at the decades
-  std::string body = "set multiplot layout 2,3 spacing 0.09,0.16\nset logscale xy\nset xlabel '{/Symbol m} (dimensionless)'\n" + xrange +
-                     "set xtics (" + log_tics(mlo / 1.4, mhi * 1.4) + ")\nset format y '%g'\n" +
-                     "set key inside bottom left box opaque font ',8' samplen 2\nset autoscale yfix\n"
-                     "set offsets 0, 0, graph 0.06, graph 0.32\n",  // room below the data, falling with mu, for the boxed key
+  const int width = 1500, height = 1150;
+  std::string body = std::string(six_panels) + "set logscale xy\nset xlabel 'μ (dimensionless)'\n" + xrange +
+                     "set xtics (" + log_tics(mlo / 1.4, mhi * 1.4) + ")\nset format y '%g'\nunset key\n" +
+                     "set autoscale yfix\nset offsets 0, 0, graph 0.3, graph 0.06\n",  // room above the data, falling with mu, for the fits' labels
               ftext;
+  bool first = true;
   for (const auto& pn : panels) {
     // points: mu value used-in-fit box-limited, one block per F_app; fit lines over their windows, one block per valid fit
     const std::string pname = dat(f.name + "_" + pn.key + ".dat", "per F_app block: mu " + pn.key + " used_in_fit box_limited (mu > 0, value > 0)",
@@ -101,42 +100,55 @@ void Report::fig12_power_laws() {
                                   });
     files.push_back(pname);
     std::string items;
+    std::vector<std::pair<std::string, std::string>> labels;
     int drawn = 0;
-    bool boxed = false;
     for (std::size_t k = 0; k < forces_.size() && k < per.size(); ++k) {
       const std::string lc = series_colour(k), idx = " index " + std::to_string(k);
       const FitRecord j = fit_of(per[k].fits, pn.key);
       if (!j.valid) ftext += pn.symbol + ", F_app = " + fmt(forces_[k]) + ": no fit (" + (j.reason.empty() ? std::string("?") : j.reason) + "); ";
       bool has_points = false;
-      for (const Point* p : at_force(forces_[k]))
-        if (p->mu > 0 && value_of(p->row, pn.key) > 0) {
-          has_points = true;
-          boxed = boxed || (!pn.box.empty() && row_flag(*p, pn.box));
-        }
+      for (const Point* p : at_force(forces_[k])) has_points = has_points || (p->mu > 0 && value_of(p->row, pn.key) > 0);
       if (!has_points) continue;
-      items += std::string(items.empty() ? "" : ", ") + gq(pname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 7 ps 1.2" + lc + " t " +
-               gq("F_{app} = " + fmt(forces_[k])) + ", " + gq(pname) + idx + " u 1:($3 > 0 ? 1/0 : $2) w p pt 6 ps 1.2" + lc + " notitle, " +
+      items += std::string(items.empty() ? "" : ", ") + gq(pname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 7 ps 1.2" + lc + " notitle, " +
+               gq(pname) + idx + " u 1:($3 > 0 ? 1/0 : $2) w p pt 6 ps 1.2" + lc + " notitle, " +
                gq(pname) + idx + " u 1:($4 > 0 ? $2 : 1/0) w p pt 2 ps 1.6" + lc + " notitle";
       ++drawn;
       if (!j.valid) continue;
       const std::string lname = fit_line(f.name + "_" + pn.key + "_fit_" + std::to_string(k) + ".dat",
                                          "mu C mu^-" + pn.exponent + " over the fitted window; F_app = " + fmt(forces_[k]), j);
-      items += ", " + gq(lname) + " u 1:2 w l lw 2" + lc + " t " + gq("fit: " + fit_key(j, pn.greek));
+      items += ", " + gq(lname) + " u 1:2 w l lw 2" + lc + " notitle";
+      labels.push_back({fit_key(j, pn.greek), series_colours[k % n_series_colours]});
       ftext += pn.symbol + ", F_app = " + fmt(forces_[k]) + ": " + fit_text(j, pn.exponent) + "; ";
     }
     // an angle's fit over all F_app together (the caption's), drawn over its window
     if (const FitRecord j = fit_of(fits, pn.key + "_all"); pn.exponent == "beta" && drawn && j.valid) {
       const std::string lname = fit_line(f.name + "_" + pn.key + "_fit_all.dat", "mu C mu^-beta over the fitted window; every F_app together", j);
-      items += ", " + gq(lname) + " u 1:2 w l lw 2 dt 2 lc rgb 'black' t " + gq("fit, all F_{app}: " + fit_key(j, pn.greek));
+      items += ", " + gq(lname) + " u 1:2 w l lw 2 dt 2 lc rgb 'black' notitle";
+      labels.push_back({"all F_{app}: " + fit_key(j, pn.greek), "black"});
     }
-    items += ", keyentry w p pt 6 ps 1.2 lc rgb 'black' t 'open: not in the fit'";
-    if (boxed) items += ", keyentry w p pt 2 ps 1.6 lc rgb 'black' t '×: box-limited (a lower bound)'";
     double vlo = 1e300, vhi = 0;
     for (const auto& p : points_)
       if (const double v = p.mu > 0 ? value_of(p.row, pn.key) : 0.0; v > 0) vlo = std::min(vlo, v), vhi = std::max(vhi, v);
     body += "set ylabel '" + pn.ylabel + "'\n";
     if (vhi > 0) body += "set ytics (" + log_tics(vlo / 1.15, vhi * 1.15) + ")\n";
-    body += drawn ? "plot " + items + "\n" : "set label 1 'no points' at graph 0.4, graph 0.5\nplot [1e-3:10] [1:10] 1e-9 notitle\nunset label 1\n";
+    if (first) {  // the legend of every series and symbol of the figure, drawn with the first panel
+      bool boxed_anywhere = false, all_anywhere = false;
+      for (const auto& p : points_)
+        for (const auto& q : panels) boxed_anywhere = boxed_anywhere || (!q.box.empty() && p.mu > 0 && value_of(p.row, q.key) > 0 && row_flag(p, q.box));
+      for (const auto& q : panels)
+        all_anywhere = all_anywhere || (q.exponent == "beta" && fit_of(fits, q.key + "_all").valid);
+      std::vector<LegendEntry> legend;
+      for (std::size_t k = 0; k < forces_.size(); ++k) legend.push_back({"pt 7 ps 1.2" + series_colour(k), false, "F_{app} = " + fmt(forces_[k])});
+      legend.push_back({"pt 6 ps 1.2 lc rgb 'black'", false, "open: not in the fit"});
+      if (boxed_anywhere) legend.push_back({"pt 2 ps 1.6 lc rgb 'black'", false, "×: box-limited"});
+      legend.push_back({"lw 2 lc rgb 'gray40'", true, "fit, one F_{app}"});
+      if (all_anywhere) legend.push_back({"lw 2 dt 2 lc rgb 'black'", true, "fit, all F_{app}"});
+      body += legend_across_top(legend, width, height, font_px(width, Print::double_column));
+    }
+    body += fit_labels(labels);
+    body += drawn ? "plot " + items + "\n" : "set label 1 'no points' at graph 0.4, graph 0.5\nplot [] [1:10] 1e-9 notitle\n";
+    body += "unset label\nunset arrow\n";
+    first = false;
   }
   body += fig12_collapse(files, ftext);
   for (const char* k : {"xi_half_joint", "xi_cross_joint"})
@@ -146,10 +158,10 @@ void Report::fig12_power_laws() {
   f.caption = "Power laws xi ~ mu^-alpha and theta ~ mu^-beta for each estimator (least squares in log-log, standard errors from the fit "
               "and from " + std::to_string(rules.bootstrap_resamples) + " bootstrap resamples). Filled symbols: the points a fit "
               "used (converged, mu > 0, finite, not box-limited); open: left out; crosses: box-limited (xi at least " + box_limit_text(points_) +
-              ", a lower bound). Each line spans only the friction window its fit used; the key gives its exponent "
-              "with the standard error. A fit needs at least " + fmt(rules.min_points) + " points over a friction ratio of at least " +
+              ", a lower bound). Each line spans only the friction window its fit used; the label of its colour in the panel gives its exponent "
+              "with the standard error and window (black, dashed: the fit over every F_app together). A fit needs at least " + fmt(rules.min_points) + " points over a friction ratio of at least " +
               fmt(rules.min_mu_ratio) + ". " + collapse_caption_ + " " + ftext + "The paper: alpha = 0.5 +- 0.06, beta = 0.37 +- 0.07.";
-  render(f, 1500, 1150, body);
+  render(f, width, height, Print::double_column, body);
   use(f, files);
 }
 
@@ -180,8 +192,8 @@ std::string Report::fig12_collapse(std::vector<std::string>& files, std::string&
   }
   if (!std::isfinite(g)) {
     collapse_caption_ = "Bottom right: no collapse (it needs a valid joint fit of xi_mu or valid xi_mu fits at two F_app or more).";
-    return "set ylabel '{/Symbol x}_{/Symbol m} / F_{app}^{/Symbol g} (d (k d)^{-{/Symbol g}})'\nunset key\n"
-           "set label 1 'no collapse: no joint fit' at graph 0.2, graph 0.5\nplot [1e-3:10] [1:10] 1e-9 notitle\nunset label 1\n";
+    return "set ylabel 'ξ_μ / F_{app}^γ (d (k d)^{-γ})'\nunset key\n"
+           "set label 1 'no collapse: no joint fit' at graph 0.05, graph 0.5\nplot [] [1:10] 1e-9 notitle\nunset label 1\n";
   }
   const std::string cname = dat("fig12_power_laws_collapse.dat",
                                 "per F_app block: mu xi_mu/F_app^gamma box_limited (gamma = " + fmt(g, 6) + " from " + source + ")",
@@ -200,15 +212,16 @@ std::string Report::fig12_collapse(std::vector<std::string>& files, std::string&
   for (std::size_t k = 0; k < forces_.size(); ++k) {
     const std::string idx = " index " + std::to_string(k);
     items += std::string(items.empty() ? "" : ", ") + gq(cname) + idx + " u 1:($3 > 0 ? 1/0 : $2) w p pt 7 ps 1.2" + series_colour(k) +
-             " t " + gq("F_{app} = " + fmt(forces_[k])) + ", " + gq(cname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 2 ps 1.6" +
+             " notitle, " + gq(cname) + idx + " u 1:($3 > 0 ? $2 : 1/0) w p pt 2 ps 1.6" +
              series_colour(k) + " notitle";
   }
+  std::string label;
   if (j.valid) {
     const double lo = j.mu_lo, hi = j.mu_hi;
     items += ", (x >= " + fmt(lo, 9) + " && x <= " + fmt(hi, 9) + " ? " + fmt(j.prefactor, 9) + "*x**(-" + fmt(j.exponent, 9) +
-             ") : 1/0) w l lw 2 lc rgb 'black' t " + gq("joint fit: {/Symbol a} = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2));
+             ") : 1/0) w l lw 2 lc rgb 'black' notitle";
+    label = fit_labels({{"joint fit: α = " + fmt(j.exponent) + " ± " + fmt(j.exponent_error, 2), "black"}});
   }
-  items += ", keyentry w p pt 2 ps 1.6 lc rgb 'black' t '×: box-limited (a lower bound)'";
   const std::string gs = fmt(g, 3);
   collapse_caption_ = "Bottom right: the collapse xi_mu / F_app^gamma against mu of every F_app series, gamma = " + gs +
                       (std::isfinite(ge) ? " +- " + fmt(ge, 2) : std::string("")) + " from " + source + ".";
@@ -218,8 +231,8 @@ std::string Report::fig12_collapse(std::vector<std::string>& files, std::string&
       const double v = row_num(p, "xi_mu") / std::pow(p.force, g);
       vlo = std::min(vlo, v), vhi = std::max(vhi, v);
     }
-  return "set ylabel " + gq("{/Symbol x}_{/Symbol m} / F_{app}^{" + gs + "} (d (k d)^{-" + gs + "})") + "\n" +
-         (vhi > 0 ? "set ytics (" + log_tics(vlo / 1.15, vhi * 1.15) + ")\n" : std::string("")) + "plot " + items + "\n";
+  return "set ylabel " + gq("ξ_μ / F_{app}^{" + gs + "} (d (k d)^{-" + gs + "})") + "\n" +
+         (vhi > 0 ? "set ytics (" + log_tics(vlo / 1.15, vhi * 1.15) + ")\n" : std::string("")) + label + "plot " + items + "\nunset label\n";
 }
 
 }  // namespace greenpack::report_detail

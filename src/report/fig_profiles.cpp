@@ -15,53 +15,68 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
   if (pts.size() < 2) return missing(f, "needs at least two points (" + key_of + ")");
   std::vector<std::string> files;
   bool with_periodic = false;  // some point has the periodic dilatation reference
-  // the key outside the frame, on the right, so that no curve is hidden
-  std::string body = "set xlabel '{/Symbol r} (d)'\nset ylabel '" + (per_force ? "(" + zz_label_ + ") / F_{app} (1/d^2)" : zz_label_ + " (k/d)") +
-                     "'\nset key outside right top box opaque spacing 1.2\nset xzeroaxis lt 0\nset autoscale xfix\nplot ";
+  std::vector<CsvTable> tables;
+  std::vector<bool> periodic;  // the point has the parameter-free periodic dilatation reference (NaN otherwise)
+  double top = 0;              // the largest |value| drawn, for the axis' power of ten
+  double rho_max = 0;
+  for (const Point* p : pts) {
+    tables.push_back(read_csv((p->dir / "analysis" / "bottom_references.csv").string()));
+    const CsvTable& t = tables.back();
+    bool has = std::find(t.names.begin(), t.names.end(), "dilatation_reference") != t.names.end();
+    if (has) {
+      bool any = false;
+      for (double v : t["dilatation_reference"]) any = any || std::isfinite(v);
+      has = any;
+    }
+    periodic.push_back(has);
+    with_periodic = with_periodic || (with_boussinesq && has);
+    const double over = per_force ? p->force : 1.0;
+    for (double r : t["rho"]) rho_max = std::max(rho_max, r);
+    for (const char* c : {"sigma_zz", "boussinesq"})
+      if (c == std::string("sigma_zz") || with_boussinesq)
+        for (double v : t[c])
+          if (std::isfinite(v)) top = std::max(top, std::fabs(v / over));
+  }
+  const DecadeScale ys = decade_scale(top);
+    std::string body = "set xlabel 'ρ (d)'\nset ylabel '" +
+                     (per_force ? "(" + zz_label_ + ") / F_{app} (" + ys.text + "1/d^2)" : zz_label_ + " (" + ys.text + "k/d)") +
+                     "'\n" + key_above + "set xzeroaxis lt 0\nset autoscale xfix\n" + (rho_max > 12 ? "set xtics 5\n" : "") + "plot ";
   // a friction series in the sequential log-mu colours, an F_app series in the distinct ones
   double mu_lo = 1e300, mu_hi = 0;
   for (const Point* p : pts)
     if (p->mu > 0) mu_lo = std::min(mu_lo, p->mu), mu_hi = std::max(mu_hi, p->mu);
   auto colour = [&](std::size_t k) { return key_of == "mu" ? friction_colour(pts[k]->mu, mu_lo, mu_hi) : series_colour(k); };
   for (std::size_t k = 0; k < pts.size(); ++k) {
-    const CsvTable t = read_csv((pts[k]->dir / "analysis" / "bottom_references.csv").string());
-    // the parameter-free periodic dilatation reference, where the analysis has it (NaN otherwise)
-    bool periodic = std::find(t.names.begin(), t.names.end(), "dilatation_reference") != t.names.end();
-    if (periodic) {
-      bool any = false;
-      for (double v : t["dilatation_reference"]) any = any || std::isfinite(v);
-      periodic = any;
-    }
-    with_periodic = with_periodic || (with_boussinesq && periodic);
+    const CsvTable& t = tables[k];
     const std::string name = f.name + "_" + std::to_string(k) + ".dat";
     dat(name, "rho sigma_zz boussinesq(F_app) dilatation_reference (periodic, parameter-free; NaN: none) at the bottom layer; " +
                   plain(*pts[k]), [&](std::ostream& o) {
       for (std::size_t i = 0; i < t.rows(); ++i)
         o << t["rho"][i] << " " << t["sigma_zz"][i] << " " << t["boussinesq"][i] << " "
-          << (periodic ? nan_or(t["dilatation_reference"][i]) : std::string("NaN")) << "\n";
+          << (periodic[k] ? nan_or(t["dilatation_reference"][i]) : std::string("NaN")) << "\n";
     });
     files.push_back(name);
-    const std::string title = key_of == "mu" ? "{/Symbol m} = " + fmt(pts[k]->mu) : "F_{app} = " + fmt(pts[k]->force);
-    const std::string y = per_force ? "($2 / " + fmt(pts[k]->force, 9) + ")" : "2", yb = per_force ? "($3 / " + fmt(pts[k]->force, 9) + ")" : "3";
+    const std::string title = key_of == "mu" ? "μ = " + fmt(pts[k]->mu) : "F_{app} = " + fmt(pts[k]->force);
+    const std::string over = fmt((per_force ? pts[k]->force : 1.0) * ys.factor, 9);
+    auto col = [&](int c) { return "($" + std::to_string(c) + " / " + over + ")"; };
     const bool twin = pts[k]->row.twin_peak();
-    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:" + y + " w l lw 2" + colour(k) + " t " +
+    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:" + col(2) + " w l lw 2" + colour(k) + " t " +
             gq(title + (per_force ? (twin ? ", twin peak" : ", single peak") : ""));
     if (with_boussinesq) {
-      const std::string yd = per_force ? "($4 / " + fmt(pts[k]->force, 9) + ")" : "4";
-      body += ", " + gq(name) + " u 1:" + yb + " w l lw 1.5 dt 2" + colour(k) + " notitle";
-      if (periodic) body += ", " + gq(name) + " u 1:" + yd + " w l lw 1.5 dt 4" + colour(k) + " notitle";
+      body += ", " + gq(name) + " u 1:" + col(3) + " w l lw 1.5 dt 2" + colour(k) + " notitle";
+      if (periodic[k]) body += ", " + gq(name) + " u 1:" + col(4) + " w l lw 1.5 dt 4" + colour(k) + " notitle";
     }
   }
   if (with_boussinesq)
-    body += ", \\\n     keyentry w l lw 2 lc rgb 'gray40' t 'solid: simulation', keyentry w l lw 1.5 dt 2 lc rgb 'gray40' t 'dashed: Boussinesq'" +
-            std::string(with_periodic ? ", keyentry w l lw 1.5 dt 4 lc rgb 'gray40' t 'dash-dotted: dilatation reference'" : "");
+    body += ", \\\n     keyentry w l lw 2 lc rgb 'gray40' t 'simulation', keyentry w l lw 1.5 dt 2 lc rgb 'gray40' t 'Boussinesq'" +
+            std::string(with_periodic ? ", keyentry w l lw 1.5 dt 4 lc rgb 'gray40' t 'dilatation ref.'" : "");
   f.caption = caption +
               (with_periodic ? " Dash-dotted: the parameter-free periodic dilatation reference (a centre of dilatation in the periodic "
                                "isotropic-elastic box, its strength from the measured F_hemi(R) R and G of the lattice, zero mean like "
                                "the data it is compared with; no fitted amplitude)."
                              : std::string("")) +
               profile_bin_text(*pts[0]);
-  render(f, 760, 520, body);
+  render(f, 760, 640, Print::single_column, body);
   use(f, files);
 }
 
@@ -162,9 +177,9 @@ void Report::fig08_fwhm() {
         (w.dilatation ? dilatation : boussinesq)++;
       }
     const double mpad = mhi > mlo ? std::pow(mhi / mlo, 0.08) : 1.5, ypad = 0.08 * std::max(yhi - ylo, 0.2);
-    std::string body = "set logscale x\nset xlabel '{/Symbol m} (dimensionless)'\n"
-                       "set ylabel '{/Symbol D} / {/Symbol D}_{ref} (dimensionless)'\n"
-                       "set key outside right top box\nset xrange [" + fmt(mlo / mpad, 6) + ":" + fmt(mhi * mpad, 6) + "]\nset xtics (" +
+    std::string body = std::string("set logscale x\nset xlabel 'μ (dimensionless)'\n"
+                       "set ylabel 'Δ / Δ_{ref} (dimensionless)'\n") +
+                       key_above + "set xrange [" + fmt(mlo / mpad, 6) + ":" + fmt(mhi * mpad, 6) + "]\nset xtics (" +
                        log_tics(mlo / mpad, mhi * mpad) + ")\nset yrange [" + fmt(ylo - ypad, 6) + ":" + fmt(yhi + ypad, 6) + "]\n"
                        "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 3 lc rgb 'gray40'\nplot ";
     int k = 0;
@@ -176,8 +191,8 @@ void Report::fig08_fwhm() {
               " notitle, " + gq(name) + idx + " u 1:($4 > 0 ? $3 : 1/0) w p pt 6 ps 1.4 lw 1.5" + series_colour(k) + " notitle";
       ++k;
     }
-    body += ", \\\n     keyentry w p pt 7 ps 1.2 lc rgb 'gray30' t 'filled: over {/Symbol D}_B (Boussinesq fits better)', "
-            "keyentry w p pt 6 ps 1.4 lw 1.5 lc rgb 'gray30' t 'open: over {/Symbol D}_D (dilatation fits better)'";
+    body += ", \\\n     keyentry w p pt 7 ps 1.2 lc rgb 'gray30' t 'filled: over Δ_B', "
+            "keyentry w p pt 6 ps 1.4 lw 1.5 lc rgb 'gray30' t 'open: over Δ_D'";
     f.caption = "The full width at half height Delta of the single-peak bottom profiles over the width of the reference that fits the "
                 "profile better (the smaller relative L2 error of a one-amplitude fit, run.json analysis.better_reference): filled, "
                 "Boussinesq, Delta_B = 2z sqrt(2^{2/5} - 1) = 1.1305 z (the paper prints 1.113 z); open, the centre of dilatation, "
@@ -185,7 +200,7 @@ void Report::fig08_fwhm() {
                 std::to_string(boussinesq) + " point(s) over Delta_B, " + std::to_string(dilatation) + " over Delta_D. The .dat file "
                 "keeps Delta/Delta_B beside each." +
                 (frictionless.empty() ? std::string("") : " Not drawn, on no log axis: mu = 0, " + point_list(frictionless) + ".");
-    render(f, 820, 520, body);
+    render(f, 760, 640, Print::single_column, body);
     use(f, {name});
   }
 }

@@ -50,16 +50,16 @@ void Report::fig09_angular_scan() {
   std::string marks = "set arrow from 0,graph 0 to 0,graph 1 nohead dt 2 lc rgb 'black' front\n";
   if (a.xi_mu > 0)
     marks += "set arrow from graph 0, first " + fmt(a.xi_mu, 6) + " to graph 1, first " + fmt(a.xi_mu, 6) + " nohead lw 2 lc rgb '#009e73' front\n"
-             "set label " + gq("{/Symbol x}_{/Symbol m} = " + fmt(a.xi_mu, 3) + " d") + " at graph 0.02, first " + fmt(a.xi_mu, 6) +
-             " offset 0,0.6 front tc rgb '#009e73' font ',9'\n";
+             "set label " + gq("ξ_μ = " + fmt(a.xi_mu, 3) + " d") + " at graph 0.02, first " + fmt(a.xi_mu, 6) +
+             " offset 0,0.6 front tc rgb '#009e73'\n";
   const std::string body = std::string(diverging_palette) + symmetric_cbrange(1) + "set autoscale fix\n"
-                           "set xlabel '{/Symbol q} (degrees, signed by x)'\nset ylabel 'r (d)'\n"
-                           "set rmargin 12\nset cblabel '" + zz_label_ + " / max_{/Symbol q} |" + zz_label_ + "| of its layer (dimensionless)'\n"
-                           "set title " + gq(label(*scan)) + "\nset key bottom left font ',8' opaque box\n" + marks +
+                           "set xlabel 'θ (degrees, signed by x)'\nset ylabel 'r (d)'\n"
+                           "set xtics 30\nset cblabel 'σ / max_θ |σ| (dimensionless)'\n"
+                           "set title " + gq(label(*scan)) + "\n" + key_above + marks +
                            "plot " + gq(name) + " u 1:2:3 with image notitle, " +
-                           gq(peaks) + " u ($4 > 0 ? $2 : 1/0):1 w p pt 7 ps 0.6 lc rgb 'black' t '{/Symbol q}_{max}(r), anisotropic zone', " +
+                           gq(peaks) + " u ($4 > 0 ? $2 : 1/0):1 w p pt 7 ps 0.6 lc rgb 'black' t 'θ_{max}, zone', " +
                            gq(peaks) + " u ($4 > 0 ? $3 : 1/0):1 w p pt 7 ps 0.6 lc rgb 'black' notitle, " +
-                           gq(peaks) + " u ($4 > 0 ? 1/0 : $2):1 w p pt 6 ps 0.6 lc rgb '#555555' t '{/Symbol q}_{max}(r), other layers', " +
+                           gq(peaks) + " u ($4 > 0 ? 1/0 : $2):1 w p pt 6 ps 0.6 lc rgb '#555555' t 'θ_{max}, other', " +
                            gq(peaks) + " u ($4 > 0 ? 1/0 : $3):1 w p pt 6 ps 0.6 lc rgb '#555555' notitle";
   f.caption = zz_text_ + " at (r, theta) in " + fmt(setting(*scan, "shell_width")) + " d radial layers and " + fmt(setting(*scan, "angle_bin")) +
               " degree bins, each layer divided by its own largest |value| over theta, so that the direction of the largest stress shows at "
@@ -68,7 +68,7 @@ void Report::fig09_angular_scan() {
               "zone, open for the others; dashed: the isotropic direction theta = 0" +
               (a.xi_mu > 0 ? "; green: xi_mu = " + fmt(a.xi_mu) + " d, where the zone ends" : std::string("; the response is isotropic: no zone")) +
               ". " + plain(*scan) + ".";
-  render(f, 760, 560, body);
+  render(f, 760, 560, Print::single_column, body);
   use(f, {name, peaks});
 }
 
@@ -85,16 +85,20 @@ void Report::fig10_theta_profile() {
       for (std::size_t i = 0; i < t.rows(); ++i) o << t["theta"][i] << " " << t["sigma_zz"][i] << "\n";
     });
     const double tl = scan->analysis().theta_mu_left, tr = scan->analysis().theta_mu_right;
-    const std::string body = "set xlabel '{/Symbol q} (degrees)'\nset ylabel '" + zz_label_ + " (k/d)'\nset title " + gq(label(*scan)) + "\n"
+    double top = 0;
+    for (double v : t["sigma_zz"])
+      if (std::isfinite(v)) top = std::max(top, std::fabs(v));
+    const DecadeScale ys = decade_scale(top);
+    const std::string body = "set xlabel 'θ (degrees)'\nset xtics 30\nset ylabel '" + zz_label_ + " (" + ys.text + "k/d)'\nset title " + gq(label(*scan)) + "\n"
                              "set arrow from " + fmt(tl, 6) + ",graph 0 to " + fmt(tl, 6) + ",graph 1 nohead lc rgb 'red'\n"
                              "set arrow from " + fmt(tr, 6) + ",graph 0 to " + fmt(tr, 6) + ",graph 1 nohead lc rgb 'red'\n"
                              "set autoscale xfix\nset offsets 2, 2, graph 0.05, graph 0.05\n"
-                             "plot " + gq(name) + " u 1:2 w lp pt 7" + series_colour(0) + " notitle";
+                             "plot " + gq(name) + " u 1:($2 / " + fmt(ys.factor, 9) + ") w lp pt 7 ps 0.8" + series_colour(0) + " notitle";
     const auto& an = scan->analysis().detail;
     f.caption = "The angular profile averaged over the anisotropic zone (the layers " + fmt(an.value("zone_start", 0.0)) + " to " +
                 fmt(an.value("zone_end", 0.0)) + " d, in bins of " + fmt(setting(*scan, "angle_bin")) + " degrees); the peaks (red) at " + fmt(tl) + " and " +
                 fmt(tr) + " degrees give theta_mu = " + fmt(scan->analysis().theta_mu) + " degrees. " + plain(*scan) + ".";
-    render(f, 760, 520, body);
+    render(f, 760, 520, Print::single_column, body);
     use(f, {name});
   }
 }
@@ -155,8 +159,8 @@ void Report::fig11_xi() {
     const std::string yv = logy ? "" : "$1*$1*";
     // two panels on one r axis: the stresses (top), and D over the stress it is read against with
     // the tolerance band (bottom), so the reader sees where each xi is read off
-    std::string body = "set multiplot\nset style textbox opaque noborder\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
-                       "set key at screen 0.74, screen 0.93 left top box reverse Left\nset title " + gq(label(*xp)) + "\nset xrange [" +
+    std::string body = "set multiplot\nset style textbox opaque noborder\nset lmargin at screen 0.09\nset rmargin at screen 0.66\n"
+                       "set key at screen 0.68, screen 0.93 left top box reverse Left\nset title " + gq(label(*xp)) + "\nset xrange [" +
                        fmt(a.r_min, 6) + ":" + fmt(a.scan_limit, 6) + "]\nset tmargin at screen 0.93\nset bmargin at screen 0.50\n"
                        "set format x ''\n" +
                        (logy ? "set logscale y\nset format y '10^{%T}'\nset ylabel '" + zz_label_ + " (k/d)'\n"
@@ -168,27 +172,27 @@ void Report::fig11_xi() {
     };
     // a box-limited estimator is marked in its label (its value is a lower bound)
     auto boxed = [&](bool limited) { return limited ? std::string(" (box-limited)") : std::string(""); };
-    vline(xi, "lw 2 lc rgb 'black'", "{/Symbol x}_{/Symbol m}" + boxed(a.box_limited), 0.95);
-    vline(xh, "dt 2 lc rgb 'blue'", "{/Symbol x}_{half}" + boxed(a.xi_half_box_limited), 0.88);
-    vline(xc, "dt 4 lc rgb '#009e73'", "{/Symbol x}_{cross}" + boxed(a.xi_cross_box_limited), 0.81);
+    vline(xi, "lw 2 lc rgb 'black'", "ξ_μ" + boxed(a.box_limited), 0.95);
+    vline(xh, "dt 2 lc rgb 'blue'", "ξ_{half}" + boxed(a.xi_half_box_limited), 0.88);
+    vline(xc, "dt 4 lc rgb '#009e73'", "ξ_{cross}" + boxed(a.xi_cross_box_limited), 0.81);
     auto col = [&](int c, const std::string& cond) {
       return "1:(" + cond + (logy ? "$" + std::to_string(c) + " > 0" : "1") + " ? " + yv + "$" + std::to_string(c) + " : 1/0)";
     };
-    body += "plot " + gq(name) + " u " + col(2, "") + " w lp pt 7 lc rgb 'red' t '{/Symbol s}(r, {/Symbol q}_{/Symbol m} = " + fmt(th) + "°)', "
-            "'' u " + col(3, "") + " w lp pt 6 lc rgb 'black' t '{/Symbol s}(r, 0)', "
-            "'' u " + col(4, "") + " w l dt 3 lc rgb 'gray40' t '{/Symbol s}(r, {/Symbol q}_{max}(r))', "
+    body += "plot " + gq(name) + " u " + col(2, "") + " w lp pt 7 lc rgb 'red' t 'σ(r, θ_μ = " + fmt(th) + "°)', "
+            "'' u " + col(3, "") + " w lp pt 6 lc rgb 'black' t 'σ(r, 0)', "
+            "'' u " + col(4, "") + " w l dt 3 lc rgb 'gray40' t 'σ(r, θ_{max}(r))', "
             "'' u " + col(4, "$6 > 0 && ") + " w p pt 5 ps 0.7 lc rgb '#e69f00' t 'anisotropic zone'\n";
     body += "unset title\nunset logscale y\nunset label\nunset xzeroaxis\nset format x '%g'\nset format y '%g'\nset xlabel 'r (d)'\n"
-            "set ylabel 'D / {/Symbol s} (dimensionless)'\nset tmargin at screen 0.48\nset bmargin at screen 0.1\n"
-            "set key at screen 0.74, screen 0.48 left top box reverse Left\nset yrange [0:*]\n";
+            "set ylabel 'D / σ (dimensionless)'\nset tmargin at screen 0.48\nset bmargin at screen 0.1\n"
+            "set key at screen 0.68, screen 0.48 left top box reverse Left\nset yrange [0:*]\n";
     if (zone_max > 0)
       body += "set arrow from graph 0, first " + fmt(0.5 * zone_max, 6) + " to graph 1, first " + fmt(0.5 * zone_max, 6) +
               " nohead dt 2 lc rgb 'blue'\nset label 'half the zone maximum' at graph 0.98, first " + fmt(0.5 * zone_max, 6) +
               " right offset 0,0.6 font ',9' tc rgb 'blue'\n";
-    body += "plot " + gq(name) + " u 1:(0):8 w filledcurves fs transparent solid 0.25 noborder lc rgb '#e69f00' t 'tolerance / {/Symbol s}_{max}', "
-            "'' u 1:7 w lp pt 7 ps 0.8 lc rgb '#d55e00' t 'D / {/Symbol s}_{max}: {/Symbol x}_{/Symbol m}, {/Symbol x}_{half}', "
-            "'' u 1:10 w l dt 4 lw 1.5 lc rgb 'gray30' t 'tolerance_{/Symbol m} / {/Symbol s}_{/Symbol m}', "
-            "'' u 1:9 w lp pt 6 ps 0.8 dt 4 lc rgb '#009e73' t 'D_{/Symbol m} / {/Symbol s}_{/Symbol m}: {/Symbol x}_{cross}'\n";
+    body += "plot " + gq(name) + " u 1:(0):8 w filledcurves fs transparent solid 0.25 noborder lc rgb '#e69f00' t 'tolerance / σ_{max}', "
+            "'' u 1:7 w lp pt 7 ps 0.8 lc rgb '#d55e00' t 'D / σ_{max}: ξ_μ, ξ_{half}', "
+            "'' u 1:10 w l dt 4 lw 1.5 lc rgb 'gray30' t 'tolerance_μ / σ_μ', "
+            "'' u 1:9 w lp pt 6 ps 0.8 dt 4 lc rgb '#009e73' t 'D_μ / σ_μ: ξ_{cross}'\n";
     const std::string te = fmt(setting(*xp, "tolerance_errors")), tf = fmt(setting(*xp, "tolerance_fraction"));
     std::string notes;
     if (a.box_limited)
@@ -215,7 +219,7 @@ void Report::fig11_xi() {
                 (kind(*xp) == 0 ? " (the point with a finite xi_mu, not box-limited where the sweep has one, then friction nearest 0.05, then the largest F_app)"
                  : kind(*xp) == 1 ? " (no point of the sweep has a finite xi_mu: this one spans the domain)"
                                   : " (no point of the sweep is anisotropic: this one is isotropic)") + ".";
-    render(f, 900, 760, body);
+    render(f, 1100, 720, Print::double_column, body);
     use(f, {name});
   }
 }

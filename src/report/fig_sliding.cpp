@@ -29,9 +29,9 @@ void Report::fig15_xi_vs_sliding_radius() {
     struct Est {
       std::string key, box, ylabel;
     };
-    const std::vector<Est> ests = {{"xi_mu", "box_limited", "{/Symbol x}_{/Symbol m} (d)"},
-                                   {"xi_half", "xi_half_box_limited", "{/Symbol x}_{half} (d)"},
-                                   {"xi_cross", "xi_cross_box_limited", "{/Symbol x}_{cross} (d)"}};
+    const std::vector<Est> ests = {{"xi_mu", "box_limited", "ξ_μ (d)"},
+                                   {"xi_half", "xi_half_box_limited", "ξ_{half} (d)"},
+                                   {"xi_cross", "xi_cross_box_limited", "ξ_{cross} (d)"}};
     // a common scale for both axes; the scan limit drawn when every point shares one
     double top = 0, limit = std::nan("");
     bool one_limit = true;
@@ -91,17 +91,29 @@ void Report::fig15_xi_vs_sliding_radius() {
                                      o << "\n\n";
                                    }
                                  });
-    std::string body = "set multiplot layout 1,3\nset size square\nset xlabel 'R_s (d)'\nset key top left box opaque font ',8'\nset xrange [0:" +
+    const int width = 1500, height = 620;
+    std::string body = "set multiplot layout 1,3 margins 0.07,0.99,0.16,0.87 spacing 0.09\nset size square\nset xlabel 'R_s (d)'\nunset key\nset xrange [0:" +
                        fmt(top, 6) + "]\nset yrange [" + fmt(-0.025 * top, 6) + ":" + fmt(top, 6) + "]\n";  // xi = 0 whole above the axis
-    if (one_limit)
-      body += "set arrow 1 from graph 0, first " + fmt(limit, 6) + " to graph 1, first " + fmt(limit, 6) +
-              " nohead dt 3 lc rgb 'gray50'\nset label 1 'scan limit' at graph 0.02, first " + fmt(limit, 6) +
-              " left offset 0,0.6 font ',8' tc rgb 'gray40'\n";
+    const std::string limit_marks = one_limit ? "set arrow 1 from graph 0, first " + fmt(limit, 6) + " to graph 1, first " + fmt(limit, 6) +
+                                                    " nohead dt 3 lc rgb 'gray50'\nset label 1 'scan limit' at graph 0.02, first " + fmt(limit, 6) +
+                                                    " left offset 0,0.6 font ',8' tc rgb 'gray40'\n"
+                                              : std::string();
+    body += limit_marks;
     std::string symbols;
     for (std::size_t k = 0; k < forces_.size(); ++k) {
       bool any = false;
       for (const Point* p : drawn) any = any || p->force == forces_[k];
       if (any) symbols += (symbols.empty() ? "" : ", ") + std::string(pt_name[k % 6]) + " F_app = " + fmt(forces_[k]);
+    }
+    {  // the legend, drawn with the first panel
+      std::vector<LegendEntry> legend;
+      for (std::size_t k = 0; k < forces_.size(); ++k)
+        if (std::any_of(drawn.begin(), drawn.end(), [&](const Point* p) { return p->force == forces_[k]; }))
+          legend.push_back({"pt " + std::to_string(filled_pt[k % 6]) + " ps 1.4" + series_colour(k), false, "F_{app} = " + fmt(forces_[k])});
+      legend.push_back({"pt 6 ps 1.4 lc rgb 'black'", false, "open: box-limited"});
+      legend.push_back({"dt 2 lc rgb 'black'", true, "ξ = R_s"});
+      if (!frictionless.empty()) legend.push_back({"dt 4 lw 1.5 lc rgb 'gray35'", true, "μ = 0 (drawn apart)"});
+      body += legend_across_top(legend, width, height, font_px(width, Print::double_column));
     }
     for (std::size_t e = 0; e < ests.size(); ++e) {
       const std::string c = std::to_string(3 + 2 * e), b = std::to_string(4 + 2 * e);
@@ -112,25 +124,31 @@ void Report::fig15_xi_vs_sliding_radius() {
         if (!any) continue;
         const std::string lc = series_colour(k), idx = " index " + std::to_string(k);
         items += (items.empty() ? "" : ", ") + gq(name) + idx + " u 1:($" + b + " > 0 ? 1/0 : $" + c + ") w p pt " +
-                 std::to_string(filled_pt[k % 6]) + " ps 1.4" + lc + " t " + gq("F_{app} = " + fmt(forces_[k])) + ", " + gq(name) +
+                 std::to_string(filled_pt[k % 6]) + " ps 1.4" + lc + " notitle, " + gq(name) +
                  idx + " u 1:($" + b + " > 0 ? $" + c + " : 1/0) w p pt " + std::to_string(open_pt[k % 6]) + " ps 1.4" + lc + " notitle";
         const std::string lcol = std::to_string(10 + e);
         items += ", " + gq(name) + idx + " u 1:(strcol(" + lcol + ") eq '-' ? 1/0 : $" + c + "):(strcol(" + lcol +
                  ")) w labels left offset char 0.9,0.35 font ',7' tc rgb '" + series_colours[k % n_series_colours] + "' notitle";
       }
-      // the mu = 0 points' xi across the panel (a label per line, at its right end)
+      // the mu = 0 points' xi across the panel, labelled by their F_app at the right end; lines
+      // closer than 3 % of the axis share one label
       std::string zero;
-      int zk = 0;
+      std::vector<std::pair<double, std::string>> groups;  // xi, F_app list
       for (const Point* p : frictionless) {
         const double y = row_num(*p, ests[e].key);
         if (!std::isfinite(y)) continue;
-        zero += ", " + fmt(y, 6) + " w l dt 4 lw 1.5 lc rgb 'gray35' " + (zk++ ? std::string("notitle") : std::string("t '{/Symbol m} = 0 (drawn apart)'"));
-        body += "set label " + std::to_string(20 + zk) + " " + gq("{/Symbol m} = 0, F_{app} = " + fmt(p->force)) + " at graph 0.98, first " +
-                fmt(y, 6) + " right offset 0,0.5 font ',7' tc rgb 'gray35'\n";
+        zero += ", " + fmt(y, 6) + " w l dt 4 lw 1.5 lc rgb 'gray35' notitle";
+        if (!groups.empty() && std::fabs(groups.back().first - y) < 0.03 * top) groups.back().second += ", " + fmt(p->force);
+        else groups.push_back({y, fmt(p->force)});
       }
+      const int zk = int(groups.size());
+      for (int k = 0; k < zk; ++k)
+        body += "set label " + std::to_string(21 + k) + " " + gq("F_{app} = " + groups[k].second) + " at graph 0.98, first " + fmt(groups[k].first, 6) +
+                " right offset 0,-0.6 font ',7' tc rgb 'gray35'\n";
       body += "set ylabel '" + ests[e].ylabel + "'\nplot " + (items.empty() ? "" : items + ", ") +
-              "keyentry w p pt 6 ps 1.4 lc rgb 'black' t 'open: box-limited', x w l dt 2 lc rgb 'black' t '{/Symbol x} = R_s'" + zero + "\n";
+              "x w l dt 2 lc rgb 'black' notitle" + zero + "\n";
       for (int k = 1; k <= zk; ++k) body += "unset label " + std::to_string(20 + k) + "\n";
+      if (e == 0) body += "unset label\nunset arrow\n" + limit_marks;  // the legend drawn once
     }
     // what the numbers say: xi_mu / R_s over the points with a finite xi_mu > 0, not box-limited
     double rlo = 1e300, rhi = -1e300;
@@ -160,7 +178,7 @@ void Report::fig15_xi_vs_sliding_radius() {
                 "; of the points drawn, " + std::to_string(boxed) + " have xi_mu box-limited and " + std::to_string(isotropic) +
                 " are isotropic (xi_mu = 0)." + left_out;
     if (!frictionless.empty()) {
-      f.caption += " mu = 0 is drawn apart, each point's xi as a grey dash-dotted line across the panel: without friction every "
+      f.caption += " mu = 0 is drawn apart, each point's xi as a grey dash-dotted line across the panel, labelled with its F_app: without friction every "
                    "contact is free to slide, so its R_s measures the extent of the response, not how far friction lets contacts slide (";
       for (std::size_t k = 0; k < frictionless.size(); ++k) {
         const Point& p = *frictionless[k];
@@ -169,7 +187,7 @@ void Report::fig15_xi_vs_sliding_radius() {
       }
       f.caption += ").";
     }
-    render(f, 1500, 540, body);
+    render(f, width, height, Print::double_column, body);
     use(f, {name});
   }
 }
@@ -225,8 +243,8 @@ void Report::fig16_slid_fraction() {
     std::vector<std::string> files;
     // the source and its first layers, r < r_min, which the analysis leaves out: shaded
     const double r_min = (pts.empty() ? frictionless[0] : pts[0])->analysis().r_min;
-    std::string body = "set xlabel 'r (d)'\nset ylabel 'slid fraction of the contacts (dimensionless)'\nset key outside right top box font ',9'\nset yrange [-0.04:1.1]\n"
-                       "set ytics 0, 0.2, 1\nset xrange [0:*]\n";
+    std::string body = "set xlabel 'r (d)'\nset ylabel 'slid fraction of the contacts (dimensionless)'\n" + std::string(key_above) +
+                       "set yrange [-0.04:1.1]\nset ytics 0, 0.2, 1\nset xrange [0:*]\n";
     if (r_min > 0)
       body += "set object 1 rect from graph 0, graph 0 to first " + fmt(r_min, 6) + ", graph 1 fc rgb '#e8e8e8' fs solid noborder behind\n"
               "set label 1 'r < r_{min}' at first " + fmt(0.5 * r_min, 6) + ", graph 0.5 center rotate by 90 font ',9' tc rgb 'gray30'\n";
@@ -238,7 +256,7 @@ void Report::fig16_slid_fraction() {
                                      for (const auto& [r, q] : frac[&p]) o << r << " " << nan_or(q) << "\n";
                                    });
       files.push_back(name);
-      body += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb 'gray35' t '{/Symbol m} = 0 (drawn apart)', \\\n     ";
+      body += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb 'gray35' t 'μ = 0 (apart)', \\\n     ";
     }
     std::string per, marks, rs_marks;
     const std::string mname = f.name + "_xi.dat";
@@ -251,7 +269,7 @@ void Report::fig16_slid_fraction() {
                                    });
       files.push_back(name);
       body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:2 w lp pt 7 ps 0.5 lw 2" + series_colour(k) + " t " +
-              gq("{/Symbol m} = " + fmt(p.mu));
+              gq("μ = " + fmt(p.mu));
       // xi_mu on the curve: the fraction interpolated between the layers about it
       const double xi = row_num(p, "xi_mu");
       std::string xtext;
@@ -281,7 +299,7 @@ void Report::fig16_slid_fraction() {
       files.push_back(mname);
       body += ", \\\n     " + gq(mname) + " u 1:($3 > 0 ? 1/0 : $2):4 w p pt 7 ps 2.2 lc rgb variable notitle, " + gq(mname) +
               " u 1:($3 > 0 ? $2 : 1/0):4 w p pt 6 ps 2.2 lw 2 lc rgb variable notitle, keyentry w p pt 7 ps 2.2 lc rgb 'black' t "
-              "'{/Symbol x}_{/Symbol m}', keyentry w p pt 6 ps 2.2 lw 2 lc rgb 'black' t '{/Symbol x}_{/Symbol m}, box-limited'";
+              "'ξ_μ', keyentry w p pt 6 ps 2.2 lw 2 lc rgb 'black' t 'ξ_μ box-lim.'";
     }
     if (!rs_marks.empty()) {  // R_s of each curve along the top (it may lie beyond the scanned layers)
       const std::string rname = dat(f.name + "_R_s.dat", "R_s, curve colour 0xRRGGBB (points where something slid)", [&](std::ostream& o) { o << rs_marks; });
@@ -304,7 +322,7 @@ void Report::fig16_slid_fraction() {
                 (r_min > 0 ? " Shaded: r < r_min = " + fmt(r_min) + " d, the source and the layers next to it, which the analysis leaves out." : "") +
                 (others.empty() ? "" : " Not drawn at this F_app, no slid fraction in shells.csv (analysed before the sliding record): " +
                                            others + ".");
-    render(f, 900, 540, body);
+    render(f, 760, 760, Print::single_column, body);
     use(f, files);
   }
 }
@@ -343,10 +361,11 @@ void Report::fig18_mechanism() {
     all = std::move(six);
   }
   std::vector<std::string> files;
-  std::string left = "set xlabel 'r (d)'\nset ylabel '|{/Symbol D}F_t| r^3 / F_{app} (d^3)'\nset logscale y\nset key bottom right box opaque font ',8'\nplot ";
-  std::string right = "unset logscale y\nunset key\nset xlabel 'r (d)'\nset ylabel 'max |{/Symbol D}F_t| / (|F_n| {/Symbol m}) (dimensionless)'\n"
+  std::string left = "set xlabel 'r (d)'\nset ylabel '|ΔF_t| r^3 / F_{app} (d^3)'\nset logscale y\nunset key\nplot ";
+  std::string right = "unset logscale y\nunset key\nset xlabel 'r (d)'\nset ylabel 'max |ΔF_t| / (|F_n| μ) (dimensionless)'\n"
                       "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb 'black'\nplot ";
   std::string marks;
+  std::vector<LegendEntry> legend;
   for (std::size_t k = 0; k < all.size(); ++k) {
     const Series& s = all[k];
     const std::string name = dat(f.name + "_" + std::to_string(k) + ".dat", "r |dF_t| r^3/F_app max(|dF_t|/|F_n,initial|)/mu per layer; " + plain(*s.p),
@@ -354,19 +373,23 @@ void Report::fig18_mechanism() {
                                    for (std::size_t i = 0; i < s.r.size(); ++i) o << s.r[i] << " " << nan_or(s.scaled[i]) << " " << nan_or(s.ratio[i]) << "\n";
                                  });
     files.push_back(name);
-    const std::string t = gq(label(*s.p) + (std::isfinite(s.p->row.R_s) ? ", R_s = " + fmt(s.p->row.R_s) + " d" : ""));
-    left += std::string(k ? ", " : "") + gq(name) + " u 1:2 w lp pt 7 ps 0.4" + series_colour(k) + " t " + t;
+    left += std::string(k ? ", " : "") + gq(name) + " u 1:2 w lp pt 7 ps 0.4" + series_colour(k) + " notitle";
+    legend.push_back({"lw 2" + series_colour(k), true, label(*s.p) + (std::isfinite(s.p->row.R_s) ? ", R_s = " + fmt(s.p->row.R_s) + " d" : "")});
     right += std::string(k ? ", " : "") + gq(name) + " u 1:3 w lp pt 7 ps 0.4" + series_colour(k) + " notitle";
     if (std::isfinite(s.p->row.R_s))
       marks += "set arrow from " + fmt(s.p->row.R_s, 6) + ", graph 0 to " + fmt(s.p->row.R_s, 6) + ", graph 1 nohead dt 3" + series_colour(k) + "\n";
   }
-  const std::string body = "set multiplot layout 1,2\n" + marks + left + "\n" + right + "\nunset multiplot\n";
+  const int width = 1100, height = 600;
+  double below = 0;
+  const std::string key = legend_across_top(legend, width, height, font_px(width, Print::double_column), &below);
+  const std::string body = "set multiplot layout 1,2 margins 0.08,0.98,0.14," + fmt(1 - below / height, 4) + " spacing 0.1\n" + key + marks +
+                           left + "\nunset label\n" + right + "\nunset multiplot\n";
   f.caption = "Per radial layer (binned by the contacts' branch midpoints, as the slid fraction), over the contacts that existed before "
               "the perturbation. Left: their mean tangential-force change |dF_t| times r^3 / F_app, flat where the change falls as r^-3 "
               "(a centre of dilatation; a point force's would fall as r^-2). Right: the largest |dF_t| / |F_n,initial| of the layer in "
               "units of mu; a contact sliding from rest reaches 1 (dashed). Dotted: each point's R_s, the radius holding 90 % of the "
               "slid contacts. " + std::to_string(all.size()) + " point(s) with the contacts' force changes.";
-  render(f, 1100, 460, body);
+  render(f, width, height, Print::double_column, body);
   use(f, files);
 }
 

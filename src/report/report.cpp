@@ -54,10 +54,10 @@ Report::Report(const fs::path& root, SweepSummary summary, bool single_run)
     background.insert(st.is_object() ? st.value("background", std::string("subtract")) : std::string("subtract"));
   }
   if (background.size() == 1 && *background.begin() == "keep") {
-    zz_label_ = "{/Symbol s}_{zz}";
+    zz_label_ = "σ_{zz}";
     zz_text_ = "sigma_zz (the box mean kept: analysis.background = keep)";
   } else if (background.size() > 1) {
-    zz_label_ = "{/Symbol s}_{zz} (- <{/Symbol s}_{zz}> where subtracted)";
+    zz_label_ = "σ_{zz} (- <σ_{zz}> where subtracted)";
     zz_text_ = "sigma_zz (less its box mean <sigma_zz> at the points analysed with analysis.background = subtract)";
   }
   for (const auto& p : points_) forces_.push_back(p.force);
@@ -78,15 +78,30 @@ std::string Report::dat(const std::string& name, const std::string& header, cons
 }
 
 // writes NAME.gp (png and svg from the same commands) and runs gnuplot
-void Report::render(Figure& f, int width, int height, const std::string& body) {
+void Report::render(Figure& f, int width, int height, Print print, const std::string& body) {
   const std::string gp = f.name + ".gp";
+  // pngcairo draws 1 pt as 96/72 px, so a W px wide image printed P in wide shows a font of F pt
+  // at 96 F P / W pt: fontscale W / (96 P) makes that F. The svg terminal draws 1 pt as 1 px (its
+  // font-size is in the viewBox's units), so it takes 4/3 of that. Lines scale by the same
+  // factor times 2/3, so a width-1 line prints at 0.5 pt, and the png's points by 0.6 of it (the svg
+  // terminal has no point scale).
+  const double inches = print_inches(print);
+  const double png_scale = Report::png_scale(width, print), svg_scale = png_scale * 4.0 / 3.0;
+  char term[256];
   std::ostringstream o;
   o << "# greenpack report, Figure " << f.number << ": " << f.title << "\n"
+    << "# Laid out to be printed " << fmt(inches, 2) << " in wide (" << (print == Print::single_column ? "single" : "double")
+    << " column): at that width a font of F pt in this script prints at F pt.\n"
     << "# Made from the .dat files beside this script; edit and run `gnuplot " << gp << "` to restyle.\n"
-    << "do for [fmt in \"png svg\"] {\n"
-    << "  if (fmt eq \"png\") { set terminal pngcairo size " << width << "," << height << " enhanced font \"Sans,10\" } "
-    << "else { set terminal svg size " << width << "," << height << " enhanced font \"Sans,10\" background rgb \"white\" }\n"
-    << "  set output sprintf(\"" << f.name << ".%s\", fmt)\n"
+    << "do for [fmt in \"png svg\"] {\n";
+  std::snprintf(term, sizeof term,
+                "  if (fmt eq \"png\") { set terminal pngcairo size %d,%d enhanced font \"Sans,9\" fontscale %.6f linewidth %.4f pointscale %.4f } ",
+                width, height, png_scale, png_scale * 2.0 / 3.0, png_scale * 0.6);
+  o << term;
+  std::snprintf(term, sizeof term,
+                "else { set terminal svg size %d,%d enhanced font \"Sans,9\" fontscale %.6f linewidth %.4f background rgb \"white\" }\n",
+                width, height, svg_scale, png_scale * 2.0 / 3.0);
+  o << term << "  set output sprintf(\"" << f.name << ".%s\", fmt)\n"
     << "  reset\n" << body << "\n  unset multiplot\n  unset output\n}\n";
   write_file_atomically((out_ / gp).string(), [&](std::ostream& out) { out << o.str(); });
   // no shell: gnuplot runs with this argument vector in the report directory
@@ -272,12 +287,12 @@ ReportResult Report::build() {
   fig11_xi();
   fig12_power_laws();
   if (points_.size() >= 2) find_phase_boundary();  // the phase diagrams need two points; one run has none
-  fig13_14_phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "{/Symbol x}_{/Symbol m}/L (dimensionless)",
+  fig13_14_phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "ξ_μ/L (dimensionless)",
                  "xi_mu / L", true);
-  fig13_14_phase({13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""}, "theta_mu", "{/Symbol q}_{/Symbol m} (degrees)",
+  fig13_14_phase({13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""}, "theta_mu", "θ_μ (degrees)",
                  "theta_mu (degrees)", false);
   fig13_14_phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu",
-                 "ℓ_{/Symbol m} = ({/Symbol x}_{/Symbol m}/L) sin {/Symbol q}_{/Symbol m} (dimensionless)", "ell_mu", true);
+                 "ℓ_μ = (ξ_μ/L) sin θ_μ (dimensionless)", "ell_mu", true);
   fig15_xi_vs_sliding_radius();
   fig16_slid_fraction();
   fig17_collapse();

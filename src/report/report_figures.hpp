@@ -109,6 +109,38 @@ inline bool row_flag(const Point& p, const std::string& k) { return p.row.column
 // otherwise carry no number at all).
 std::string log_tics(double lo, double hi);
 
+// The key of a figure laid out for one column: above the frame, across it, so that it hides no
+// data and leaves the frame the column's width (gnuplot's key below the frame collides with the
+// x label at these font sizes).
+inline constexpr const char* key_above = "set key outside top center horizontal box opaque samplen 2\n";
+
+// A figure of 2 x 3 panels laid out for two columns: the panels below a key that they share
+// (legend_across_top) and no key of their own.
+inline constexpr const char* six_panels = "set multiplot layout 2,3 margins 0.075,0.985,0.085,0.9 spacing 0.08,0.11\n";
+// The legend of a multi-panel figure, across its top, laid out by hand (gnuplot's key cannot be
+// wider than one panel): each entry a sample, a point ("pt 7 ps 1.2 lc rgb '#...'") or a line
+// ("lw 2 dt 2 lc rgb '...'"), and its text. Returns the labels (tags 100 on) and arrows that draw
+// it; they are drawn with the next plot and should be unset after it (`unset label`, `unset arrow`).
+struct LegendEntry {
+  std::string sample;
+  bool line = false;
+  std::string text;  // gnuplot enhanced text
+};
+// BELOW, when given, receives the px from the figure's top to below the legend's last row.
+std::string legend_across_top(const std::vector<LegendEntry>& entries, int width_px, int height_px, double font_px, double* below = nullptr);
+// The fits of one panel (text, colour) as labels in its top right corner, where the falling data
+// leave room; a panel's plot is followed by `unset label`.
+std::string fit_labels(const std::vector<std::pair<std::string, std::string>>& fits);
+
+// A power of ten to divide a quantity by, so that its tick labels stay short at print size: 10^k,
+// k the decade of MAX_ABS, where that is outside 0.1 .. 999 (else 1); TEXT goes before the unit in
+// the axis label ("10^{-7} k/d").
+struct DecadeScale {
+  double factor = 1;
+  std::string text;
+};
+DecadeScale decade_scale(double max_abs);
+
 inline std::string nan_or(double v) { return std::isfinite(v) ? fmt(v, 9) : std::string("NaN"); }
 // one symbol per F_app (filled, open, its name), cycling beyond six forces
 inline constexpr int filled_pt[] = {7, 5, 9, 11, 13, 15}, open_pt[] = {6, 4, 8, 10, 12, 14};
@@ -213,14 +245,25 @@ class Report {
   }
   double fmax() const { return forces_.empty() ? 0 : forces_.back(); }
   // for gnuplot titles (enhanced text) and for plain text (captions, data headers, messages)
-  std::string label(const Point& p) const { return "{/Symbol m} = " + fmt(p.mu) + ", F_{app} = " + fmt(p.force); }
+  std::string label(const Point& p) const { return "μ = " + fmt(p.mu) + ", F_{app} = " + fmt(p.force); }
   std::string plain(const Point& p) const { return "mu = " + fmt(p.mu) + ", F_app = " + fmt(p.force); }
 
   // writes the data file NAME (a one-line # HEADER, then body) in the report directory; returns NAME
   std::string dat(const std::string& name, const std::string& header, const std::function<void(std::ostream&)>& body);
 
+  // The width a figure is laid out to be printed at: a journal's single column (3.4 in) or its
+  // double column (7 in). render scales the fonts (and lines) so that a font of F pt in the
+  // script prints at F pt at that width.
+  enum class Print { single_column, double_column };
+  static double print_inches(Print p) { return p == Print::single_column ? 3.4 : 7.0; }
+  // the png terminal's fontscale for a figure WIDTH px wide printed at P (render); its points are
+  // drawn 0.6 times that larger than gnuplot's default
+  static double png_scale(int width, Print p) { return width / (96.0 * print_inches(p)); }
+  // the px of the terminal's 9 pt font in such a figure
+  static double font_px(int width, Print p) { return 9 * 96.0 / 72 * png_scale(width, p); }
+
   // writes NAME.gp (png and svg from the same commands) and runs gnuplot
-  void render(Figure& f, int width, int height, const std::string& body);
+  void render(Figure& f, int width, int height, Print print, const std::string& body);
 
   fs::path root_, out_;
   SweepSummary summary_;
@@ -246,7 +289,7 @@ class Report {
   std::string collapse_caption_;
   // the response's name in labels (gnuplot) and captions: sigma_zz - <sigma_zz>, or sigma_zz where
   // every point was analysed with analysis.background = keep
-  std::string zz_label_ = "{/Symbol s}_{zz} - <{/Symbol s}_{zz}>", zz_text_ = "sigma_zz - <sigma_zz>";  // Fig. 12's sentence on its collapse panel (fig12_collapse)
+  std::string zz_label_ = "σ_{zz} - <σ_{zz}>", zz_text_ = "sigma_zz - <sigma_zz>";  // Fig. 12's sentence on its collapse panel (fig12_collapse)
 };
 
 }  // namespace greenpack::report_detail

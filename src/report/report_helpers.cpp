@@ -56,6 +56,67 @@ std::string config_text(const Point& p, const char* sect, const char* k) {
   return v.is_string() ? v.get<std::string>() : v.is_number() ? fmt(v.get<double>(), 6) : v.dump();
 }
 
+std::string fit_labels(const std::vector<std::pair<std::string, std::string>>& fits) {
+  std::string s;
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    s += "set label " + std::to_string(10 + i) + " " + gq(fits[i].first) + " at graph 0.97, graph " + fmt(0.93 - 0.1 * double(i), 3) +
+         " right front tc rgb '" + fits[i].second + "'\n";
+  return s;
+}
+
+std::string legend_across_top(const std::vector<LegendEntry>& entries, int width_px, int height_px, double font_px, double* below) {
+  // an entry's width from its visible characters (markup left out, a UTF-8 character counted once)
+  auto chars = [](const std::string& t) {
+    std::size_t n = 0;
+    for (char ch : t) {
+      const unsigned char c = static_cast<unsigned char>(ch);
+      n += !(c == '{' || c == '}' || c == '_' || c == '^' || (c & 0xc0) == 0x80);
+    }
+    return double(n);
+  };
+  const double em = font_px, sample = 2.0 * em, gap = 0.4 * em, spacing = 1.4 * em, usable = 0.96 * width_px;
+  std::vector<std::vector<std::size_t>> rows(1);
+  std::vector<double> row_width(1, 0.0);
+  auto width_of = [&](std::size_t k) { return sample + gap + 0.5 * em * chars(entries[k].text); };
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const double w = width_of(k) + (rows.back().empty() ? 0 : spacing);
+    if (!rows.back().empty() && row_width.back() + w > usable) {
+      rows.emplace_back();
+      row_width.push_back(0.0);
+    }
+    row_width.back() += width_of(k) + (rows.back().empty() ? 0 : spacing);
+    rows.back().push_back(k);
+  }
+  std::string s;
+  int tag = 100, arrow = 100;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const double y = 1 - (0.35 + 1.25 * double(r) + 0.5) * em / height_px;
+    double x = 0.5 * (width_px - row_width[r]);
+    for (std::size_t k : rows[r]) {
+      const LegendEntry& e = entries[k];
+      const std::string ys = fmt(y, 6);
+      if (e.line)
+        s += "set arrow " + std::to_string(arrow++) + " from screen " + fmt((x + 0.1 * em) / width_px, 6) + ", screen " + ys + " to screen " +
+             fmt((x + sample - 0.1 * em) / width_px, 6) + ", screen " + ys + " nohead " + e.sample + " front\n";
+      else
+        s += "set label " + std::to_string(tag++) + " '' at screen " + fmt((x + 0.5 * sample) / width_px, 6) + ", screen " + ys + " point " +
+             e.sample + " front\n";
+      s += "set label " + std::to_string(tag++) + " " + gq(e.text) + " at screen " + fmt((x + sample + gap) / width_px, 6) + ", screen " + ys +
+           " left front\n";
+      x += width_of(k) + spacing;
+    }
+  }
+  if (below) *below = (0.35 + 1.25 * double(rows.size()) + 0.3) * em;
+  return s;
+}
+
+DecadeScale decade_scale(double max_abs) {
+  if (!std::isfinite(max_abs) || max_abs <= 0) return {};
+  const int k = int(std::floor(std::log10(max_abs)));
+  if (k >= -1 && k <= 2) return {};
+  return {std::pow(10.0, k), "10^{" + std::to_string(k) + "} "};
+}
+
 std::string profile_bin_text(const Point& p) {
   const std::string b = config_text(p, "analysis", "profile_bin"), g = config_text(p, "cg", "spacing");
   if (b.empty()) return "";
