@@ -411,3 +411,41 @@ TEST(AnalysisRuns, FrictionlessIsTwinPeakAndHighFrictionSmallForceSinglePeak) {
   EXPECT_TRUE(k3["theta_mu"].is_null());
   EXPECT_FALSE(std::filesystem::exists(d + "/analysis"));
 }
+
+// The detector's systematics (analysis/xi_sensitivity.csv): xi read again with the tolerance
+// fraction and r_min changed. A twin-peak bump of relative height w(r) = 0.5 exp(-(r - 4)/3) on
+// a flat 1/r^2 profile has D / sigma(theta_max) = w / (1 + w), so the zone ends where that falls
+// to the tolerance fraction f: xi_mu(f) = 4 + 3 ln((1 - f) / (2 f)), 10.75 d at f = 0.05. r_min
+// moves none of it while the scan still starts inside the zone.
+TEST(Analysis, SensitivityRowsFollowTheToleranceAsTheFieldSaysAndRepeatTheResultAtTheChosenSettings) {
+  const Synthetic field([](double rho, double z, double, double) {
+    const double r = std::max(std::hypot(rho, z), 1.0);
+    const double theta = std::atan2(rho, z) * 180 / pi;
+    const double w = 0.5 * std::exp(-(r - 4) / 3);
+    return (1 + w * std::exp(-0.5 * std::pow((theta - 30) / 6.0, 2))) / (r * r);
+  });
+  const AnalysisResult r = field.analyze();
+  ASSERT_EQ(r.sensitivity.size(), 11u);  // five tolerances, six r_min offsets
+  int at_chosen = 0;
+  for (const SensitivityRow& s : r.sensitivity) {
+    if (s.tolerance_fraction == 0.05 && s.r_min_offset == 2) {
+      ++at_chosen;
+      EXPECT_EQ(s.xi_mu, r.xi_mu);
+      EXPECT_EQ(s.xi_half, r.xi_half);
+      EXPECT_EQ(s.xi_cross, r.xi_cross);
+      EXPECT_EQ(s.theta_mu, r.theta_mu);
+    }
+    if (s.r_min_offset == 2) {
+      const double f = s.tolerance_fraction;
+      EXPECT_NEAR(s.xi_mu, 4 + 3 * std::log((1 - f) / (2 * f)), 0.75) << "tolerance fraction " << f;
+    } else {
+      EXPECT_EQ(s.tolerance_fraction, 0.05);
+      EXPECT_NEAR(s.xi_mu, r.xi_mu, 0.5) << "r_min_offset " << s.r_min_offset;
+    }
+  }
+  EXPECT_EQ(at_chosen, 2);  // once in each series
+  std::printf("  xi_mu at f = 0.025 .. 0.1:");
+  for (const SensitivityRow& s : r.sensitivity)
+    if (s.r_min_offset == 2) std::printf(" %.2f", s.xi_mu);
+  std::printf("\n");
+}

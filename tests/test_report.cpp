@@ -64,6 +64,29 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
     EXPECT_GT(rows, 10u);
     EXPECT_NE(html.find("shaded by r^2 |u| / &lt;|u|&gt;"), std::string::npos);
   }
+  // Fig. 19: xi at Fig. 11's point read with the tolerance and r_min changed, the point's own xi_sensitivity.csv
+  {
+    EXPECT_NE(html.find("<h2>Figure 19:"), std::string::npos);
+    const std::string tol = test::slurp(d + "/report/fig19_sensitivity_tolerance.dat");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(tol, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << tol;
+    const CsvTable t = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/xi_sensitivity.csv");
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(tol);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#') {
+        std::istringstream l(line);
+        rows.emplace_back(std::istream_iterator<double>(l), std::istream_iterator<double>());
+      }
+    ASSERT_EQ(rows.size(), 5u) << tol;
+    const double factors[] = {0.5, 0.75, 1, 1.5, 2};
+    for (std::size_t k = 0; k < 5; ++k) {
+      ASSERT_EQ(rows[k].size(), 5u);
+      EXPECT_NEAR(rows[k][0], factors[k] * 0.05, 1e-12);
+      EXPECT_NEAR(rows[k][1], t["xi_mu"][k], 1e-6 * (1 + t["xi_mu"][k]));
+      EXPECT_NEAR(rows[k][3], t["xi_cross"][k], 1e-6 * (1 + t["xi_cross"][k]));
+    }
+  }
   // Fig. 3's middle row is chosen by where its xi_mu ends against the layers, and says so
   {
     const std::size_t a3 = html.find("<h2>Figure 3:");

@@ -78,6 +78,25 @@ AnalysisResult analyze_response(const AnalysisInput& in, const AnalysisParams& p
   const Zone zone = anisotropic_zone(scan, p, B, res);
   theta_mu_stage(scan, zone, p, B, res);
   crossover_estimators(scan, zone, p, B, res);
+  // the detector's settings varied about the chosen ones, on the same histograms: no second pass over the field
+  auto reread = [&](const AnalysisParams& q) {
+    AnalysisResult t;
+    const std::vector<ShellResult*> s = angular_scan(in, q, B, H, t);
+    const Zone z = anisotropic_zone(s, q, B, t);
+    theta_mu_stage(s, z, q, B, t);
+    crossover_estimators(s, z, q, B, t);
+    res.sensitivity.push_back({q.tolerance_fraction, q.r_min_offset, t.xi_mu, t.xi_half, t.xi_cross, t.theta_mu});
+  };
+  for (double f : {0.5, 0.75, 1.0, 1.5, 2.0}) {
+    AnalysisParams q = p;
+    q.tolerance_fraction = f * p.tolerance_fraction;
+    reread(q);
+  }
+  for (double dr : {-1.0, -0.5, 0.0, 1.0, 2.0, 3.0}) {
+    AnalysisParams q = p;
+    q.r_min_offset = p.r_min_offset + dr;
+    if (q.r_min_offset >= 0) reread(q);
+  }
   return res;
 }
 

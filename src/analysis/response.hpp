@@ -95,6 +95,13 @@ struct ShellResult {                  // one radial layer of the angular scan
   bool distinct_theta_mu = false;     // sigma(r, theta_mu) - sigma(r, 0) > tolerance_theta_mu
 };
 
+// The detector's systematics: xi and theta_mu read again from the same angular scan with the
+// tolerance fraction or r_min_offset changed (each row holds both settings it was read with).
+struct SensitivityRow {
+  double tolerance_fraction = 0, r_min_offset = 0;
+  double xi_mu = 0, xi_half = 0, xi_cross = 0, theta_mu = 0;
+};
+
 struct AnalysisResult {
   double background = 0;              // <sigma_zz> over the box
   double asymmetry = 0;               // rms(upper - lower) / rms(folded) over the (rho, z) map within the scan limit
@@ -130,6 +137,9 @@ struct AnalysisResult {
   ReferenceFit boussinesq, dilatation;
   std::string better_reference;       // "boussinesq" or "dilatation"
   double delta_b_over_z = 0;          // 2 sqrt(2^{2/5} - 1) = 1.1305
+  // the tolerance fraction at 0.5 to 2 times its setting, r_min_offset from 1 d below it to 3 d
+  // above (each row with the other settings as chosen; the rows at the chosen value equal the result's)
+  std::vector<SensitivityRow> sensitivity;
 };
 
 AnalysisResult analyze_response(const AnalysisInput& in, const AnalysisParams& params);

@@ -203,6 +203,14 @@ void write_scan_tables(AnalysisTables& t, const AnalysisResult& r, const Analysi
         "over the layer's nodes (NaN without a reference)", cols);
     csv("angular_profile_mean.csv", "angular profile averaged over the anisotropic zone (zeros if isotropic)",
         {{"theta", &r.angle_centres}, {"sigma_zz", &r.mean_angular_profile}});
+    std::vector<double> tf, ro, xm, xh, xc, tm;
+    for (const auto& q : r.sensitivity)
+      tf.push_back(q.tolerance_fraction), ro.push_back(q.r_min_offset), xm.push_back(q.xi_mu), xh.push_back(q.xi_half), xc.push_back(q.xi_cross),
+          tm.push_back(q.theta_mu);
+    csv("xi_sensitivity.csv", "xi_mu, xi_half, xi_cross and theta_mu read from the same angular scan with analysis.tolerance_fraction "
+                              "(0.5 to 2 times its setting) or analysis.r_min_offset (1 d below to 3 d above it) changed, the other "
+                              "settings as chosen (0: isotropic)",
+        {{"tolerance_fraction", &tf}, {"r_min_offset", &ro}, {"xi_mu", &xm}, {"xi_half", &xh}, {"xi_cross", &xc}, {"theta_mu", &tm}});
   }
 }
 

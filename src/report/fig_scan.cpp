@@ -103,25 +103,38 @@ void Report::fig10_theta_profile() {
   }
 }
 
-// Long because it is one figure: its data files, gnuplot script and caption together (the parts share their locals).
-void Report::fig11_xi() {
+namespace {
+int xi_kind(const Point& p) {  // 0 finite xi_mu, 1 spans the domain, 2 isotropic
+  const AnalysisRecord& a = p.analysis();
+  return !(a.xi_mu > 0) ? 2 : a.spans_domain ? 1 : 0;
+}
+}  // namespace
+
+// The point Figs. 11 and 19 read xi off: one with a finite xi_mu (anisotropic, not spanning the
+// domain), preferably not box-limited, then the friction nearest 0.05, then the largest F_app;
+// failing that, one that spans the domain, failing that an isotropic one.
+const Point* Report::xi_point() const {
   const double F = fmax();
-  Figure f{11, "fig11_xi", "stress along the direction theta_mu against the axis; xi_mu, xi_half, xi_cross", "", ""};
-  // a point with a finite xi_mu (anisotropic, not spanning the domain), preferably not box-limited,
-  // then the friction nearest 0.05, then the largest F_app; failing that, one that spans the domain,
-  // failing that an isotropic one
-  const Point* xp = nullptr;
-  auto kind = [](const Point& p) {  // 0 finite, 1 spans the domain, 2 isotropic
-    const AnalysisRecord& a = p.analysis();
-    return !(a.xi_mu > 0) ? 2 : a.spans_domain ? 1 : 0;
-  };
   auto rank = [&](const Point& p) {
     const double dmu = p.mu > 0 ? std::fabs(std::log(p.mu / 0.05)) : 1e100;
-    return std::make_tuple(kind(p), p.analysis().box_limited ? 1 : 0, dmu,
-                           F > 0 ? std::fabs(std::log(p.force / F)) : 0.0);
+    return std::make_tuple(xi_kind(p), p.analysis().box_limited ? 1 : 0, dmu, F > 0 ? std::fabs(std::log(p.force / F)) : 0.0);
   };
+  const Point* xp = nullptr;
   for (const auto& p : points_)
     if (!xp || rank(p) < rank(*xp)) xp = &p;
+  return xp;
+}
+
+std::string Report::xi_point_text(const Point& p) const {
+  return xi_kind(p) == 0   ? " (the point with a finite xi_mu, not box-limited where the sweep has one, then friction nearest 0.05, then the largest F_app)"
+         : xi_kind(p) == 1 ? " (no point of the sweep has a finite xi_mu: this one spans the domain)"
+                           : " (no point of the sweep is anisotropic: this one is isotropic)";
+}
+
+// Long because it is one figure: its data files, gnuplot script and caption together (the parts share their locals).
+void Report::fig11_xi() {
+  Figure f{11, "fig11_xi", "stress along the direction theta_mu against the axis; xi_mu, xi_half, xi_cross", "", ""};
+  const Point* xp = xi_point();
   const CsvTable t = xp ? read_csv((xp->dir / "analysis" / "shells.csv").string()) : CsvTable{};
   const bool has_mu_column = std::find(t.names.begin(), t.names.end(), "sigma_theta_mu") != t.names.end();
   if (!xp) {
@@ -215,13 +228,82 @@ void Report::fig11_xi() {
                 "fraction (shaded) -- xi_mu is where the points enter the band at the zone's outer end, xi_half where they cross half "
                 "their zone maximum (dashed) -- and D_mu / sigma_mu, D_mu = sigma(r, theta_mu) - sigma(r, 0), sigma_mu = sigma(r, theta_mu) "
                 "(green), with its own tolerance over sigma_mu (grey dash-dotted line), which it meets at xi_cross; layers where the stress divided "
-                "by is not positive are left out. " + plain(*xp) +
-                (kind(*xp) == 0 ? " (the point with a finite xi_mu, not box-limited where the sweep has one, then friction nearest 0.05, then the largest F_app)"
-                 : kind(*xp) == 1 ? " (no point of the sweep has a finite xi_mu: this one spans the domain)"
-                                  : " (no point of the sweep is anisotropic: this one is isotropic)") + ".";
+                "by is not positive are left out. " + plain(*xp) + xi_point_text(*xp) + ".";
     render(f, 1100, 720, Print::double_column, body);
     use(f, {name});
   }
+}
+
+}  // namespace greenpack::report_detail
+
+namespace greenpack::report_detail {
+
+// Fig. 19: the detector's systematics at Fig. 11's point: xi_mu, xi_half and xi_cross read from
+// the same angular scan with the tolerance fraction, or r_min, changed (analysis/xi_sensitivity.csv).
+void Report::fig19_sensitivity() {
+  Figure f{19, "fig19_sensitivity", "xi's sensitivity to the tolerance and to r_min (not in the paper)", "", ""};
+  const Point* xp = xi_point();
+  if (!xp) return missing(f, "no point in the sweep");
+  const fs::path file = xp->dir / "analysis" / "xi_sensitivity.csv";
+  if (!fs::exists(file)) return missing(f, "the point " + plain(*xp) + " was analysed by an older greenpack (no analysis/xi_sensitivity.csv): rerun greenpack analyze on it");
+  const CsvTable t = read_csv(file.string());
+  const AnalysisRecord& a = xp->analysis();
+  const double tol = setting(*xp, "tolerance_fraction"), off = setting(*xp, "r_min_offset"), rc = a.r_min - off;
+  struct Row {
+    double x, xi_mu, xi_half, xi_cross, theta_mu;
+  };
+  // each series in order of its setting; the row at both chosen settings is in the file once per series
+  std::map<double, Row> tol_rows, rmin_rows;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const Row r{0, t["xi_mu"][i], t["xi_half"][i], t["xi_cross"][i], t["theta_mu"][i]};
+    if (t["r_min_offset"][i] == off) tol_rows[t["tolerance_fraction"][i]] = {t["tolerance_fraction"][i], r.xi_mu, r.xi_half, r.xi_cross, r.theta_mu};
+    if (t["tolerance_fraction"][i] == tol) rmin_rows[rc + t["r_min_offset"][i]] = {rc + t["r_min_offset"][i], r.xi_mu, r.xi_half, r.xi_cross, r.theta_mu};
+  }
+  std::vector<Row> by_tol, by_rmin;
+  for (const auto& [x, r] : tol_rows) by_tol.push_back(r);
+  for (const auto& [x, r] : rmin_rows) by_rmin.push_back(r);
+  if (by_tol.size() < 2 || by_rmin.size() < 2) return missing(f, "xi_sensitivity.csv of " + plain(*xp) + " holds too few rows");
+  auto write = [&](const std::string& name, const std::string& what, const std::vector<Row>& rows) {
+    return dat(name, what + " xi_mu xi_half xi_cross theta_mu; " + plain(*xp), [&](std::ostream& o) {
+      for (const Row& r : rows) o << r.x << " " << r.xi_mu << " " << r.xi_half << " " << r.xi_cross << " " << r.theta_mu << "\n";
+    });
+  };
+  const std::string ltol = write(f.name + "_tolerance.dat", "tolerance_fraction (r_min as chosen)", by_tol);
+  const std::string lrmin = write(f.name + "_r_min.dat", "r_min = R_c + r_min_offset (tolerance as chosen)", by_rmin);
+  const int width = 1100, height = 520;
+  double below = 0;
+  const std::vector<LegendEntry> legend = {{"lw 2" + series_colour(0), true, "ξ_μ"},
+                                           {"lw 2" + series_colour(1), true, "ξ_{half}"},
+                                           {"lw 2" + series_colour(2), true, "ξ_{cross}"},
+                                           {"dt 3 lc rgb 'gray40'", true, "the setting analysed"}};
+  const std::string key = legend_across_top(legend, width, height, font_px(width, Print::double_column), &below);
+  auto panel = [&](const std::string& name, double chosen) {
+    std::string s = "set arrow from " + fmt(chosen, 9) + ", graph 0 to " + fmt(chosen, 9) + ", graph 1 nohead dt 3 lc rgb 'gray40'\nplot ";
+    for (int c = 0; c < 3; ++c)
+      s += std::string(c ? ", " : "") + gq(name) + " u 1:" + std::to_string(2 + c) + " w lp pt 7 ps 1 lw 2" + series_colour(std::size_t(c)) + " notitle";
+    return s + "\nunset label\nunset arrow\n";
+  };
+  const std::string body = "set multiplot layout 1,2 margins 0.08,0.98,0.15," + fmt(1 - below / height, 4) + " spacing 0.1\nunset key\n" + key +
+                           "set yrange [0:*]\nset ylabel 'ξ (d)'\nset xlabel 'tolerance fraction (dimensionless)'\n" +
+                           panel(ltol, tol) + "set xlabel 'r_{min} (d)'\n" + panel(lrmin, a.r_min) + "unset multiplot\n";
+  // the spread over each panel, for the caption
+  auto range = [](const std::vector<Row>& rows, double Row::*m) {
+    double lo = 1e300, hi = -1e300;
+    for (const Row& r : rows) lo = std::min(lo, r.*m), hi = std::max(hi, r.*m);
+    return fmt(lo) + (hi > lo ? "-" + fmt(hi) : "");
+  };
+  auto ranges = [&](const std::vector<Row>& rows) {
+    return "xi_mu " + range(rows, &Row::xi_mu) + " d, xi_half " + range(rows, &Row::xi_half) + " d, xi_cross " + range(rows, &Row::xi_cross) +
+           " d, theta_mu " + range(rows, &Row::theta_mu) + " degrees";
+  };
+  f.caption = "The three crossover lengths read from the same angular scan of " + plain(*xp) + xi_point_text(*xp) +
+              " with one setting of the detector changed (analysis/xi_sensitivity.csv; 0: isotropic). Left: the relative tolerance "
+              "analysis.tolerance_fraction from " + fmt(by_tol.front().x) + " to " + fmt(by_tol.back().x) + " (analysed with " + fmt(tol) +
+              "): " + ranges(by_tol) + ". Right: r_min = R_c + analysis.r_min_offset, R_c = " + fmt(rc) + " d, from " + fmt(by_rmin.front().x) +
+              " to " + fmt(by_rmin.back().x) + " d (analysed with " + fmt(a.r_min) + " d): " + ranges(by_rmin) +
+              ". A length that moves little across a panel is set by the field, not by the detector's setting.";
+  render(f, width, height, Print::double_column, body);
+  use(f, {ltol, lrmin});
 }
 
 }  // namespace greenpack::report_detail

@@ -297,6 +297,7 @@ ReportResult Report::build() {
   fig16_slid_fraction();
   fig17_collapse();
   fig18_mechanism();
+  fig19_sensitivity();
   return write_index();
 }
 

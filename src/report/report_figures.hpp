@@ -174,6 +174,10 @@ class Report {
   void fig16_slid_fraction();
   void fig17_collapse();
   void fig18_mechanism();
+  void fig19_sensitivity();
+  // the point Figs. 11 and 19 read xi off (fig_scan.cpp), and the caption's words on why it
+  const Point* xi_point() const;
+  std::string xi_point_text(const Point& p) const;
   ReportResult write_index();
   void write_header(std::ostream& h) const;  // N, versions, date, the configuration, the sweep's name
   void write_headline(std::ostream& h) const;  // the headline exponents of a sweep (none for one run)
