@@ -159,8 +159,8 @@ TEST(Dilatation, StrengthAndModulus) {
   EXPECT_NEAR(dilatation_strength_from_swelling(1e-3, 13, 1.0, a), 1e-3 * 13 * vp / (4 * pi * l), 1e-18);
 }
 
-// The reference's profile at the deepest layer (bottom_references.csv's dilatation_reference, Fig. 7) is
-// averaged on the measured profile's bins the way the layers are: a measured field that is the
+// The reference's profile at the deepest layer (bottom_references.csv's dilatation_reference, Fig. 7),
+// and its (rho, z) map (Fig. 20), are averaged on the measured bins the way the field's are: a measured field that is the
 // reference itself gives the same profile, with the box mean subtracted or, plus a uniform part,
 // kept (analysis.background = keep: the reference then carries the measured mean).
 TEST(Dilatation, BottomProfileOfTheReferenceIsAveragedAsTheLayers) {
@@ -191,6 +191,18 @@ TEST(Dilatation, BottomProfileOfTheReferenceIsAveragedAsTheLayers) {
     ASSERT_GT(scale, 0);
     for (std::size_t k = 0; k < measured.mean.size(); ++k)
       EXPECT_NEAR(dref.bottom_profile[k], measured.mean[k], 1e-12 * scale) << "keep " << keep << ", bin " << k;
+    // and its (rho, z) map (rho_z_map.csv's dilatation_reference, Fig. 20) on the measured map's bins: the residual is zero
+    ASSERT_EQ(dref.rho_z_map.size(), res.rz_mean.size());
+    std::size_t finite = 0;
+    for (std::size_t k = 0; k < res.rz_mean.size(); ++k) {
+      if (!std::isfinite(res.rz_mean[k])) {
+        EXPECT_FALSE(std::isfinite(dref.rho_z_map[k])) << k;  // the same empty bins
+        continue;
+      }
+      ++finite;
+      EXPECT_NEAR(dref.rho_z_map[k], res.rz_mean[k], 1e-12 * scale) << "keep " << keep << ", (rho, z) bin " << k;
+    }
+    EXPECT_GT(finite, 100u);
   }
 }
 

@@ -87,6 +87,42 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
       EXPECT_NEAR(rows[k][3], t["xi_cross"][k], 1e-6 * (1 + t["xi_cross"][k]));
     }
   }
+  // Fig. 20: r^2 (sigma - sigma_ref) / F_app from the point's rho_z_map.csv, the reference's column beside the measured one
+  {
+    const std::size_t a20 = html.find("<h2>Figure 20:");
+    ASSERT_NE(a20, std::string::npos);
+    const std::string f20 = html.substr(a20, html.find("</figure>", a20) - a20);
+    EXPECT_EQ(f20.find("Not drawn"), std::string::npos) << f20;
+    const std::string dat = test::slurp(d + "/report/fig20_dilatation_residual_0.dat");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << dat.substr(0, 300);
+    const CsvTable t = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/rho_z_map.csv");
+    const CsvTable sum = read_csv(d + "/summary.csv");
+    double F = 0;
+    for (std::size_t i = 0; i < sum.rows(); ++i)
+      if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) F = sum["apparent_force"][i];
+    ASSERT_GT(F, 0);
+    std::map<std::pair<double, double>, double> expected;
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      expected[{t["rho"][i], t["z"][i]}] = (t["rho"][i] * t["rho"][i] + t["z"][i] * t["z"][i]) * (t["sigma_zz"][i] - t["dilatation_reference"][i]) / F;
+    std::istringstream in(dat);
+    std::size_t checked = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream l(line);
+      double rho, z;
+      std::string v;
+      ASSERT_TRUE(l >> rho >> z >> v) << line;
+      if (rho <= 0 || v == "nan" || v == "NaN" || v == "-nan") continue;
+      double best = 1e300, want = 0;  // the csv row of this bin (the .dat prints 9 digits)
+      for (const auto& [k, e] : expected)
+        if (std::fabs(k.first - rho) + std::fabs(k.second - z) < best) best = std::fabs(k.first - rho) + std::fabs(k.second - z), want = e;
+      ASSERT_LT(best, 1e-6) << line;
+      EXPECT_NEAR(std::stod(v), want, 1e-6 * (1 + std::fabs(want))) << line;
+      ++checked;
+    }
+    EXPECT_GT(checked, 10u);
+  }
   // Fig. 3's middle row is chosen by where its xi_mu ends against the layers, and says so
   {
     const std::size_t a3 = html.find("<h2>Figure 3:");

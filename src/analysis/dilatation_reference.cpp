@@ -289,6 +289,9 @@ DilatationResult analyze_dilatation(const AnalysisInput& in, const AnalysisResul
     B.sub = p.subtract_background ? 0.0 : -res.background;
     const std::size_t deepest = std::size_t(std::max_element(p.layer_depths.begin(), p.layer_depths.end()) - p.layer_depths.begin());
     out.bottom_profile = response_stages::layer(ri, p, B, deepest, 1.0).profile.mean;
+    AnalysisResult map;  // the (rho, z) bins of the measured map, filled from the reference
+    response_stages::rho_z_map(response_stages::histogram_pass(ri, p, B), B, map);
+    out.rho_z_map = std::move(map.rz_mean);
   }
   out.available = true;
   return out;

@@ -133,6 +133,10 @@ struct DilatationResult {
   // the reference's circular average at the deepest layer, on the measured profile's bins (the
   // layers' own averaging, no background subtracted: the reference has zero mean); empty if not available
   std::vector<double> bottom_profile;
+  // the reference's azimuthal (rho, z) map on the measured map's bins (AnalysisResult::rz_rho,
+  // rz_z; no background subtracted: the reference has zero mean), beside which the measured map's
+  // residual shows where the response is not a centre of dilatation; empty if not available
+  std::vector<double> rho_z_map;
 };
 DilatationResult analyze_dilatation(const AnalysisInput& in, const AnalysisResult& res, const AnalysisParams& p);
 

@@ -141,8 +141,11 @@ void write_reference_tables(AnalysisTables& t, const AnalysisResult& r, const Di
         {{"rho", &bottom.profile.x}, {"sigma_zz", &bottom.profile.mean}, {"boussinesq", &r.boussinesq.values},
          {"boussinesq_fit", &fit}, {"dilatation_fit", &r.dilatation.values}, {"dilatation_reference", &periodic}});
   }
-  csv("rho_z_map.csv", "azimuthal average sigma(rho, z) about the z axis through c0",
-      {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}});
+  std::vector<double> rz_ref = dref.rho_z_map;
+  rz_ref.resize(r.rz_rho.size(), NAN);  // NaN without the reference
+  csv("rho_z_map.csv", "azimuthal average sigma(rho, z) about the z axis through c0, and the parameter-free periodic dilatation "
+                       "reference's on the same bins (dilatation_reference: zero mean, NaN where it is not available)",
+      {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}, {"dilatation_reference", &rz_ref}});
 }
 
 // the angular scan, the per-layer table shells.csv and the mean angular profile

@@ -171,38 +171,27 @@ void Report::fig03_xy_maps() {
   }
 }
 
-// Fig. 6: r^2 sigma_zz / F_app, so that a point-force-like field (sigma ~ F/r^2) keeps one colour
-// out to the box and the cone against the lobe is visible beyond the source; r < r_min (the source
-// and its first layers, which would set the scale) masked; one symmetric scale for every panel, so
-// that the panels compare; the xi_mu arc and the +-theta_mu rays drawn where the point has them.
-void Report::fig06_rho_z_maps() {
-  const double F = fmax();
-  const auto series = at_force(F);
-  Figure f{6, "fig06_rho_z_maps", "stress response in planes parallel to the force, r^2 sigma_zz / F_app", "", ""};
-  std::vector<const Point*> pick = series;
-  if (pick.size() > 6) {
-    std::vector<const Point*> p6;
-    for (std::size_t k = 0; k < 6; ++k) p6.push_back(pick[k * (pick.size() - 1) / 5]);
-    pick = p6;
-  }
-  if (pick.empty()) {
-    missing(f, "no point at the largest F_app");
-    return;
-  }
-  std::vector<std::string> files;
+// (rho, z) maps, one panel per point of PICK, laid out for two columns (Figs. 6 and 20): VALUE
+// the quantity a row of the point's rho_z_map.csv shows (NaN: not drawn), masked inside r_min;
+// every panel on one scale symmetric about zero, the largest |value| of the panels unless SCALE
+// > 0 gives it; dashed over each, the r_min circle and, with ARCS, the xi_mu arc and the
+// +-theta_mu rays where the point has them. Its files are named NAME_K.dat and NAME_K_overlay.dat.
+Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<const Point*>& pick, const RhoZValue& value,
+                                    const std::string& cblabel, const std::string& what, bool arcs, double scale) {
+  RhoZMaps out;
   const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
   double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
-  double amax = 0;      // the one colour scale: the largest |r^2 sigma / F_app| beyond r_min over all panels
+  double amax = 0;      // the largest |value| beyond r_min over all panels
   double reach = 0;     // the maps' largest rho or depth, for the tic spacing
   std::vector<std::map<double, std::map<double, double>>> grids;
   for (std::size_t k = 0; k < pick.size(); ++k) {
     const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
-    const double rmin = pick[k]->analysis().r_min, Fk = pick[k]->row.apparent_force > 0 ? pick[k]->row.apparent_force : F;
+    const double rmin = pick[k]->analysis().r_min;
     std::map<double, std::map<double, double>> grid;  // z -> rho -> value (NaN inside r_min)
     for (std::size_t i = 0; i < t.rows(); ++i) {
       if (!(t["count"][i] > 0)) continue;
-      const double rho = t["rho"][i], z = t["z"][i], r2 = rho * rho + z * z;
-      const double v = std::sqrt(r2) < rmin ? std::nan("") : r2 * t["sigma_zz"][i] / Fk;
+      const double rho = t["rho"][i], z = t["z"][i];
+      const double v = std::hypot(rho, z) < rmin ? std::nan("") : value(*pick[k], t, i);
       grid[z][rho] = v;
       if (std::isfinite(v)) amax = std::max(amax, std::fabs(v));
     }
@@ -213,26 +202,26 @@ void Report::fig06_rho_z_maps() {
     }
     grids.push_back(std::move(grid));
   }
+  out.largest = amax;
+  const double used = scale > 0 ? scale : amax;
   // The panels placed by hand (px, then screen fractions): the y label and tics on the first
   // column only, the x label and tics on the last row only, one colour bar for all at the right.
   const int W = 1400;
-  const double line = 9 * 96.0 / 72 * png_scale(W, Print::double_column) * 1.2;  // a line of 9 pt text, px
+  const double line = font_px(W, Print::double_column) * 1.2;  // a line of 9 pt text, px
   const double left = 4.2 * line, right = 6.0 * line, gap = 0.8 * line, top = 0.3 * line, title_h = 1.5 * line, bottom = 2.8 * line;
   const double pw = (W - left - right - (cols - 1) * gap) / cols, ph = pw * aspect;
   const int H = int(std::ceil(top + rows * (title_h + ph) + (rows - 1) * 0.3 * line + bottom));
   auto sx = [&](double px) { return fmt(px / W, 6); };
   auto sy = [&](double px) { return fmt(1 - px / H, 6); };  // px from the top
-  std::string body = "set multiplot\nset size ratio -1\n" + std::string(diverging_palette) +
-                     "unset key\nset autoscale fix\nset yrange [*:*] reverse\n" +
-                     (reach > 25 ? "set xtics 20\nset ytics 10\n" : reach > 12 ? "set xtics 10\nset ytics 5\n" : "") +
-                     "set cblabel 'r^2 " + zz_label_ + " / F_{app} (dimensionless)'\n" + symmetric_cbrange(amax > 0 ? amax : 1) +
-                     "unset colorbox\n";
+  out.body = "set multiplot\nset size ratio -1\n" + std::string(diverging_palette) + "unset key\nset autoscale fix\nset yrange [*:*] reverse\n" +
+             (reach > 25 ? "set xtics 20\nset ytics 10\n" : reach > 12 ? "set xtics 10\nset ytics 5\n" : "") + "set cblabel " + gq(cblabel) +
+             "\n" + symmetric_cbrange(used > 0 ? used : 1) + "unset colorbox\n";
   const std::string colour_bar = "set colorbox user origin screen " + sx(W - right + 0.9 * line) + ", screen " + sy(H - bottom) + " size screen " +
                                  sx(0.9 * line) + ", screen " + fmt((H - bottom - top - title_h) / H, 6) + "\n";
   for (std::size_t k = 0; k < pick.size(); ++k) {
     const auto& grid = grids[k];
-    const std::string name = f.name + "_" + std::to_string(k) + ".dat";
-    dat(name, "rho (mirrored) z r^2 sigma_zz / F_app (NaN inside r_min) azimuthal average; " + plain(*pick[k]), [&](std::ostream& o) {
+    const std::string map = name + "_" + std::to_string(k) + ".dat";
+    dat(map, "rho (mirrored) z " + what + " (NaN inside r_min) azimuthal average; " + plain(*pick[k]), [&](std::ostream& o) {
       std::size_t width = 0;
       for (const auto& [z, row] : grid) width = std::max(width, row.size());
       for (const auto& [z, row] : grid) {
@@ -242,12 +231,13 @@ void Report::fig06_rho_z_maps() {
         o << "\n";
       }
     });
-    files.push_back(name);
+    out.files.push_back(map);
     // the overlay: the r_min circle (the mask's edge), the xi_mu arc and the +-theta_mu rays
     const AnalysisRecord& a = pick[k]->analysis();
     const double extent = grid.empty() ? 0 : std::max(grid.rbegin()->first, grid.begin()->second.empty() ? 0.0 : grid.begin()->second.rbegin()->first);
-    const std::string over = f.name + "_" + std::to_string(k) + "_overlay.dat";
-    dat(over, "x z: the r_min circle, then (where the point has them) the xi_mu arc and the +-theta_mu rays, blocks apart; " + plain(*pick[k]),
+    const std::string over = name + "_" + std::to_string(k) + "_overlay.dat";
+    dat(over, std::string("x z: the r_min circle") + (arcs ? ", then (where the point has them) the xi_mu arc and the +-theta_mu rays" : "") +
+                  ", blocks apart; " + plain(*pick[k]),
         [&](std::ostream& o) {
           auto arc = [&](double r) {
             for (int i = 0; i <= 90; ++i) {
@@ -257,27 +247,59 @@ void Report::fig06_rho_z_maps() {
             o << "\n\n";
           };
           arc(a.r_min);
-          if (a.xi_mu > 0) arc(a.xi_mu);
-          if (a.theta_mu > 0)
+          if (arcs && a.xi_mu > 0) arc(a.xi_mu);
+          if (arcs && a.theta_mu > 0)
             for (double sgn : {-1.0, 1.0}) {
               const double t = sgn * a.theta_mu * pi / 180;
               o << a.r_min * std::sin(t) << " " << a.r_min * std::cos(t) << "\n" << extent * std::sin(t) << " " << extent * std::cos(t) << "\n\n\n";
             }
         });
-    files.push_back(over);
+    out.files.push_back(over);
     std::string title = "μ = " + fmt(pick[k]->mu);  // F_app is the caption's
-    if (a.xi_mu > 0) title += ", ξ_μ = " + fmt(a.xi_mu, 3) + " d";
+    if (arcs && a.xi_mu > 0) title += ", ξ_μ = " + fmt(a.xi_mu, 3) + " d";
     const int r = int(k) / cols, c = int(k) % cols;
     const double x0 = left + c * (pw + gap), y0 = top + r * (title_h + ph + 0.3 * line) + title_h;
     const bool last_row = r == rows - 1 || int(k) + cols >= int(pick.size());
-    body += "set lmargin at screen " + sx(x0) + "\nset rmargin at screen " + sx(x0 + pw) + "\nset tmargin at screen " + sy(y0) +
-            "\nset bmargin at screen " + sy(y0 + ph) + "\n" +
-            (c == 0 ? "set ylabel 'z (d)'\nset format y '%g'\n" : "unset ylabel\nset format y ''\n") +
-            (last_row ? "set xlabel 'ρ (d)' offset 0,0.3\nset format x '%g'\n" : "unset xlabel\nset format x ''\n") +
-            (k + 1 == pick.size() ? colour_bar : std::string()) +
-            "set title " + gq(title) + " offset 0,-0.4\nplot " + gq(name) + " u 1:2:3 with image, " + gq(over) +
-            " u 1:2 with lines lc rgb 'black' lw 1 dt 2\n";
+    out.body += "set lmargin at screen " + sx(x0) + "\nset rmargin at screen " + sx(x0 + pw) + "\nset tmargin at screen " + sy(y0) +
+                "\nset bmargin at screen " + sy(y0 + ph) + "\n" +
+                (c == 0 ? "set ylabel 'z (d)'\nset format y '%g'\n" : "unset ylabel\nset format y ''\n") +
+                (last_row ? "set xlabel 'ρ (d)' offset 0,0.3\nset format x '%g'\n" : "unset xlabel\nset format x ''\n") +
+                (k + 1 == pick.size() ? colour_bar : std::string()) + "set title " + gq(title) + " offset 0,-0.4\nplot " + gq(map) +
+                " u 1:2:3 with image, " + gq(over) + " u 1:2 with lines lc rgb 'black' lw 1 dt 2\n";
   }
+  out.width = W, out.height = H;
+  return out;
+}
+
+// the points of Figs. 6 and 20: the series at the largest F_app, at most six spread over its frictions
+std::vector<const Point*> Report::rho_z_pick() const {
+  std::vector<const Point*> pick = at_force(fmax());
+  if (pick.size() > 6) {
+    std::vector<const Point*> p6;
+    for (std::size_t k = 0; k < 6; ++k) p6.push_back(pick[k * (pick.size() - 1) / 5]);
+    pick = p6;
+  }
+  return pick;
+}
+
+// r^2 sigma / F_app of a row of rho_z_map.csv (F_app measured, else the point's target)
+static double r2_over_force(const Point& p, double sigma, double rho, double z) {
+  const double F = p.row.apparent_force > 0 ? p.row.apparent_force : p.force;
+  return (rho * rho + z * z) * sigma / F;
+}
+
+// Fig. 6: r^2 sigma_zz / F_app, so that a point-force-like field (sigma ~ F/r^2) keeps one colour
+// out to the box and the cone against the lobe is visible beyond the source; r < r_min (the source
+// and its first layers, which would set the scale) masked; one symmetric scale for every panel, so
+// that the panels compare; the xi_mu arc and the +-theta_mu rays drawn where the point has them.
+void Report::fig06_rho_z_maps() {
+  const double F = fmax();
+  Figure f{6, "fig06_rho_z_maps", "stress response in planes parallel to the force, r^2 sigma_zz / F_app", "", ""};
+  const std::vector<const Point*> pick = rho_z_pick();
+  if (pick.empty()) return missing(f, "no point at the largest F_app");
+  const RhoZMaps m = rho_z_maps(
+      f.name, pick, [](const Point& p, const CsvTable& t, std::size_t i) { return r2_over_force(p, t["sigma_zz"][i], t["rho"][i], t["z"][i]); },
+      "r^2 " + zz_label_ + " / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, 0);
   const Point& p0 = *pick[0];
   f.caption = "Azimuthal average of " + zz_text_ + " about the z axis through the source, times r^2 / F_app (rho mirrored, depth "
               "downward, +z and -z folded), F_app = " + fmt(F) + ". A point force's field falls as F/r^2, so this keeps one colour out "
@@ -285,8 +307,49 @@ void Report::fig06_rho_z_maps() {
               " d = " + fmt(p0.analysis().r_min) + " d (" + plain(p0) + ") is masked (white; its dashed circle), and every panel shares "
               "one colour scale, symmetric about zero (red above the box mean, blue below), the largest |value| beyond r_min over "
               "the panels. Dashed: the arc at xi_mu and the rays at +-theta_mu, where the point has them." + profile_bin_text(p0);
-  render(f, W, H, Print::double_column, body);
-  use(f, files);
+  render(f, m.width, m.height, Print::double_column, m.body);
+  use(f, m.files);
+}
+
+// Fig. 20: what the centre of dilatation leaves: r^2 (sigma - sigma_ref) / F_app on Fig. 6's points
+// and Fig. 6's colour scale, sigma_ref the parameter-free periodic dilatation reference.
+void Report::fig20_dilatation_residual() {
+  const double F = fmax();
+  Figure f{20, "fig20_dilatation_residual", "the residual against the centre of dilatation, r^2 (sigma_zz - sigma_ref) / F_app (not in the paper)", "", ""};
+  std::vector<const Point*> pick;
+  for (const Point* p : rho_z_pick()) {
+    const CsvTable t = read_csv((p->dir / "analysis" / "rho_z_map.csv").string());
+    if (std::find(t.names.begin(), t.names.end(), "dilatation_reference") == t.names.end()) continue;
+    if (std::any_of(t["dilatation_reference"].begin(), t["dilatation_reference"].end(), [](double v) { return std::isfinite(v); })) pick.push_back(p);
+  }
+  if (pick.empty())
+    return missing(f, "no point at the largest F_app has the dilatation reference's (rho, z) map (rho_z_map.csv's dilatation_reference: "
+                      "analysed by an older greenpack, or no reference for its packing; see run.json analysis.dilatation_reference.note)");
+  // Fig. 6's scale: the measured maps' largest |r^2 sigma / F_app| beyond r_min
+  double scale = 0;
+  for (const Point* p : pick) {
+    const CsvTable t = read_csv((p->dir / "analysis" / "rho_z_map.csv").string());
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (t["count"][i] > 0 && std::hypot(t["rho"][i], t["z"][i]) >= p->analysis().r_min) {
+        const double v = r2_over_force(*p, t["sigma_zz"][i], t["rho"][i], t["z"][i]);
+        if (std::isfinite(v)) scale = std::max(scale, std::fabs(v));
+      }
+  }
+  const RhoZMaps m = rho_z_maps(
+      f.name, pick,
+      [](const Point& p, const CsvTable& t, std::size_t i) {
+        return r2_over_force(p, t["sigma_zz"][i] - t["dilatation_reference"][i], t["rho"][i], t["z"][i]);
+      },
+      "r^2 (σ - σ_{ref}) / F_{app} (dimensionless)", "r^2 (sigma_zz - sigma_ref) / F_app", false, scale);
+  const Point& p0 = *pick[0];
+  f.caption = "The measured (rho, z) map of Fig. 6 less the parameter-free periodic dilatation reference's on the same bins (a centre "
+              "of dilatation in the periodic isotropic-elastic box, its strength from the measured F_hemi(R) R and G of the lattice; "
+              "rho_z_map.csv's dilatation_reference), times r^2 / F_app, F_app = " + fmt(F) + ", on Fig. 6's colour scale (the measured "
+              "maps' largest |value| beyond r_min, " + fmt(scale) + "): where it is white the response is the dilatation's, what is "
+              "coloured is not. The largest |residual| beyond r_min over the panels is " + fmt(m.largest) + ". r < r_min = " +
+              fmt(p0.analysis().r_min) + " d is masked (dashed circle)." + profile_bin_text(p0);
+  render(f, m.width, m.height, Print::double_column, m.body);
+  use(f, m.files);
 }
 
 }  // namespace greenpack::report_detail

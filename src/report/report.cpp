@@ -298,6 +298,7 @@ ReportResult Report::build() {
   fig17_collapse();
   fig18_mechanism();
   fig19_sensitivity();
+  fig20_dilatation_residual();
   return write_index();
 }
 

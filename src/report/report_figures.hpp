@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/box.hpp"
+#include "io/csv.hpp"
 #include "io/run_record.hpp"
 #include "io/summary_record.hpp"
 #include "report/escape.hpp"
@@ -175,6 +176,18 @@ class Report {
   void fig17_collapse();
   void fig18_mechanism();
   void fig19_sensitivity();
+  void fig20_dilatation_residual();
+  // the (rho, z) maps of Figs. 6 and 20 (fig_maps.cpp)
+  struct RhoZMaps {
+    int width = 0, height = 0;
+    std::string body;
+    std::vector<std::string> files;
+    double largest = 0;  // the largest |value| beyond r_min over the panels
+  };
+  using RhoZValue = std::function<double(const Point&, const CsvTable&, std::size_t)>;
+  RhoZMaps rho_z_maps(const std::string& name, const std::vector<const Point*>& pick, const RhoZValue& value, const std::string& cblabel,
+                      const std::string& what, bool arcs, double scale);
+  std::vector<const Point*> rho_z_pick() const;
   // the point Figs. 11 and 19 read xi off (fig_scan.cpp), and the caption's words on why it
   const Point* xi_point() const;
   std::string xi_point_text(const Point& p) const;
