@@ -31,6 +31,7 @@ Tables:
   spans SET                    per F_app, the frictions whose xi_mu spans the domain
   convention SET               the full-shell radial force against the hemisphere F_app
   csv FILE                     a CSV kept under results/ (FILE relative to it), as a table
+  points SET[@MU,...] ...      the points of several sets side by side (SET@MU1,MU2: those frictions only)
   isotropic SET                per F_app, the isotropic points (xi_mu = 0) against Boussinesq and the
                                dilatation reference
 """
@@ -371,7 +372,22 @@ def t_csv(results, path):
     return table(rows[0], rows[1:])
 
 
-TABLES = {"grid": t_grid, "headline": t_headline, "fits": t_fits, "local": t_local, "collapse": t_collapse, "at-x": t_at_x,
+def t_points(results, *names):
+    """the points of several sets side by side, one row each; NAME@MU1,MU2 keeps those frictions only"""
+    rows = []
+    for spec in names:
+        name, _, keep = spec.partition("@")
+        mus = [float(m) for m in keep.split(",")] if keep else None
+        for p in sorted(load(results, name)["points"], key=lambda p: (p["force_target"], p["friction"])):
+            if mus is not None and not any(abs(p["friction"] - m) <= 1e-12 * max(1.0, m) for m in mus):
+                continue
+            rows.append([name, g(p["force_target"]), g(p["friction"]), g(p["apparent_force"], 4), g(p.get("mu_over_force"), 3), "%d" % p["particles"],
+                         g(p["swelling"], 3), "%d" % p["relaxations"], length(p, "xi_mu"), length(p, "xi_half"), length(p, "xi_cross"),
+                         "%.2f" % num(p["theta_mu"]), "%.1f" % num(p["theta_first"]), length(p, "R_s")])
+    return table(["set", "F_app", "μ", "F_app measured", "x", "N", "s", "relaxations", "ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "θ_first (°)", "R_s"], rows)
+
+
+TABLES = {"points": t_points, "grid": t_grid, "headline": t_headline, "fits": t_fits, "local": t_local, "collapse": t_collapse, "at-x": t_at_x,
           "finite-size": t_finite_size, "box-limit": t_box_limit, "boundary": t_boundary, "isotropic": t_isotropic, "spans": t_spans, "convention": t_convention, "csv": t_csv}
 
 
