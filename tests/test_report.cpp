@@ -123,6 +123,37 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
     }
     EXPECT_GT(checked, 10u);
   }
+  // Fig. 21: F_rad R / (4 F_app P(R)) from the point's radial_force.csv
+  {
+    const std::size_t a21 = html.find("<h2>Figure 21:");
+    ASSERT_NE(a21, std::string::npos);
+    const std::string f21 = html.substr(a21, html.find("</figure>", a21) - a21);
+    EXPECT_EQ(f21.find("Not drawn"), std::string::npos) << f21;
+    const std::string dat = test::slurp(d + "/report/fig21_radial_load_0.dat");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << dat.substr(0, 300);
+    const CsvTable t = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/radial_force.csv");
+    const CsvTable sum = read_csv(d + "/summary.csv");
+    double F = 0;
+    for (std::size_t i = 0; i < sum.rows(); ++i)
+      if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) F = sum["apparent_force"][i];
+    ASSERT_GT(F, 0);
+    std::istringstream in(dat);
+    std::size_t i = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream l(line);
+      double R, fr, y;
+      ASSERT_TRUE(l >> R >> fr >> y) << line;
+      ASSERT_LT(i, t.rows());
+      EXPECT_NEAR(R, t["R"][i], 1e-9);
+      EXPECT_NEAR(y, t["F_rad_R_over_periodic_factor"][i] / (4 * F), 1e-7 * (1 + std::fabs(y))) << line;
+      EXPECT_NEAR(t["F_rad_R"][i], t["F_rad"][i] * t["R"][i], 1e-12 * (1 + std::fabs(t["F_rad_R"][i])));
+      ++i;
+    }
+    EXPECT_EQ(i, t.rows());
+    EXPECT_GT(i, 5u);
+  }
   // Fig. 3's middle row is chosen by where its xi_mu ends against the layers, and says so
   {
     const std::size_t a3 = html.find("<h2>Figure 3:");
@@ -645,22 +676,33 @@ TEST(Report, OneRunDirectoryGetsTheFiguresOnePointAllowsAndOtherDirectoriesAreRe
   EXPECT_TRUE(std::filesystem::is_empty(other));
 }
 
-// Friction series are coloured in log mu: the ends of viridis (its light yellow end left out), distinct
-// colours for distinct frictions in the order of the frictions, mu = 0 black.
-TEST(Report, FrictionColoursAreSequentialInLogMu) {
+// Friction series are coloured in log mu and rank: the ends of viridis (its light yellow end left
+// out), distinct colours for distinct frictions in the order of the frictions, mu = 0 black, and
+// frictions crowded into one decade (the demo's 0.001-0.008 beside 10) still apart.
+TEST(Report, FrictionColoursAreSequentialInLogMuAndStayApart) {
   using greenpack::report_detail::friction_colour;
-  EXPECT_EQ(friction_colour(0.0, 0.001, 10), " lc rgb '#000000'");
-  EXPECT_EQ(friction_colour(0.001, 0.001, 10), " lc rgb '#440154'");  // viridis' dark end
-  auto green = [](const std::string& c) { return std::stoi(c.substr(c.find('#') + 3, 2), nullptr, 16); };
-  std::set<std::string> seen;
-  int last = -1;
-  for (double mu : {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 10.0}) {
-    const std::string c = friction_colour(mu, 0.001, 10);
-    EXPECT_TRUE(seen.insert(c).second) << mu << c;
-    EXPECT_GT(green(c), last) << mu << c;  // viridis' green channel rises along the map
-    last = green(c);
+  const std::vector<double> wide = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 10.0};
+  EXPECT_EQ(friction_colour(0.0, wide), " lc rgb '#000000'");
+  EXPECT_EQ(friction_colour(0.001, wide), " lc rgb '#440154'");  // viridis' dark end
+  auto channel = [](const std::string& c, int k) { return std::stoi(c.substr(c.find('#') + 1 + 2 * k, 2), nullptr, 16); };
+  for (const auto& series : {wide, std::vector<double>{0.001, 0.0013, 0.0016, 0.002, 0.003, 0.005, 0.008, 10.0}}) {
+    std::set<std::string> seen;
+    int last = -1;
+    std::string previous;
+    for (double mu : series) {
+      const std::string c = friction_colour(mu, series);
+      EXPECT_TRUE(seen.insert(c).second) << mu << c;
+      EXPECT_GT(channel(c, 1), last) << mu << c;  // viridis' green channel rises along the map
+      last = channel(c, 1);
+      if (!previous.empty()) {  // neighbours at least 15 apart in some channel (0-255)
+        int d = 0;
+        for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(channel(c, k) - channel(previous, k)));
+        EXPECT_GE(d, 15) << mu << c << " after " << previous;
+      }
+      previous = c;
+    }
+    EXPECT_NE(friction_colour(series.back(), series), " lc rgb '#fde725'");  // the yellow end is not used
   }
-  EXPECT_NE(friction_colour(10, 0.001, 10), " lc rgb '#fde725'");  // the yellow end is not used
 }
 
 // Print size: every figure says the width it is laid out for (3.4 in, one column, or 7 in, two

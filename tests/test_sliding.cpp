@@ -18,6 +18,7 @@
 #include "io/checkpoint.hpp"
 #include "io/contacts_file.hpp"
 #include "io/csv.hpp"
+#include "perturb/apparent_force.hpp"
 #include "perturb/protocol.hpp"
 #include "perturb/sliding_record.hpp"
 #include "perturb/swelling.hpp"
@@ -496,4 +497,43 @@ TEST(Sliding, SimulateReportsTheRecordAcrossARestart) {
   EXPECT_LE(a["contacts_at_limit"].get<std::size_t>(), a["slid_contacts"].get<std::size_t>());
   EXPECT_EQ(a["slid_contacts"], c["slid_contacts"]);
   EXPECT_EQ(test::slurp(d + "/a/final.ckpt"), test::slurp(d + "/c/final.ckpt"));
+}
+
+// F_rad(R) of the sliding record (analysis/radial_force.csv) is the full-shell radial force of
+// measure_apparent_force at every sample radius, from R_c to beyond the F_app window: the same
+// definition, computed once per contact for all radii instead of once per radius. For a
+// no-slip, near-elastic swelling it falls as a centre of dilatation's, F_rad R about constant.
+TEST(Sliding, RadialForceProfileIsTheFullShellRadialForceAtEveryRadius) {
+  const ProtocolResult r = run_protocol(make_fcc(8, 0.742), point(10.0, 1e-4, 1));
+  ASSERT_TRUE(r.converged());
+  const Vec3 c0 = r.final_state.particles.position[r.c0];
+  const SlidingRecord rec = record_of(r);
+  ASSERT_GT(rec.radial_force.size(), 40u);
+  double scale = 0;
+  for (double f : rec.radial_force) scale = std::max(scale, std::fabs(f));
+  ASSERT_GT(scale, 0);
+  std::vector<double> radii;
+  for (int k = 10; k <= 50; k += 3) radii.push_back(k * SlidingRecord::radial_force_step);
+  const std::vector<double> sampled = radial_force_at(rec, radii);
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    ApparentForceParams one;
+    one.inner = one.outer = radii[i];  // one sphere, of radius 0 + inner
+    const ApparentForce a = measure_apparent_force(r.initial.contacts, r.final_state.contacts, c0, r.box, 0.0, one);
+    ASSERT_EQ(a.full_shell_radial_force.size(), 1u);
+    EXPECT_NEAR(sampled[i], a.full_shell_radial_force[0], 1e-9 * scale) << "R = " << radii[i];
+  }
+  // a centre of dilatation's F_rad falls as 1/R: F_rad R within 15 % of its mean over R = 2 .. 4.5 d (the box is 11.3 d;
+  // measured -12 % / +8 %: the lattice's discrete shells of contacts)
+  double mean = 0;
+  int n = 0;
+  for (int k = 20; k <= 45; ++k) mean += rec.radial_force[k] * k * 0.1, ++n;
+  mean /= n;
+  EXPECT_GT(mean, 0);  // a swelling pushes outward
+  double lo = 1e300, hi = -1e300;
+  for (int k = 20; k <= 45; ++k) {
+    EXPECT_NEAR(rec.radial_force[k] * k * 0.1, mean, 0.15 * mean) << "R = " << k * 0.1;
+    lo = std::min(lo, rec.radial_force[k] * k * 0.1), hi = std::max(hi, rec.radial_force[k] * k * 0.1);
+  }
+  std::printf("  F_rad R over R = 2 .. 4.5 d: %.4g to %.4g (mean %.4g)\n", lo, hi, mean);
+  EXPECT_TRUE(std::isnan(radial_force_at(rec, {1e3})[0]));
 }

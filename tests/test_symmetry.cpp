@@ -833,6 +833,13 @@ TEST(Symmetry, SlidingRecordFromTheWedgeRowsEqualsTheUnfoldedLists) {
       EXPECT_NEAR(qb[k], qa[k], 1e-6 * std::fabs(qa[k]) + 1e-30) << "shell " << k;
       EXPECT_NEAR(mb[k], ma[k], 1e-6 * std::fabs(ma[k]) + 1e-30) << "shell " << k;
     }
+    // F_rad(R) from the rows, each weighted by its images: the radial force is the same on every image
+    ASSERT_EQ(rows.radial_force.size(), full.radial_force.size());
+    double scale = 0;
+    for (double f : full.radial_force) scale = std::max(scale, std::fabs(f));
+    ASSERT_GT(scale, 0);
+    for (std::size_t k = 0; k < full.radial_force.size(); ++k)
+      EXPECT_NEAR(rows.radial_force[k], full.radial_force[k], 1e-11 * scale) << symmetry << ", R = " << k * SlidingRecord::radial_force_step;
     std::printf("[ SLIDING  ] %s: %zu rows for %zu contacts, %zu slid, %zu opened, %zu closed, R_s %.12f / %.12f\n", symmetry,
                 rows.radius.size(), full.radius.size(), rows.slid, rows.opened, rows.closed, rows.R_s, full.R_s);
   }

@@ -71,6 +71,28 @@ PairForce pair_force(const ContactRecord& c) {
   return {{std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)}, {t.x, t.y, t.z}, float(norm(c.normal_force))};
 }
 
+// Adds SIGN * W * (f . r_hat on the outer particle) of contact C to F_rad at every sample radius
+// R = k * step it crosses (min(|r_i|, |r_j|) < R <= max, as "one centre inside R, the other not").
+// Positions relative to c0 from the image of the branch midpoint nearest c0, as measure_apparent_force.
+void add_radial_force(std::vector<double>& acc, const ContactRecord& c, double w, Vec3 c0, const Box& box) {
+  const double step = SlidingRecord::radial_force_step;
+  const Vec3 half = 0.5 * (c.xi - c.xj);
+  const Vec3 mid = box.min_image(c.xj + half, c0);
+  const Vec3 ri = mid + half, rj = mid - half;
+  const double di = norm(ri), dj = norm(rj);
+  if (di == dj) return;
+  const bool i_inner = di < dj;
+  const Vec3 r_out = i_inner ? rj : ri;
+  const Vec3 f_out = i_inner ? -c.force : c.force;  // c.force acts on i
+  const double f = w * dot(f_out, r_out) / norm(r_out);
+  const double lo = std::min(di, dj), hi = std::max(di, dj);
+  if (!(hi < 1e9)) return;
+  const std::size_t k0 = std::size_t(std::floor(lo / step)) + 1, k1 = std::size_t(std::floor(hi / step));
+  if (k1 >= acc.size()) acc.resize(k1 + 1, 0.0);
+  for (std::size_t k = k0; k <= k1; ++k)
+    if (double(k) * step > lo && double(k) * step <= hi) acc[k] += f;
+}
+
 }  // namespace
 
 SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& final_state, Vec3 c0, const Box& box, bool with_forces) {
@@ -94,7 +116,10 @@ SlidingRecord sliding_record(const WeightedContactSource& initial, const Weighte
     r.closed = count_missing(b, a);
   }
   std::vector<std::pair<double, std::uint32_t>> slid;
+  std::vector<double> radial_initial;
+  initial([&](const ContactRecord& c, std::uint32_t w) { add_radial_force(radial_initial, c, double(w), c0, box); });
   final_state([&](const ContactRecord& c, std::uint32_t w) {
+    add_radial_force(r.radial_force, c, double(w), c0, box);
     // xj is j's image nearest i: the midpoint of the branch, then its image nearest c0
     const Vec3 mid = (c.xi + c.xj) * 0.5;
     const double d = norm(box.min_image(mid, c0));
@@ -116,12 +141,24 @@ SlidingRecord sliding_record(const WeightedContactSource& initial, const Weighte
       r.normal_initial.push_back(found ? it->fn : nan);
     }
   });
+  if (radial_initial.size() > r.radial_force.size()) r.radial_force.resize(radial_initial.size(), 0.0);
+  for (std::size_t k = 0; k < radial_initial.size(); ++k) r.radial_force[k] -= radial_initial[k];
   std::sort(slid.begin(), slid.end());
   r.slid = 0;
   for (const auto& [d, w] : slid) r.slid_radius.push_back(d), r.slid_weight.push_back(w), r.slid += w;
   r.R_s = slid_radius_quantile(r, 9, 10);
   r.R_s50 = slid_radius_quantile(r, 1, 2);
   return r;
+}
+
+std::vector<double> radial_force_at(const SlidingRecord& r, const std::vector<double>& radii) {
+  std::vector<double> out;
+  out.reserve(radii.size());
+  for (double R : radii) {
+    const long k = std::lround(R / SlidingRecord::radial_force_step);
+    out.push_back(k >= 0 && std::size_t(k) < r.radial_force.size() ? r.radial_force[std::size_t(k)] : std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
 }
 
 double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t den) {

@@ -39,6 +39,14 @@ struct SlidingRecord {
   // tangential force, and |F_n,initial|, its background normal force (both NaN for a contact the
   // perturbation closed). Empty otherwise.
   std::vector<float> tangential_change, normal_initial;
+  // F_rad(R) = sum of f . r_hat over the contacts crossing the sphere of radius R about c0 (one
+  // particle centre inside, the other not), f the contact force on the outer particle, r_hat its
+  // direction from c0; final minus initial state, each over its own contacts (the definition of
+  // ApparentForce::full_shell_radial_force), at R = k * radial_force_step, k = 0, 1, ... to the
+  // farthest contact: how the load the perturbation puts on the packing falls with the distance
+  // (F_rad R constant for a centre of dilatation, F_rad constant for a load carried undiminished).
+  static constexpr double radial_force_step = 0.1;
+  std::vector<double> radial_force;
 };
 
 // WITH_FORCES: also the tangential-force change of every contact against its background normal
@@ -63,6 +71,9 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 // (the angular scan's layers: centres (i + 1/2) w), slid contacts over the
 // final contacts whose midpoint lies in it; NaN for a shell without contacts.
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width);
+
+// F_rad (SlidingRecord::radial_force) at each of RADII, its nearest sample; NaN beyond the record.
+std::vector<double> radial_force_at(const SlidingRecord& r, const std::vector<double>& radii);
 
 // Per radial shell as above, over the final contacts that existed initially: the mean of
 // |dF_t| (TANGENTIAL_CHANGE), and the mean and the largest of |dF_t| / |F_n,initial| (OVER_NORMAL,

@@ -237,6 +237,26 @@ void write_hemisphere_table(AnalysisTables& t, const DilatationResult& dref) {
   }
 }
 
+// F_rad(R), the radial load across every sphere about c0 from R_c to the scan limit, when the run
+// has its sliding record (the states' contacts)
+void write_radial_force_table(AnalysisTables& t, const AnalysisInput& in, const AnalysisResult& r, const SlidingRecord* sliding) {
+  if (!sliding || sliding->radial_force.empty()) return;
+  std::vector<double> R, F, FR, FRP;
+  const double step = SlidingRecord::radial_force_step;
+  for (std::size_t k = 0; k < sliding->radial_force.size(); ++k) {
+    const double radius = double(k) * step;
+    if (radius < in.source_radius || radius > r.scan_limit + 1e-9) continue;
+    R.push_back(radius), F.push_back(sliding->radial_force[k]), FR.push_back(sliding->radial_force[k] * radius);
+    FRP.push_back(FR.back() / hemisphere_periodic_factor(radius, in.grid.length));
+  }
+  t.csv("radial_force.csv", "F_rad(R) = sum f . r_hat over the contacts crossing the sphere of radius R about c0 (f the force on the "
+                            "outer particle), final minus initial state, every " + std::to_string(step).substr(0, 3) + " d from R_c to the "
+                            "scan limit; F_rad R, constant for a centre of dilatation in an infinite medium; and F_rad R over the periodic box's "
+                            "factor 1 + 2 pi R^3 / (3 L^3), constant for one in this box (the zero-mean periodic field's uniform part "
+                            "adds to F_rad as R^2); forces in k d",
+        {{"R", &R}, {"F_rad", &F}, {"F_rad_R", &FR}, {"F_rad_R_over_periodic_factor", &FRP}});
+}
+
 // the dilatation reference's record (run.json analysis.dilatation_reference)
 nlohmann::json dilatation_record(const DilatationResult& dref, const AnalysisResult& r, const AnalysisInput& in) {
   nlohmann::json dil = {
@@ -326,6 +346,7 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
   write_reference_tables(tables, r, dref);
   write_scan_tables(tables, r, p, dref, sliding);
   write_hemisphere_table(tables, dref);
+  write_radial_force_table(tables, in, r, sliding);
   const nlohmann::json dil = dilatation_record(dref, r, in);
   const nlohmann::json& files = tables.files;
   const LayerResult& bottom = r.bottom_layer();

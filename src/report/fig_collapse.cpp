@@ -37,9 +37,9 @@ void Report::fig17_collapse() {
   std::vector<std::string> files;
   std::string caption;
   const int width = 1500, height = 1150;
-  std::string body = std::string(six_panels) + "set logscale xy\nset xlabel 'x = μ / F_{app} (dimensionless)'\n"
-                     "set xrange [" + fmt(xlo / 1.4, 6) + ":" + fmt(xhi * 1.4, 6) + "]\nset xtics (" + log_tics(xlo / 1.4, xhi * 1.4) +
-                     ")\nset format y '%g'\nunset key\nset autoscale yfix\nset offsets 0, 0, graph 0.2, graph 0.06\n";
+  const std::string x_axis = "set xlabel 'x = μ / F_{app} (dimensionless)'\nset xtics (" + log_tics(xlo / 1.4, xhi * 1.4) + ")\n";
+  std::string body = std::string(six_panels) + "set logscale xy\nset xrange [" + fmt(xlo / 1.4, 6) + ":" + fmt(xhi * 1.4, 6) + "]\n" + x_axis +
+                     "set format y '%g'\nunset key\nset autoscale yfix\nset offsets 0, 0, graph 0.2, graph 0.06\n";
   // the legend of every series and symbol, drawn with the first panel
   {
     bool boxed = false, outside = false, fitted = false;
@@ -100,7 +100,7 @@ void Report::fig17_collapse() {
       if (const double v = row_num(p, pn.key); x_of(p) > 0 && v > 0) vlo = std::min(vlo, v), vhi = std::max(vhi, v);
     body += "set ylabel '" + pn.ylabel + "'\n";
     body += vhi > 0 ? "set ytics (" + log_tics(vlo / 1.15, vhi * 1.15) + ")\n" + label + "plot " + items + "\n"
-                    : "set label 1 'no points' at graph 0.4, graph 0.5\nplot [] [1:10] 1e-9 notitle\n";
+                    : placeholder_panel(pn.ylabel.substr(0, pn.ylabel.find(" (")) + ": no points", x_axis);
     body += "unset label\nunset arrow\n";
   }
   // the local exponents: x_mid exponent error, one block per quantity
@@ -122,10 +122,10 @@ void Report::fig17_collapse() {
   for (std::size_t k = 0; k < local.size(); ++k)
     items += std::string(items.empty() ? "" : ", ") + gq(lname) + " index " + std::to_string(k) + " u 1:2:3 w yerrorlines pt 7 ps 1" +
              series_colour(k) + " t " + gq(local[k].second);
-  body += "unset logscale y\nset ytics auto\nset ylabel 'local exponent (dimensionless)'\n"
+  body += "unset logscale y\nset ytics auto\nset ylabel 'local exponent (dimensionless)' offset 1.5,0\n"
           "set key top right horizontal maxcols 2 box opaque samplen 1\nset offsets 0, 0, graph 0.3, graph 0.1\n";
   body += n_local ? "plot " + items + ", 0 w l lc rgb '#999999' notitle\n"
-                  : "set label 1 'no two x values to compare' at graph 0.05, graph 0.5\nplot [] [-1:1] -10 notitle\nunset label 1\n";
+                  : placeholder_panel("local exponents: no two x values to compare", x_axis);
   f.caption = "The estimators against x = mu / F_app (F_app measured), one colour per F_app. Filled: in the fit y = C x^-a over the "
               "points with F_app <= " + fmt(c.force_max) + " k d (summary.json fits.collapse; the same admission rules as the mu fits: "
               "calibrated, converged, not box-limited); open: left out; plus: F_app outside that window (flagged, not in these fits); "

@@ -114,10 +114,13 @@ void Report::fig03_xy_maps() {
   } else {
     std::vector<std::string> files;
     const auto& layers = rows[0]->analysis().layers;
+    // the panels with room on the right of each for its colour bar, whose values are in a power of
+    // ten of k/d (short tic labels); x and y tics every 20 d in a box as large as the paper's
+    const double half = rows[0]->run.box_length / 2;
     std::string body = "set multiplot layout " + std::to_string(rows.size()) + "," + std::to_string(layers.size()) +
-                       "\nset size ratio -1\n" + diverging_palette +
+                       " margins 0.05,0.9,0.05,0.94 spacing 0.11,0.13\nset size ratio -1\n" + diverging_palette +
                        "unset key\nset tics font ',8'\nset autoscale fix\nset xlabel 'x (d)' font ',8' offset 0,0.5\n"
-                       "set ylabel 'y (d)' font ',8' offset 1,0\nset cblabel '" + zz_label_ + " (k/d)' font ',8' offset -0.5,0\n";
+                       "set ylabel 'y (d)' font ',8' offset 1,0\n" + (half > 25 ? "set xtics 20\nset ytics 20\n" : half > 12 ? "set xtics 10\nset ytics 10\n" : "");
     for (std::size_t r = 0; r < rows.size(); ++r)
       for (std::size_t li = 0; li < layers.size(); ++li) {
         const auto& l = layers[li];
@@ -150,8 +153,10 @@ void Report::fig03_xy_maps() {
         double amax = 0;  // the panel's own scale, symmetric about zero
         for (std::size_t i = 0; i < t.rows(); ++i)
           if (std::isfinite(S[i])) amax = std::max(amax, std::fabs(S[i]));
-        body += "set title " + gq(label(*rows[r]) + ", " + gnuplot_plain_text(lname)) + " font ',9'\n" + symmetric_cbrange(amax) + "plot " +
-                gq(name) + " u 1:2:3 with image\n";
+        const DecadeScale cs = decade_scale(amax);
+        body += "set title " + gq(label(*rows[r]) + ", " + gnuplot_plain_text(lname)) + " font ',9'\nset cblabel " +
+                gq(zz_label_ + " (" + cs.text + "k/d)") + " font ',8' offset -0.5,0\n" + symmetric_cbrange(amax / cs.factor) + "plot " +
+                gq(name) + " u 1:2:($3 / " + fmt(cs.factor, 9) + ") with image\n";
       }
     std::string planes;  // the layers' own names (analysis.layer_names) and depths, left to right
     for (std::size_t li = 0; li < layers.size(); ++li)
@@ -165,8 +170,8 @@ void Report::fig03_xy_maps() {
                 (middle ? "between them the point whose xi_mu = " + fmt(middle->analysis().xi_mu) + " d lies between the two deepest layers (" +
                               fmt(middle_lo) + " and " + fmt(middle_hi) + " d): the anisotropy ends between those panels)"
                         : "between them the friction nearest 0.05: no point's xi_mu lies between the two deepest layers)") +
-                "; each panel has its own colour scale, symmetric about zero (white): red above the box mean, blue below (stress positive in compression).";
-    render(f, 450 * int(layers.size()), 340 * int(rows.size()), Print::double_column, body);
+                "; each panel has its own colour scale, symmetric about zero (white), in the power of ten of k/d its bar names: red above the box mean, blue below (stress positive in compression).";
+    render(f, 450 * int(layers.size()), 380 * int(rows.size()), Print::double_column, body);
     use(f, files);
   }
 }
@@ -340,9 +345,9 @@ void Report::fig20_dilatation_residual() {
       [](const Point& p, const CsvTable& t, std::size_t i) {
         return r2_over_force(p, t["sigma_zz"][i] - t["dilatation_reference"][i], t["rho"][i], t["z"][i]);
       },
-      "r^2 (σ - σ_{ref}) / F_{app} (dimensionless)", "r^2 (sigma_zz - sigma_ref) / F_app", false, scale);
+      "r^2 Δσ / F_{app} (dimensionless)", "r^2 (sigma_zz - sigma_ref) / F_app", false, scale);
   const Point& p0 = *pick[0];
-  f.caption = "The measured (rho, z) map of Fig. 6 less the parameter-free periodic dilatation reference's on the same bins (a centre "
+  f.caption = "r^2 Delta sigma / F_app, Delta sigma = sigma - sigma_ref: the measured (rho, z) map of Fig. 6 less the parameter-free periodic dilatation reference's on the same bins (a centre "
               "of dilatation in the periodic isotropic-elastic box, its strength from the measured F_hemi(R) R and G of the lattice; "
               "rho_z_map.csv's dilatation_reference), times r^2 / F_app, F_app = " + fmt(F) + ", on Fig. 6's colour scale (the measured "
               "maps' largest |value| beyond r_min, " + fmt(scale) + "): where it is white the response is the dilatation's, what is "

@@ -111,8 +111,9 @@ void Report::fig13_14_phase(Figure f, const std::string& column, const std::stri
       const double v = m * std::pow(10.0, e);
       if (v < mlo / 1.3 || v > xhi) continue;
       if (!tics.empty()) tics += ", ";
-      // a labelled decade, or a minor tic (append: gcc 12's -Wrestrict misfires on "..." + std::string&&)
-      if (m == 1) tics.append("'").append(fmt(v)).append("' ").append(fmt(v, 9));
+      // a labelled decade, or a minor tic (append: gcc 12's -Wrestrict misfires on "..." + std::string&&); a decade
+      // within a factor 8 of the mu = 0 column is left unlabelled, or its label would run into that column's "0"
+      if (m == 1 && !(has_zero && v < 8 * mu_floor_)) tics.append("'").append(fmt(v)).append("' ").append(fmt(v, 9));
       else tics.append("'' ").append(fmt(v, 9)).append(" 1");
     }
   std::string ytics;  // F_app tics at the forces of the sweep

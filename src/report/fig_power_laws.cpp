@@ -75,8 +75,8 @@ void Report::fig12_power_laws() {
   };
   // log axes spanning less than a decade get tics at 1-2-5 steps, not just at the decades
   const int width = 1500, height = 1150;
-  std::string body = std::string(six_panels) + "set logscale xy\nset xlabel 'μ (dimensionless)'\n" + xrange +
-                     "set xtics (" + log_tics(mlo / 1.4, mhi * 1.4) + ")\nset format y '%g'\nunset key\n" +
+  const std::string x_axis = "set xlabel 'μ (dimensionless)'\nset xtics (" + log_tics(mlo / 1.4, mhi * 1.4) + ")\n";
+  std::string body = std::string(six_panels) + "set logscale xy\n" + xrange + x_axis + "set format y '%g'\nunset key\n" +
                      "set autoscale yfix\nset offsets 0, 0, graph 0.3, graph 0.06\n",  // room above the data, falling with mu, for the fits' labels
               ftext;
   bool first = true;
@@ -146,11 +146,11 @@ void Report::fig12_power_laws() {
       body += legend_across_top(legend, width, height, font_px(width, Print::double_column));
     }
     body += fit_labels(labels);
-    body += drawn ? "plot " + items + "\n" : "set label 1 'no points' at graph 0.4, graph 0.5\nplot [] [1:10] 1e-9 notitle\n";
+    body += drawn ? "plot " + items + "\n" : placeholder_panel(pn.symbol + ": no points", x_axis);
     body += "unset label\nunset arrow\n";
     first = false;
   }
-  body += fig12_collapse(files, ftext);
+  body += fig12_collapse(files, ftext, x_axis);
   for (const char* k : {"xi_half_joint", "xi_cross_joint"})
     if (fit_of(fits, k).valid) ftext += std::string("joint fit of ") + std::string(k).substr(0, std::string(k).size() - 6) + ": " + fit_text(fit_of(fits, k), "alpha") + "; ";
   for (const char* k : {"theta_mu_all", "theta_first_all"})
@@ -168,7 +168,7 @@ void Report::fig12_power_laws() {
 // The collapse panel of Fig. 12: xi_mu / F_app^gamma against mu, every F_app series on one curve.
 // gamma from the joint fit xi_mu = C F^gamma mu^-alpha where it is valid; else from the per-F_app fits'
 // prefactors (ln C_k against ln F_k, least squares) where two or more are valid; else no collapse.
-std::string Report::fig12_collapse(std::vector<std::string>& files, std::string& ftext) {
+std::string Report::fig12_collapse(std::vector<std::string>& files, std::string& ftext, const std::string& x_axis) {
   const auto found = summary_.fits.find("xi_mu_joint");
   const FitRecord j = found == summary_.fits.end() ? FitRecord{} : found->second;
   double g = std::nan(""), ge = std::nan("");
@@ -192,8 +192,7 @@ std::string Report::fig12_collapse(std::vector<std::string>& files, std::string&
   }
   if (!std::isfinite(g)) {
     collapse_caption_ = "Bottom right: no collapse (it needs a valid joint fit of xi_mu or valid xi_mu fits at two F_app or more).";
-    return "set ylabel 'ξ_μ / F_{app}^γ (d (k d)^{-γ})'\nunset key\n"
-           "set label 1 'no collapse: no joint fit' at graph 0.05, graph 0.5\nplot [] [1:10] 1e-9 notitle\nunset label 1\n";
+    return placeholder_panel("collapse ξ_μ / F_{app}^γ: no joint fit", x_axis);
   }
   const std::string cname = dat("fig12_power_laws_collapse.dat",
                                 "per F_app block: mu xi_mu/F_app^gamma box_limited (gamma = " + fmt(g, 6) + " from " + source + ")",

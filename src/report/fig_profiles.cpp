@@ -42,10 +42,9 @@ void Report::profiles(Figure f, const std::vector<const Point*>& pts, const std:
                      (per_force ? "(" + zz_label_ + ") / F_{app} (" + ys.text + "1/d^2)" : zz_label_ + " (" + ys.text + "k/d)") +
                      "'\n" + key_above + "set xzeroaxis lt 0\nset autoscale xfix\n" + (rho_max > 12 ? "set xtics 5\n" : "") + "plot ";
   // a friction series in the sequential log-mu colours, an F_app series in the distinct ones
-  double mu_lo = 1e300, mu_hi = 0;
-  for (const Point* p : pts)
-    if (p->mu > 0) mu_lo = std::min(mu_lo, p->mu), mu_hi = std::max(mu_hi, p->mu);
-  auto colour = [&](std::size_t k) { return key_of == "mu" ? friction_colour(pts[k]->mu, mu_lo, mu_hi) : series_colour(k); };
+  std::vector<double> frictions;
+  for (const Point* p : pts) frictions.push_back(p->mu);
+  auto colour = [&](std::size_t k) { return key_of == "mu" ? friction_colour(pts[k]->mu, frictions) : series_colour(k); };
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const CsvTable& t = tables[k];
     const std::string name = f.name + "_" + std::to_string(k) + ".dat";

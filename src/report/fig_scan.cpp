@@ -172,8 +172,8 @@ void Report::fig11_xi() {
     const std::string yv = logy ? "" : "$1*$1*";
     // two panels on one r axis: the stresses (top), and D over the stress it is read against with
     // the tolerance band (bottom), so the reader sees where each xi is read off
-    std::string body = "set multiplot\nset style textbox opaque noborder\nset lmargin at screen 0.09\nset rmargin at screen 0.66\n"
-                       "set key at screen 0.68, screen 0.93 left top box reverse Left\nset title " + gq(label(*xp)) + "\nset xrange [" +
+    std::string body = "set multiplot\nset style textbox opaque noborder\nset lmargin at screen 0.09\nset rmargin at screen 0.62\n"
+                       "set key at screen 0.64, screen 0.93 left top box reverse Left\nset title " + gq(label(*xp)) + "\nset xrange [" +
                        fmt(a.r_min, 6) + ":" + fmt(a.scan_limit, 6) + "]\nset tmargin at screen 0.93\nset bmargin at screen 0.50\n"
                        "set format x ''\n" +
                        (logy ? "set logscale y\nset format y '10^{%T}'\nset ylabel '" + zz_label_ + " (k/d)'\n"
@@ -197,7 +197,7 @@ void Report::fig11_xi() {
             "'' u " + col(4, "$6 > 0 && ") + " w p pt 5 ps 0.7 lc rgb '#e69f00' t 'anisotropic zone'\n";
     body += "unset title\nunset logscale y\nunset label\nunset xzeroaxis\nset format x '%g'\nset format y '%g'\nset xlabel 'r (d)'\n"
             "set ylabel 'D / σ (dimensionless)'\nset tmargin at screen 0.48\nset bmargin at screen 0.1\n"
-            "set key at screen 0.68, screen 0.48 left top box reverse Left\nset yrange [0:*]\n";
+            "set key at screen 0.64, screen 0.48 left top box reverse Left\nset yrange [0:*]\n";
     if (zone_max > 0)
       body += "set arrow from graph 0, first " + fmt(0.5 * zone_max, 6) + " to graph 1, first " + fmt(0.5 * zone_max, 6) +
               " nohead dt 2 lc rgb 'blue'\nset label 'half the zone maximum' at graph 0.98, first " + fmt(0.5 * zone_max, 6) +

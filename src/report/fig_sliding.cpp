@@ -394,3 +394,59 @@ void Report::fig18_mechanism() {
 }
 
 }  // namespace greenpack::report_detail
+
+namespace greenpack::report_detail {
+
+// Fig. 21: how the perturbation's load falls with the distance: F_rad(R) R / (4 F_app) over the
+// periodic box's factor, against R (analysis/radial_force.csv): flat where the packing carries it
+// as a centre of dilatation in this box, rising as R where it carries it undiminished; R_s marked.
+void Report::fig21_radial_load() {
+  Figure f{21, "fig21_radial_load", "the load across spheres about the source, F_rad(R) R / 4 F_app (not in the paper)", "", ""};
+  std::vector<const Point*> pick;
+  for (const Point* p : rho_z_pick())
+    if (fs::exists(p->dir / "analysis" / "radial_force.csv") && p->row.apparent_force > 0) pick.push_back(p);
+  if (pick.empty())
+    return missing(f, "no point at the largest F_app has analysis/radial_force.csv (analysed by an older greenpack, or by greenpack "
+                      "analyze without the run's contact lists)");
+  std::vector<std::string> files;
+  std::string body = "set xlabel 'R (d)'\nset ylabel 'F_{rad} R / (4 F_{app} P(R)) (d)'\n" + std::string(key_above) + "set xzeroaxis lt 0\nplot ";
+  std::string marks, per;
+  std::vector<double> frictions;  // the friction colours' series (mu = 0 is black)
+  for (const Point* p : pick) frictions.push_back(p->mu);
+  for (std::size_t k = 0; k < pick.size(); ++k) {
+    const Point& p = *pick[k];
+    const std::string colour = friction_colour(p.mu, frictions);
+    const CsvTable t = read_csv((p.dir / "analysis" / "radial_force.csv").string());
+    const double F = p.row.apparent_force;
+    const bool corrected = std::find(t.names.begin(), t.names.end(), "F_rad_R_over_periodic_factor") != t.names.end();
+    const std::vector<double>& y = t[corrected ? "F_rad_R_over_periodic_factor" : "F_rad_R"];
+    const std::string name = dat(f.name + "_" + std::to_string(k) + ".dat", "R F_rad F_rad*R/(4 F_app P(R)), P the periodic factor (1 where not recorded); " + plain(p),
+                                 [&](std::ostream& o) {
+                                   for (std::size_t i = 0; i < t.rows(); ++i) o << t["R"][i] << " " << nan_or(t["F_rad"][i]) << " " << nan_or(y[i] / (4 * F)) << "\n";
+                                 });
+    files.push_back(name);
+    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:3 w l lw 2" + colour + " t " + gq("μ = " + fmt(p.mu));
+    if (std::isfinite(p.row.R_s) && p.mu > 0)
+      marks += "set arrow from " + fmt(p.row.R_s, 6) + ", graph 0 to " + fmt(p.row.R_s, 6) + ", graph 0.12 nohead lw 2" + colour + "\n";
+    // the far value: F_rad R / 4 F_app at the largest and the smallest R past R_s (or r_min)
+    double near = std::nan(""), far = std::nan("");
+    const double from = std::isfinite(p.row.R_s) && p.mu > 0 ? p.row.R_s : p.analysis().r_min;
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (t["R"][i] >= from && std::isfinite(y[i])) {
+        if (std::isnan(near)) near = y[i] / (4 * F);
+        far = y[i] / (4 * F);
+      }
+    per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + fmt(near) + " d at R = " + fmt(from) + " d, " + fmt(far) +
+           " d at the scan limit";
+  }
+  body = marks + body;
+  f.caption = "F_rad(R), the radial force the contacts crossing the sphere of radius R about the source carry (f . r_hat on the outer "
+              "particle, final minus initial state; analysis/radial_force.csv), times R over 4 F_app and over the periodic box's factor "
+              "P(R) = 1 + 2 pi R^3 / (3 L^3), F_app = " + fmt(fmax()) + ", from R_c to the scan limit. A centre of dilatation in this "
+              "box carries F_rad = 4 F_hemi ~ P(R)/R: a flat line, at about R_c + 2 d (where F_rad = 4 F_app). A load carried undiminished (F_rad constant, as through a point force's hemisphere) rises as R. "
+              "Ticks at the bottom: each point's R_s. " + per + ".";
+  render(f, 760, 640, Print::single_column, body);
+  use(f, files);
+}
+
+}  // namespace greenpack::report_detail

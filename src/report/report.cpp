@@ -292,13 +292,14 @@ ReportResult Report::build() {
   fig13_14_phase({13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""}, "theta_mu", "θ_μ (degrees)",
                  "theta_mu (degrees)", false);
   fig13_14_phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu",
-                 "ℓ_μ = (ξ_μ/L) sin θ_μ (dimensionless)", "ell_mu", true);
+                 "ℓ_μ (dimensionless)", "ell_mu = (xi_mu / L) sin theta_mu", true);
   fig15_xi_vs_sliding_radius();
   fig16_slid_fraction();
   fig17_collapse();
   fig18_mechanism();
   fig19_sensitivity();
   fig20_dilatation_residual();
+  fig21_radial_load();
   return write_index();
 }
 

@@ -85,10 +85,10 @@ inline std::string series_colour(std::size_t k) { return std::string(" lc rgb '"
 // the same colour as an integer 0xRRGGBB, for `lc rgb variable` columns
 inline std::string series_colour_number(std::size_t k) { return std::to_string(std::stol(series_colours[k % n_series_colours] + 1, nullptr, 16)); }
 
-// A friction series' colour: sequential in log mu from MU_LO to MU_HI (viridis, its light yellow
+// A friction series' colour: sequential in log mu and in rank among FRICTIONS (viridis, its light yellow
 // end left out so every curve stays visible on white), mu = 0 black; distinct frictions get
 // distinct colours, and the order of the colours is the order of the frictions.
-std::string friction_colour(double mu, double mu_lo, double mu_hi);
+std::string friction_colour(double mu, const std::vector<double>& frictions);
 
 inline bool is_number(const json& o, const char* k) { return o.is_object() && o.contains(k) && o[k].is_number(); }
 
@@ -117,7 +117,15 @@ inline constexpr const char* key_above = "set key outside top center horizontal 
 
 // A figure of 2 x 3 panels laid out for two columns: the panels below a key that they share
 // (legend_across_top) and no key of their own.
-inline constexpr const char* six_panels = "set multiplot layout 2,3 margins 0.075,0.985,0.085,0.9 spacing 0.08,0.11\n";
+inline constexpr const char* six_panels = "set multiplot layout 2,3 margins 0.085,0.985,0.085,0.9 spacing 0.095,0.11\n";
+// A panel of a multi-panel figure with nothing to draw: TEXT in its middle, no frame, tics or
+// labels (an empty frame would read as broken axes); RESTORE is what the next panels need set
+// again (the x label and tics the figure set once).
+inline std::string placeholder_panel(const std::string& text, const std::string& restore) {
+  return "unset border\nunset xtics\nunset ytics\nset xlabel ' '\nunset ylabel\nset label 1 " + gnuplot_quote(text) +
+         " at graph 0.5, graph 0.5 center\nplot [1:2] [1:2] NaN notitle\nunset label 1\nset border\nset ytics\n" + restore;
+}
+
 // The legend of a multi-panel figure, across its top, laid out by hand (gnuplot's key cannot be
 // wider than one panel): each entry a sample, a point ("pt 7 ps 1.2 lc rgb '#...'") or a line
 // ("lw 2 dt 2 lc rgb '...'"), and its text. Returns the labels (tags 100 on) and arrows that draw
@@ -168,7 +176,7 @@ class Report {
   void fig10_theta_profile();
   void fig11_xi();
   void fig12_power_laws();
-  std::string fig12_collapse(std::vector<std::string>& files, std::string& ftext);  // the collapse panel's gnuplot commands
+  std::string fig12_collapse(std::vector<std::string>& files, std::string& ftext, const std::string& x_axis);  // the collapse panel's gnuplot commands
   void find_phase_boundary();
   void fig13_14_phase(Figure f, const std::string& column, const std::string& title_text, const std::string& plain_name, bool shows_xi);
   void fig15_xi_vs_sliding_radius();
@@ -177,6 +185,7 @@ class Report {
   void fig18_mechanism();
   void fig19_sensitivity();
   void fig20_dilatation_residual();
+  void fig21_radial_load();
   // the (rho, z) maps of Figs. 6 and 20 (fig_maps.cpp)
   struct RhoZMaps {
     int width = 0, height = 0;

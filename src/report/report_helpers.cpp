@@ -139,11 +139,25 @@ std::string log_tics(double lo, double hi) {
   return out.empty() ? "'" + fmt(lo) + "' " + fmt(lo, 12) + ", '" + fmt(hi) + "' " + fmt(hi, 12) : out;
 }
 
-std::string friction_colour(double mu, double mu_lo, double mu_hi) {
+std::string friction_colour(double mu, const std::vector<double>& frictions) {
   if (!(mu > 0)) return " lc rgb '#000000'";
+  // the position on the map: half by log mu over the series' range, half by the friction's rank
+  // among them, so that the colours keep the order and the spacing of log mu and no two are closer
+  // than half a rank step (frictions crowded in one decade would otherwise share a colour)
+  std::vector<double> m;
+  for (double v : frictions)
+    if (v > 0) m.push_back(v);
+  std::sort(m.begin(), m.end());
+  m.erase(std::unique(m.begin(), m.end()), m.end());
+  double t = 0;
+  if (m.size() > 1) {
+    const double lo = m.front(), hi = m.back();
+    const double by_log = std::clamp(std::log(mu / lo) / std::log(hi / lo), 0.0, 1.0);
+    const double by_rank = double(std::lower_bound(m.begin(), m.end(), mu) - m.begin()) / double(m.size() - 1);
+    t = 0.5 * by_log + 0.5 * std::clamp(by_rank, 0.0, 1.0);
+  }
   // viridis (its ten stops), from the dark end to 0.85 of the way (the yellow end is too light for lines)
   const unsigned* stops = viridis_stops;
-  const double t = mu_hi > mu_lo && mu_lo > 0 ? std::clamp(std::log(mu / mu_lo) / std::log(mu_hi / mu_lo), 0.0, 1.0) : 0.0;
   const double u = 0.85 * t * 9;
   const int a = std::min(int(u), 8);
   const double f = u - a;
