@@ -24,6 +24,28 @@
 
 using namespace greenpack;
 
+namespace {
+
+std::string figure_section(const std::string& html, int k);
+
+// The point a figure's .dat names ("; mu = M, F_app = F" in its header): its directory in the
+// sweep D and its measured F_app from the sweep's summary (empty and 0 if not found)
+struct DatPoint {
+  std::string dir;
+  double apparent_force = 0;
+};
+DatPoint point_of_dat(const std::string& d, const std::string& dat) {
+  std::smatch m;
+  if (!std::regex_search(dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) return {};
+  DatPoint p{d + "/points/mu_" + m[1].str() + "_F_" + m[2].str(), 0};
+  const CsvTable sum = read_csv(d + "/summary.csv");
+  for (std::size_t i = 0; i < sum.rows(); ++i)
+    if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) p.apparent_force = sum["apparent_force"][i];
+  return p;
+}
+
+}  // namespace
+
 TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   const std::string d = test::temp_dir("report") + "/sweep";
   std::filesystem::remove_all(d);
@@ -89,18 +111,14 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   }
   // Fig. 20: r^2 (sigma - sigma_ref) / F_app from the point's rho_z_map.csv, the reference's column beside the measured one
   {
-    const std::size_t a20 = html.find("<h2>Figure 20:");
-    ASSERT_NE(a20, std::string::npos);
-    const std::string f20 = html.substr(a20, html.find("</figure>", a20) - a20);
+    const std::string f20 = figure_section(html, 20);
+    ASSERT_FALSE(f20.empty());
     EXPECT_EQ(f20.find("Not drawn"), std::string::npos) << f20;
     const std::string dat = test::slurp(d + "/report/fig20_dilatation_residual_0.dat");
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << dat.substr(0, 300);
-    const CsvTable t = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/rho_z_map.csv");
-    const CsvTable sum = read_csv(d + "/summary.csv");
-    double F = 0;
-    for (std::size_t i = 0; i < sum.rows(); ++i)
-      if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) F = sum["apparent_force"][i];
+    const DatPoint pt = point_of_dat(d, dat);
+    ASSERT_FALSE(pt.dir.empty()) << dat.substr(0, 300);
+    const CsvTable t = read_csv(pt.dir + "/analysis/rho_z_map.csv");
+    const double F = pt.apparent_force;
     ASSERT_GT(F, 0);
     std::map<std::pair<double, double>, double> expected;
     for (std::size_t i = 0; i < t.rows(); ++i)
@@ -125,18 +143,14 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   }
   // Fig. 21: F_rad R / (4 F_app P(R)) from the point's radial_force.csv
   {
-    const std::size_t a21 = html.find("<h2>Figure 21:");
-    ASSERT_NE(a21, std::string::npos);
-    const std::string f21 = html.substr(a21, html.find("</figure>", a21) - a21);
+    const std::string f21 = figure_section(html, 21);
+    ASSERT_FALSE(f21.empty());
     EXPECT_EQ(f21.find("Not drawn"), std::string::npos) << f21;
     const std::string dat = test::slurp(d + "/report/fig21_radial_load_0.dat");
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << dat.substr(0, 300);
-    const CsvTable t = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/radial_force.csv");
-    const CsvTable sum = read_csv(d + "/summary.csv");
-    double F = 0;
-    for (std::size_t i = 0; i < sum.rows(); ++i)
-      if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) F = sum["apparent_force"][i];
+    const DatPoint pt = point_of_dat(d, dat);
+    ASSERT_FALSE(pt.dir.empty()) << dat.substr(0, 300);
+    const CsvTable t = read_csv(pt.dir + "/analysis/radial_force.csv");
+    const double F = pt.apparent_force;
     ASSERT_GT(F, 0);
     std::istringstream in(dat);
     std::size_t i = 0;
