@@ -3,6 +3,13 @@
 #include <cmath>
 
 namespace greenpack {
+ContactAboutCentre about_centre(const ContactRecord& c, Vec3 c0, const Box& box) {
+  const Vec3 half = 0.5 * (c.xi - c.xj);
+  const Vec3 mid = box.min_image(c.xj + half, c0);
+  const Vec3 ri = mid + half, rj = mid - half;
+  return {ri, rj, norm(ri), norm(rj)};
+}
+
 namespace {
 
 struct Crossing {
@@ -15,14 +22,7 @@ struct Crossing {
 Crossing crossing(const std::vector<ContactRecord>& cs, Vec3 c0, const Box& box, double R) {
   Crossing out;
   for (const auto& c : cs) {
-    // positions relative to c0, both from the image of the contact's midpoint nearest c0: a
-    // particle on a face u_a = L/2 of the box about c0 has two nearest images, and taking i's
-    // by round-off could put j a box length away
-    const Vec3 half = 0.5 * (c.xi - c.xj);
-    const Vec3 mid = box.min_image(c.xj + half, c0);
-    const Vec3 ri = mid + half;
-    const Vec3 rj = mid - half;
-    const double di = norm(ri), dj = norm(rj);
+    const auto [ri, rj, di, dj] = about_centre(c, c0, box);
     const bool i_in = di < R, j_in = dj < R;
     if (i_in == j_in) continue;
     // force on the outer particle: +force if i is outer, -force if j is outer

@@ -31,6 +31,16 @@ struct ApparentForce {
   std::vector<double> full_shell_radial_force;   // F_rad(R) at the same R
 };
 
+// Contact C's particle centres relative to c0, as every sum over spheres about c0 reads them (F_hemi,
+// F_rad, the sliding record's F_rad(R)): both from the image of the branch midpoint nearest c0. A
+// particle on a face u_a = L/2 of the box about c0 has two nearest images, and taking i's by
+// round-off could put j a box length away.
+struct ContactAboutCentre {
+  Vec3 ri, rj;
+  double di = 0, dj = 0;  // |ri|, |rj|
+};
+ContactAboutCentre about_centre(const ContactRecord& c, Vec3 c0, const Box& box);
+
 // Whether contact C can cross a sphere of the F_app window about c0: an end within its largest
 // radius. measure_apparent_force uses only these, so a caller may pass only these.
 bool reaches_apparent_force_window(const ContactRecord& c, Vec3 c0, const Box& box, double cluster_radius,

@@ -5,6 +5,8 @@
 #include <limits>
 #include <utility>
 
+#include "perturb/apparent_force.hpp"
+
 namespace greenpack {
 namespace {
 
@@ -71,15 +73,12 @@ PairForce pair_force(const ContactRecord& c) {
   return {{std::min(c.id_i, c.id_j), std::max(c.id_i, c.id_j)}, {t.x, t.y, t.z}, float(norm(c.normal_force))};
 }
 
-// Adds SIGN * W * (f . r_hat on the outer particle) of contact C to F_rad at every sample radius
-// R = k * step it crosses (min(|r_i|, |r_j|) < R <= max, as "one centre inside R, the other not").
-// Positions relative to c0 from the image of the branch midpoint nearest c0, as measure_apparent_force.
+// Adds W * (f . r_hat on the outer particle) of contact C to F_rad at every sample radius
+// R = k * step it crosses (min(|r_i|, |r_j|) < R <= max, as "one centre inside R, the other not"),
+// its centres seen from c0 as measure_apparent_force sees them.
 void add_radial_force(std::vector<double>& acc, const ContactRecord& c, double w, Vec3 c0, const Box& box) {
   const double step = SlidingRecord::radial_force_step;
-  const Vec3 half = 0.5 * (c.xi - c.xj);
-  const Vec3 mid = box.min_image(c.xj + half, c0);
-  const Vec3 ri = mid + half, rj = mid - half;
-  const double di = norm(ri), dj = norm(rj);
+  const auto [ri, rj, di, dj] = about_centre(c, c0, box);
   if (di == dj) return;
   const bool i_inner = di < dj;
   const Vec3 r_out = i_inner ? rj : ri;
