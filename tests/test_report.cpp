@@ -28,20 +28,39 @@ namespace {
 
 std::string figure_section(const std::string& html, int k);
 
-// The point a figure's .dat names ("; mu = M, F_app = F" in its header): its directory in the
-// sweep D and its measured F_app from the sweep's summary (empty and 0 if not found)
-struct DatPoint {
-  std::string dir;
+// the numeric rows of a report .dat file's text (comment lines left out)
+std::vector<std::vector<double>> dat_rows(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') {
+      std::istringstream l(line);
+      rows.emplace_back(std::istream_iterator<double>(l), std::istream_iterator<double>());
+    }
+  return rows;
+}
+
+// Figure K drawn on the page, and the point its .dat DAT_NAME names ("; mu = M, F_app = F" in its
+// header): the .dat's text, that point's analysis table CSV_NAME, and its measured F_app from the
+// sweep D's summary
+struct DrawnPoint {
+  std::string dat;
+  CsvTable table;
   double apparent_force = 0;
 };
-DatPoint point_of_dat(const std::string& d, const std::string& dat) {
+void drawn_point(const std::string& html, const std::string& d, int k, const std::string& dat_name, const std::string& csv_name,
+                 DrawnPoint* out) {
+  const std::string section = figure_section(html, k);
+  ASSERT_FALSE(section.empty()) << "Figure " << k;
+  EXPECT_EQ(section.find("Not drawn"), std::string::npos) << section;
+  out->dat = test::slurp(d + "/report/" + dat_name);
   std::smatch m;
-  if (!std::regex_search(dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) return {};
-  DatPoint p{d + "/points/mu_" + m[1].str() + "_F_" + m[2].str(), 0};
+  ASSERT_TRUE(std::regex_search(out->dat, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << out->dat.substr(0, 300);
+  out->table = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/" + csv_name);
   const CsvTable sum = read_csv(d + "/summary.csv");
   for (std::size_t i = 0; i < sum.rows(); ++i)
-    if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) p.apparent_force = sum["apparent_force"][i];
-  return p;
+    if (sum["friction"][i] == std::stod(m[1]) && sum["force_target"][i] == std::stod(m[2])) out->apparent_force = sum["apparent_force"][i];
+  ASSERT_GT(out->apparent_force, 0);
 }
 
 }  // namespace
@@ -88,19 +107,11 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   }
   // Fig. 19: xi at Fig. 11's point read with the tolerance and r_min changed, the point's own xi_sensitivity.csv
   {
-    EXPECT_NE(html.find("<h2>Figure 19:"), std::string::npos);
-    const std::string tol = test::slurp(d + "/report/fig19_sensitivity_tolerance.dat");
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(tol, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << tol;
-    const CsvTable t = read_csv(d + "/points/mu_" + m[1].str() + "_F_" + m[2].str() + "/analysis/xi_sensitivity.csv");
-    std::vector<std::vector<double>> rows;
-    std::istringstream in(tol);
-    for (std::string line; std::getline(in, line);)
-      if (!line.empty() && line[0] != '#') {
-        std::istringstream l(line);
-        rows.emplace_back(std::istream_iterator<double>(l), std::istream_iterator<double>());
-      }
-    ASSERT_EQ(rows.size(), 5u) << tol;
+    DrawnPoint pt;
+    ASSERT_NO_FATAL_FAILURE(drawn_point(html, d, 19, "fig19_sensitivity_tolerance.dat", "xi_sensitivity.csv", &pt));
+    const CsvTable& t = pt.table;
+    const std::vector<std::vector<double>> rows = dat_rows(pt.dat);
+    ASSERT_EQ(rows.size(), 5u) << pt.dat;
     const double factors[] = {0.5, 0.75, 1, 1.5, 2};
     for (std::size_t k = 0; k < 5; ++k) {
       ASSERT_EQ(rows[k].size(), 5u);
@@ -111,15 +122,11 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   }
   // Fig. 20: r^2 (sigma - sigma_ref) / F_app from the point's rho_z_map.csv, the reference's column beside the measured one
   {
-    const std::string f20 = figure_section(html, 20);
-    ASSERT_FALSE(f20.empty());
-    EXPECT_EQ(f20.find("Not drawn"), std::string::npos) << f20;
-    const std::string dat = test::slurp(d + "/report/fig20_dilatation_residual_0.dat");
-    const DatPoint pt = point_of_dat(d, dat);
-    ASSERT_FALSE(pt.dir.empty()) << dat.substr(0, 300);
-    const CsvTable t = read_csv(pt.dir + "/analysis/rho_z_map.csv");
+    DrawnPoint pt;
+    ASSERT_NO_FATAL_FAILURE(drawn_point(html, d, 20, "fig20_dilatation_residual_0.dat", "rho_z_map.csv", &pt));
+    const std::string& dat = pt.dat;
+    const CsvTable& t = pt.table;
     const double F = pt.apparent_force;
-    ASSERT_GT(F, 0);
     std::map<std::pair<double, double>, double> expected;
     for (std::size_t i = 0; i < t.rows(); ++i)
       expected[{t["rho"][i], t["z"][i]}] = (t["rho"][i] * t["rho"][i] + t["z"][i] * t["z"][i]) * (t["sigma_zz"][i] - t["dilatation_reference"][i]) / F;
@@ -143,15 +150,11 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   }
   // Fig. 21: F_rad R / (4 F_app P(R)) from the point's radial_force.csv
   {
-    const std::string f21 = figure_section(html, 21);
-    ASSERT_FALSE(f21.empty());
-    EXPECT_EQ(f21.find("Not drawn"), std::string::npos) << f21;
-    const std::string dat = test::slurp(d + "/report/fig21_radial_load_0.dat");
-    const DatPoint pt = point_of_dat(d, dat);
-    ASSERT_FALSE(pt.dir.empty()) << dat.substr(0, 300);
-    const CsvTable t = read_csv(pt.dir + "/analysis/radial_force.csv");
+    DrawnPoint pt;
+    ASSERT_NO_FATAL_FAILURE(drawn_point(html, d, 21, "fig21_radial_load_0.dat", "radial_force.csv", &pt));
+    const std::string& dat = pt.dat;
+    const CsvTable& t = pt.table;
     const double F = pt.apparent_force;
-    ASSERT_GT(F, 0);
     std::istringstream in(dat);
     std::size_t i = 0;
     for (std::string line; std::getline(in, line);) {
@@ -641,13 +644,7 @@ TEST(Report, FiguresHaveUnitsColourBarTitlesDistinctSeriesKeysClearOfTheDataAndP
   write_json_file(d + "/summary.json", s2);
   write_report(d);
   const std::string bd = test::slurp(rd + "/phase_boundary.dat");
-  std::vector<std::vector<double>> rows;
-  std::istringstream bin(bd);
-  for (std::string row; std::getline(bin, row);)
-    if (!row.empty() && row[0] != '#') {
-      std::istringstream r(row);
-      rows.emplace_back(std::istream_iterator<double>(r), std::istream_iterator<double>());
-    }
+  const std::vector<std::vector<double>> rows = dat_rows(bd);
   ASSERT_EQ(rows.size(), 2u) << bd;
   EXPECT_EQ(rows[0][1], 0.01);
   EXPECT_NEAR(rows[0][0], std::sqrt(0.1), 1e-8);

@@ -512,15 +512,12 @@ TEST(Sliding, RadialForceProfileIsTheFullShellRadialForceAtEveryRadius) {
   double scale = 0;
   for (double f : rec.radial_force) scale = std::max(scale, std::fabs(f));
   ASSERT_GT(scale, 0);
-  std::vector<double> radii;
-  for (int k = 10; k <= 50; k += 3) radii.push_back(k * SlidingRecord::radial_force_step);
-  const std::vector<double> sampled = radial_force_at(rec, radii);
-  for (std::size_t i = 0; i < radii.size(); ++i) {
+  for (std::size_t k = 10; k <= 50; k += 3) {
     ApparentForceParams one;
-    one.inner = one.outer = radii[i];  // one sphere, of radius 0 + inner
+    one.inner = one.outer = double(k) * SlidingRecord::radial_force_step;  // one sphere, of radius 0 + inner
     const ApparentForce a = measure_apparent_force(r.initial.contacts, r.final_state.contacts, c0, r.box, 0.0, one);
     ASSERT_EQ(a.full_shell_radial_force.size(), 1u);
-    EXPECT_NEAR(sampled[i], a.full_shell_radial_force[0], 1e-9 * scale) << "R = " << radii[i];
+    EXPECT_NEAR(rec.radial_force[k], a.full_shell_radial_force[0], 1e-9 * scale) << "R = " << one.inner;
   }
   // a centre of dilatation's F_rad falls as 1/R: F_rad R within 15 % of its mean over R = 2 .. 4.5 d (the box is 11.3 d;
   // measured -12 % / +8 %: the lattice's discrete shells of contacts)
@@ -535,5 +532,6 @@ TEST(Sliding, RadialForceProfileIsTheFullShellRadialForceAtEveryRadius) {
     lo = std::min(lo, rec.radial_force[k] * k * 0.1), hi = std::max(hi, rec.radial_force[k] * k * 0.1);
   }
   std::printf("  F_rad R over R = 2 .. 4.5 d: %.4g to %.4g (mean %.4g)\n", lo, hi, mean);
-  EXPECT_TRUE(std::isnan(radial_force_at(rec, {1e3})[0]));
+  // the samples end at the farthest contact: within a box's half diagonal (plus a diameter) of c0
+  EXPECT_LE(double(rec.radial_force.size() - 1) * SlidingRecord::radial_force_step, std::sqrt(3.0) * r.box.length / 2 + 1);
 }

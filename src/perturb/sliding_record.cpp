@@ -150,16 +150,6 @@ SlidingRecord sliding_record(const WeightedContactSource& initial, const Weighte
   return r;
 }
 
-std::vector<double> radial_force_at(const SlidingRecord& r, const std::vector<double>& radii) {
-  std::vector<double> out;
-  out.reserve(radii.size());
-  for (double R : radii) {
-    const long k = std::lround(R / SlidingRecord::radial_force_step);
-    out.push_back(k >= 0 && std::size_t(k) < r.radial_force.size() ? r.radial_force[std::size_t(k)] : std::numeric_limits<double>::quiet_NaN());
-  }
-  return out;
-}
-
 double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t den) {
   const std::size_t n = r.slid_weight.empty() ? r.slid_radius.size() : r.slid;
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();

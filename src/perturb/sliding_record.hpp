@@ -72,9 +72,6 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 // final contacts whose midpoint lies in it; NaN for a shell without contacts.
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width);
 
-// F_rad (SlidingRecord::radial_force) at each of RADII, its nearest sample; NaN beyond the record.
-std::vector<double> radial_force_at(const SlidingRecord& r, const std::vector<double>& radii);
-
 // Per radial shell as above, over the final contacts that existed initially: the mean of
 // |dF_t| (TANGENTIAL_CHANGE), and the mean and the largest of |dF_t| / |F_n,initial| (OVER_NORMAL,
 // OVER_NORMAL_MAX; a contact sliding from rest reaches mu). NaN for a shell without such

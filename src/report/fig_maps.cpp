@@ -178,15 +178,16 @@ void Report::fig03_xy_maps() {
 
 // (rho, z) maps, one panel per point of PICK, laid out for two columns (Figs. 6 and 20): VALUE
 // the quantity a row of the point's rho_z_map.csv shows (NaN: not drawn), masked inside r_min;
-// every panel on one scale symmetric about zero, the largest |value| of the panels unless SCALE
-// > 0 gives it; dashed over each, the r_min circle and, with ARCS, the xi_mu arc and the
+// every panel on one scale symmetric about zero, the largest |value| of the panels, or with SCALE_BY
+// the largest |SCALE_BY| of the same bins (another quantity's scale, to compare with its figure); dashed over each, the r_min circle and, with ARCS, the xi_mu arc and the
 // +-theta_mu rays where the point has them. Its files are named NAME_K.dat and NAME_K_overlay.dat.
 Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<const Point*>& pick, const RhoZValue& value,
-                                    const std::string& cblabel, const std::string& what, bool arcs, double scale) {
+                                    const std::string& cblabel, const std::string& what, bool arcs, const RhoZValue* scale_by) {
   RhoZMaps out;
   const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
   double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
   double amax = 0;      // the largest |value| beyond r_min over all panels
+  double bmax = 0;      // ... and of SCALE_BY
   double reach = 0;     // the maps' largest rho or depth, for the tic spacing
   std::vector<std::map<double, std::map<double, double>>> grids;
   for (std::size_t k = 0; k < pick.size(); ++k) {
@@ -196,9 +197,11 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
     for (std::size_t i = 0; i < t.rows(); ++i) {
       if (!(t["count"][i] > 0)) continue;
       const double rho = t["rho"][i], z = t["z"][i];
-      const double v = std::hypot(rho, z) < rmin ? std::nan("") : value(*pick[k], t, i);
+      const bool masked = std::hypot(rho, z) < rmin;
+      const double v = masked ? std::nan("") : value(*pick[k], t, i);
       grid[z][rho] = v;
       if (std::isfinite(v)) amax = std::max(amax, std::fabs(v));
+      if (const double b = scale_by && !masked ? (*scale_by)(*pick[k], t, i) : std::nan(""); std::isfinite(b)) bmax = std::max(bmax, std::fabs(b));
     }
     if (k == 0 && !grid.empty() && grid.begin()->second.size() > 1) {
       const double zspan = grid.rbegin()->first - grid.begin()->first, rspan = 2 * grid.begin()->second.rbegin()->first;
@@ -208,7 +211,8 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
     grids.push_back(std::move(grid));
   }
   out.largest = amax;
-  const double used = scale > 0 ? scale : amax;
+  out.scale = scale_by ? bmax : amax;
+  const double used = out.scale;
   // The panels placed by hand (px, then screen fractions): the y label and tics on the first
   // column only, the x label and tics on the last row only, one colour bar for all at the right.
   const int W = 1400;
@@ -292,6 +296,8 @@ static double r2_over_force(const Point& p, double sigma, double rho, double z) 
   const double F = p.row.apparent_force > 0 ? p.row.apparent_force : p.force;
   return (rho * rho + z * z) * sigma / F;
 }
+// Fig. 6's quantity, r^2 sigma / F_app, at row I of a point's rho_z_map.csv
+static double measured_map(const Point& p, const CsvTable& t, std::size_t i) { return r2_over_force(p, t["sigma_zz"][i], t["rho"][i], t["z"][i]); }
 
 // Fig. 6: r^2 sigma_zz / F_app, so that a point-force-like field (sigma ~ F/r^2) keeps one colour
 // out to the box and the cone against the lobe is visible beyond the source; r < r_min (the source
@@ -303,8 +309,7 @@ void Report::fig06_rho_z_maps() {
   const std::vector<const Point*> pick = rho_z_pick();
   if (pick.empty()) return missing(f, "no point at the largest F_app");
   const RhoZMaps m = rho_z_maps(
-      f.name, pick, [](const Point& p, const CsvTable& t, std::size_t i) { return r2_over_force(p, t["sigma_zz"][i], t["rho"][i], t["z"][i]); },
-      "r^2 " + zz_label_ + " / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, 0);
+      f.name, pick, measured_map, "r^2 " + zz_label_ + " / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr);
   const Point& p0 = *pick[0];
   f.caption = "Azimuthal average of " + zz_text_ + " about the z axis through the source, times r^2 / F_app (rho mirrored, depth "
               "downward, +z and -z folded), F_app = " + fmt(F) + ". A point force's field falls as F/r^2, so this keeps one colour out "
@@ -330,22 +335,15 @@ void Report::fig20_dilatation_residual() {
   if (pick.empty())
     return missing(f, "no point at the largest F_app has the dilatation reference's (rho, z) map (rho_z_map.csv's dilatation_reference: "
                       "analysed by an older greenpack, or no reference for its packing; see run.json analysis.dilatation_reference.note)");
-  // Fig. 6's scale: the measured maps' largest |r^2 sigma / F_app| beyond r_min
-  double scale = 0;
-  for (const Point* p : pick) {
-    const CsvTable t = read_csv((p->dir / "analysis" / "rho_z_map.csv").string());
-    for (std::size_t i = 0; i < t.rows(); ++i)
-      if (t["count"][i] > 0 && std::hypot(t["rho"][i], t["z"][i]) >= p->analysis().r_min) {
-        const double v = r2_over_force(*p, t["sigma_zz"][i], t["rho"][i], t["z"][i]);
-        if (std::isfinite(v)) scale = std::max(scale, std::fabs(v));
-      }
-  }
+  // on Fig. 6's scale: the measured maps' largest |r^2 sigma / F_app| beyond r_min
+  const RhoZValue measured = measured_map;
   const RhoZMaps m = rho_z_maps(
       f.name, pick,
       [](const Point& p, const CsvTable& t, std::size_t i) {
         return r2_over_force(p, t["sigma_zz"][i] - t["dilatation_reference"][i], t["rho"][i], t["z"][i]);
       },
-      "r^2 Δσ / F_{app} (dimensionless)", "r^2 (sigma_zz - sigma_ref) / F_app", false, scale);
+      "r^2 Δσ / F_{app} (dimensionless)", "r^2 (sigma_zz - sigma_ref) / F_app", false, &measured);
+  const double scale = m.scale;
   const Point& p0 = *pick[0];
   f.caption = "r^2 Delta sigma / F_app, Delta sigma = sigma - sigma_ref: the measured (rho, z) map of Fig. 6 less the parameter-free periodic dilatation reference's on the same bins (a centre "
               "of dilatation in the periodic isotropic-elastic box, its strength from the measured F_hemi(R) R and G of the lattice; "

@@ -255,9 +255,9 @@ void Report::fig19_sensitivity() {
   // each series in order of its setting; the row at both chosen settings is in the file once per series
   std::map<double, Row> tol_rows, rmin_rows;
   for (std::size_t i = 0; i < t.rows(); ++i) {
-    const Row r{0, t["xi_mu"][i], t["xi_half"][i], t["xi_cross"][i], t["theta_mu"][i]};
-    if (t["r_min_offset"][i] == off) tol_rows[t["tolerance_fraction"][i]] = {t["tolerance_fraction"][i], r.xi_mu, r.xi_half, r.xi_cross, r.theta_mu};
-    if (t["tolerance_fraction"][i] == tol) rmin_rows[rc + t["r_min_offset"][i]] = {rc + t["r_min_offset"][i], r.xi_mu, r.xi_half, r.xi_cross, r.theta_mu};
+    Row r{0, t["xi_mu"][i], t["xi_half"][i], t["xi_cross"][i], t["theta_mu"][i]};
+    if (t["r_min_offset"][i] == off) r.x = t["tolerance_fraction"][i], tol_rows[r.x] = r;
+    if (t["tolerance_fraction"][i] == tol) r.x = rc + t["r_min_offset"][i], rmin_rows[r.x] = r;
   }
   std::vector<Row> by_tol, by_rmin;
   for (const auto& [x, r] : tol_rows) by_tol.push_back(r);

@@ -192,10 +192,11 @@ class Report {
     std::string body;
     std::vector<std::string> files;
     double largest = 0;  // the largest |value| beyond r_min over the panels
+    double scale = 0;    // the colour scale's end: LARGEST, or SCALE_BY's largest
   };
   using RhoZValue = std::function<double(const Point&, const CsvTable&, std::size_t)>;
   RhoZMaps rho_z_maps(const std::string& name, const std::vector<const Point*>& pick, const RhoZValue& value, const std::string& cblabel,
-                      const std::string& what, bool arcs, double scale);
+                      const std::string& what, bool arcs, const RhoZValue* scale_by);
   std::vector<const Point*> rho_z_pick() const;
   // the point Figs. 11 and 19 read xi off (fig_scan.cpp), and the caption's words on why it
   const Point* xi_point() const;

@@ -79,12 +79,11 @@ std::string legend_across_top(const std::vector<LegendEntry>& entries, int width
   std::vector<double> row_width(1, 0.0);
   auto width_of = [&](std::size_t k) { return sample + gap + 0.5 * em * chars(entries[k].text); };
   for (std::size_t k = 0; k < entries.size(); ++k) {
-    const double w = width_of(k) + (rows.back().empty() ? 0 : spacing);
-    if (!rows.back().empty() && row_width.back() + w > usable) {
+    if (!rows.back().empty() && row_width.back() + spacing + width_of(k) > usable) {
       rows.emplace_back();
       row_width.push_back(0.0);
     }
-    row_width.back() += width_of(k) + (rows.back().empty() ? 0 : spacing);
+    row_width.back() += (rows.back().empty() ? 0 : spacing) + width_of(k);
     rows.back().push_back(k);
   }
   std::string s;
