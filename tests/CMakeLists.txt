@@ -6,6 +6,7 @@ add_executable(greenpack_tests
   test_contact_list.cpp
   test_packing.cpp
   test_determinism.cpp
+  test_engine_reference.cpp
   test_config.cpp
   test_lammps.cpp
   test_lammps_engine.cpp

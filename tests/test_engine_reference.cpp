@@ -1,0 +1,140 @@
+// The engine's full final state against a stored reference: any change to the force pass, the
+// integrator or the list must give the same bits (positions, velocities, omega, F, T, every
+// history entry and slid flag), whatever it does to the speed. The digests below were recorded
+// with the engine of 69f6cca (before the kernel work of issue 26); they are IEEE results
+// (no FMA contraction, no reassociation), so they hold on any x86-64 build.
+// To re-record after a deliberate change of the arithmetic: GREENPACK_PRINT_DIGESTS=1.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dem/symmetry.hpp"
+#include "helpers.hpp"
+#include "io/checkpoint.hpp"
+#include "perturb/swelling.hpp"
+
+using namespace greenpack;
+
+namespace {
+
+// FNV-1a over the bytes: +0.0 and -0.0 differ, as they should for "bit for bit".
+template <class T>
+std::uint64_t digest(const std::vector<T>& v) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto* b = reinterpret_cast<const unsigned char*>(v.data());
+  for (std::size_t k = 0; k < v.size() * sizeof(T); ++k) h = (h ^ b[k]) * 1099511628211ull;
+  return h;
+}
+
+struct Digests {
+  std::uint64_t position, velocity, omega, force, torque, id, partner_id, shear, slid;
+};
+
+Digests digests_of(const System& s) {
+  const Particles& p = s.particles();
+  const ContactHistory h = s.history();
+  return {digest(p.position), digest(p.velocity), digest(p.omega),      digest(p.force), digest(p.torque),
+          digest(p.id),       digest(h.partner_id), digest(h.shear), digest(h.slid)};
+}
+
+void expect_digests(const System& s, const Digests& want, const char* name) {
+  const Digests got = digests_of(s);
+  if (std::getenv("GREENPACK_PRINT_DIGESTS"))
+    std::printf("%s: {0x%016llxull, 0x%016llxull, 0x%016llxull, 0x%016llxull, 0x%016llxull, 0x%016llxull, "
+                "0x%016llxull, 0x%016llxull, 0x%016llxull}\n",
+                name, (unsigned long long)got.position, (unsigned long long)got.velocity,
+                (unsigned long long)got.omega, (unsigned long long)got.force, (unsigned long long)got.torque,
+                (unsigned long long)got.id, (unsigned long long)got.partner_id, (unsigned long long)got.shear,
+                (unsigned long long)got.slid);
+  SCOPED_TRACE(name);
+  EXPECT_EQ(got.position, want.position) << "positions";
+  EXPECT_EQ(got.velocity, want.velocity) << "velocities";
+  EXPECT_EQ(got.omega, want.omega) << "angular velocities";
+  EXPECT_EQ(got.force, want.force) << "forces";
+  EXPECT_EQ(got.torque, want.torque) << "torques";
+  EXPECT_EQ(got.id, want.id) << "particle order";
+  EXPECT_EQ(got.partner_id, want.partner_id) << "history pairs";
+  EXPECT_EQ(got.shear, want.shear) << "tangential history";
+  EXPECT_EQ(got.slid, want.slid) << "slid flags";
+}
+
+// Jittered, polydisperse, spinning: contacts open, close and slide; a small skin rebuilds the list
+// often and the spatial re-sort permutes the particles every other build.
+EngineParams disordered_engine(int threads) {
+  EngineParams e = test::default_engine(0.3);
+  e.skin = 0.05;
+  e.sort_every = 2;
+  e.threads = threads;
+  return e;
+}
+
+// FCC with the centre cluster swollen 2 %, mu = 0.05, on the cubic wedge.
+struct Swollen {
+  Packing packing;
+  Vec3 c0;
+};
+Swollen swollen_fcc(int cells) {
+  Swollen s{make_fcc(cells, 0.742), {}};
+  const std::size_t c0 = centre_particle(s.packing.particles, s.packing.box);
+  s.c0 = s.packing.particles.position[c0];
+  swell(s.packing.particles, cluster_within(s.packing.particles, s.packing.box, c0, 1.5), 0.02, unit_density);
+  return s;
+}
+
+const Digests disordered_want = {
+    0xfff8074213b7d972ull, 0xbd22111957acbfd2ull, 0xad4f2b1f5be96466ull,
+    0x4ecad9623746d4ebull, 0xb545f22309477b87ull, 0x774e8eeffa302a27ull,
+    0x8800592facaf5f61ull, 0x475edade2563cbceull, 0xc61fb1795d76ad21ull};
+const Digests swollen_full_want = {
+    0x4e5d7be1ed5bd2deull, 0x552c1d786db00210ull, 0xfb0f0ffef2541981ull,
+    0xa35b66d12c830646ull, 0xa4e04d553562e03full, 0x4d55f741e386f983ull,
+    0xfc8a7e280d281203ull, 0xe3e26c5b185bbfaaull, 0x6b9c8b67960ebe59ull};
+const Digests swollen_wedge_want = {
+    0xcb23cc59de168a17ull, 0x030d9d11576008a6ull, 0x589cde447a6d36b7ull,
+    0x18d717e3a3da452aull, 0x983d0d7619c2f448ull, 0xca3e9b609b94b5cfull,
+    0x2d6377a85497d6a3ull, 0x55a521f9361c82c2ull, 0xf216602442261a65ull};
+
+}  // namespace
+
+TEST(EngineReference, DisorderedRunWithRebuildsAndResortsEqualsTheStoredState) {
+  // 13 500 particles, four force blocks: 1 and 2 threads split the pair loop differently
+  const Packing pk = test::random_packing(15, 0.70, 0.08, 0.15, 31, 0.05, 0.2);
+  for (int threads : {1, 2}) {
+    System s(pk.particles, pk.box, disordered_engine(threads));
+    s.run(160);
+    EXPECT_GT(s.list_builds(), 3);
+    EXPECT_GT(s.sliding(), 0u) << "the case is meant to slide";
+    expect_digests(s, disordered_want, ("disordered, threads " + std::to_string(threads)).c_str());
+  }
+  // and across a checkpoint at step 80, resumed on another thread count
+  System first(pk.particles, pk.box, disordered_engine(2));
+  first.run(80);
+  const std::string path = test::temp_dir("engine_ref") + "/state.ckpt";
+  write_checkpoint(path, Checkpoint::capture(first));
+  System second = read_checkpoint(path).resume(1);
+  second.run(80);
+  expect_digests(second, disordered_want, "disordered, restarted at step 80");
+}
+
+TEST(EngineReference, SwollenFccOnTheFullBoxAndTheWedgeEqualsTheStoredState) {
+  const Swollen s = swollen_fcc(8);
+  EngineParams e = test::default_engine(0.05);
+  {
+    System full(s.packing.particles, s.packing.box, e);
+    full.run(200);
+    EXPECT_GT(full.sliding(), 0u) << "the case is meant to slide";
+    expect_digests(full, swollen_full_want, "swollen FCC, full box");
+  }
+  WedgeSetup ws = make_wedge_setup(s.packing.particles, s.packing.box, s.c0, SymmetryKind::cubic);
+  for (int threads : {1, 2}) {
+    e.threads = threads;
+    System wedge(ws.owned, s.packing.box, e, ws.spec);
+    wedge.run(200);
+    expect_digests(wedge, swollen_wedge_want, ("swollen FCC, cubic wedge, threads " + std::to_string(threads)).c_str());
+  }
+}
