@@ -1,7 +1,9 @@
 // Engine benchmark on the input of DESIGN.md section 11 (bench/lammps/fcc_swollen.in):
 // FCC n x n x n cells at phi = 0.742, particles within 3 d of the box centre
 // swollen to diameter 1.02, `steps` steps of gran/hooke/history + nve/sphere.
-// Prints one line: threads, N, steps, seconds, atom-steps/s.
+// Prints one line: threads, N, steps, seconds, atom-steps/s, bytes moved per atom-step; then
+// the phase split of the step in ns per atom-step (thread-seconds, so on 2 threads the phases sum to
+// about twice the wall time per atom-step) from a second, profiled run of the same steps.
 // Usage: engine_bench [cells=40] [steps=200] [threads=1] [mu=0.05]
 #include <omp.h>
 
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   EngineParams e;
   e.contact.friction = mu;
   e.threads = threads;
+  Particles start = pk.particles;
   System sys(std::move(pk.particles), pk.box, e);
   sys.setup();  // list build and first forces, outside the timed loop as LAMMPS's "Loop time"
   const auto t0 = std::chrono::steady_clock::now();
@@ -50,5 +53,17 @@ int main(int argc, char** argv) {
   std::printf("greenpack threads=%d N=%.0f swollen=%zu steps=%ld seconds=%.3f atom_steps_per_s=%.4g "
               "bytes_per_atom_step=%.0f max_force=%.6e\n",
               threads, n, blob.size(), steps, s, n * double(steps) / s, bytes / n, sys.max_force());
+  // the same steps again with the phase clocks on (a clock read per chunk of pairs: the totals
+  // above are from the run without them)
+  e.profile = true;
+  System prof(std::move(start), pk.box, e);
+  prof.setup();
+  prof.run(steps);
+  const PhaseTimes& t = prof.phase_times();
+  const double per = 1e9 / (n * double(steps));
+  std::printf("phases_ns_per_atom_step law=%.1f accumulate=%.1f halos_kick=%.1f integrate=%.1f rebuild=%.1f "
+              "images=%.1f total=%.1f list_builds=%lld pairs_per_particle=%.2f\n",
+              t.law * per, t.accumulate * per, t.halos_kick * per, t.integrate * per, t.rebuild * per,
+              t.images * per, t.total() * per, (long long)prof.list_builds(), pairs / n);
   return 0;
 }

@@ -17,6 +17,8 @@ add_library(greenpack
   dem/contact_list.cpp
   dem/system.cpp
   dem/system_forces.cpp
+  dem/pair_chunk.cpp
+  dem/pair_chunk_avx512.cpp
   dem/system_diagnostics.cpp
   dem/relaxation.cpp
   dem/contact_forces.cpp

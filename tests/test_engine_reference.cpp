@@ -7,12 +7,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "dem/pair_chunk.hpp"
 #include "dem/symmetry.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
@@ -136,5 +138,40 @@ TEST(EngineReference, SwollenFccOnTheFullBoxAndTheWedgeEqualsTheStoredState) {
     System wedge(ws.owned, s.packing.box, e, ws.spec);
     wedge.run(200);
     expect_digests(wedge, swollen_wedge_want, ("swollen FCC, cubic wedge, threads " + std::to_string(threads)).c_str());
+  }
+}
+
+// The chunk gather the pair loop uses (AVX-512 where the build has it) against the plain loop, bit
+// for bit, on pairs that cross the periodic boundary in every direction, with signed zeros, a
+// partial last group of eight and a chunk that starts mid-list.
+TEST(EngineReference, ChunkGatherEqualsThePlainLoopBitForBit) {
+  const Packing pk = test::random_packing(4, 0.70, 0.08, 0.15, 41, 0.05, 0.2);
+  const Particles& p = pk.particles;
+  const std::size_t n = p.size();
+  std::vector<Vec3> w = p.omega;
+  w[3] = {-0.0, 0.0, -0.0};  // signed zeros must come through as they are
+  std::vector<std::int32_t> owner, partner;
+  Rng rng(5);
+  for (int k = 0; k < 3 * pair_chunk; ++k) {
+    owner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
+    partner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
+  }
+  owner[10] = 3;
+  partner[10] = 3;
+  int crossing = 0;
+  for (std::size_t k = 0; k < owner.size(); ++k)
+    crossing += std::fabs(p.position[owner[k]].x - p.position[partner[k]].x) > 0.5 * pk.box.length;
+  EXPECT_GT(crossing, 10) << "the case must cross the boundary";
+  SCOPED_TRACE(std::string("gather_chunk is ") + gather_chunk_kind());
+  for (const auto& [k0, m] : std::vector<std::pair<std::size_t, int>>{{0, pair_chunk}, {37, pair_chunk}, {300, 173}, {5, 3}}) {
+    GatheredPairs a, b;
+    std::memset(&a, 0x5a, sizeof a);  // any lane left unwritten differs
+    std::memset(&b, 0xa5, sizeof b);
+    gather_chunk(pk.box, p.position.data(), p.velocity.data(), w.data(), p.radius.data(), owner.data(), partner.data(), k0, m, a);
+    gather_chunk_plain(pk.box, p.position.data(), p.velocity.data(), w.data(), p.radius.data(), owner.data(), partner.data(), k0, m, b);
+    for (const auto member : {&GatheredPairs::delx, &GatheredPairs::dely, &GatheredPairs::delz, &GatheredPairs::rsq,
+                              &GatheredPairs::radsum, &GatheredPairs::vr1, &GatheredPairs::vr2, &GatheredPairs::vr3,
+                              &GatheredPairs::rw1, &GatheredPairs::rw2, &GatheredPairs::rw3})
+      EXPECT_EQ(0, std::memcmp(a.*member, b.*member, sizeof(double) * std::size_t(m))) << "k0 " << k0 << " m " << m;
   }
 }

@@ -18,8 +18,7 @@ std::vector<ContactRecord> contact_forces(const System& s) {
     Vec3 xj;
     const PairInput in = gather_pair(box, p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(), i, j,
                                      L.meff()[k], L.shear(k, 0), L.shear(k, 1), L.shear(k, 2), &xj);
-    const double radsum = in.radi + in.radj;
-    if (!(in.rsq < radsum * radsum)) continue;
+    if (!(in.rsq < in.radsum * in.radsum)) continue;
     // history already advanced for this state: evaluate without updating it
     const PairResult r = law.evaluate<false>(in);
     const Vec3 xi = p.position[i];

@@ -117,6 +117,17 @@ void ContactList::build(const Particles& p, const std::vector<Vec3>& reference, 
     blocks_.push_back(b);
   }
   halo_.resize(std::size_t(6 * pool));
+  halo_member_offset_.assign(blocks_.size() + 1, 0);
+  halo_members_.clear();
+  for (std::size_t t = 0; t < blocks_.size(); ++t) {
+    const ForceBlock& b = blocks_[t];
+    const std::size_t at = halo_members_.size();
+    for (std::int32_t k = offset_[b.first]; k < offset_[b.last]; ++k)
+      if (partner_[k] >= b.last && partner_[k] < owned_) halo_members_.push_back(partner_[k]);
+    std::sort(halo_members_.begin() + std::ptrdiff_t(at), halo_members_.end());
+    halo_members_.erase(std::unique(halo_members_.begin() + std::ptrdiff_t(at), halo_members_.end()), halo_members_.end());
+    halo_member_offset_[t + 1] = std::int32_t(halo_members_.size());
+  }
   incoming_offset_.assign(blocks_.size() + 1, 0);
   incoming_.clear();
   for (std::size_t t = 0; t < blocks_.size(); ++t) {

@@ -13,6 +13,7 @@
 // restart) gives the same sums bit for bit.
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/box.hpp"
@@ -75,6 +76,10 @@ class ContactList {
   std::int32_t owned() const { return owned_; }   // particles [0, owned) have rows and receive forces
   std::int64_t builds() const { return builds_; }
   std::size_t halo_slots() const { return halo_.size() / 6; }  // one per particle a block shares with an earlier one
+  std::span<const std::int32_t> halo_members(std::size_t block) const {
+    return {halo_members_.data() + halo_member_offset_[block], halo_members_.data() + halo_member_offset_[block + 1]};
+  }
+  std::size_t halo_slots_written() const { return halo_members_.size(); }  // of those, the ones its pairs write
 
  private:
   friend class System;  // the force pass writes the history, the slid flags and the halos in place
@@ -84,6 +89,9 @@ class ContactList {
   std::vector<std::uint8_t> slid_;  // 1 per pair
   std::vector<ForceBlock> blocks_;
   std::vector<double> halo_;        // 6 per slot: force, then torque
+  // for each block, the slots its pairs write (ascending particle indices): only those are
+  // zeroed and added, the others would only ever hold +0.0 (and F + 0.0 == F, F never being -0.0)
+  std::vector<std::int32_t> halo_member_offset_, halo_members_;
   // for each block, the earlier blocks whose halos reach into it (ascending)
   std::vector<std::int32_t> incoming_offset_, incoming_;
   std::vector<Vec3> reference_;

@@ -45,14 +45,15 @@ struct ContactParams {
   }
 };
 
-// One pair as the law sees it: del = xi - xj (minimum image), rsq = |del|^2, the radii, the
-// relative velocity vr = vi - vj, both angular velocities, the effective mass and the
-// tangential history s. gather_pair (dem/pair_gather.hpp) makes it from the particle arrays.
+// One pair as the law sees it: del = xi - xj (minimum image), rsq = |del|^2, the contact
+// distance radsum = Ri + Rj, the relative velocity vr = vi - vj, the rolling sum
+// rw = Ri wi + Rj wj of the angular velocities, the effective mass and the tangential history s.
+// gather_pair (dem/pair_gather.hpp) makes it from the particle arrays.
 struct PairInput {
   double delx, dely, delz, rsq;
-  double radi, radj;
+  double radsum;
   double vr1, vr2, vr3;
-  double wi1, wi2, wi3, wj1, wj2, wj3;
+  double rw1, rw2, rw3;
   double meff;
   double s1, s2, s3;
 };
@@ -62,6 +63,7 @@ struct PairResult {
   double tx, ty, tz;     // c = (del x F_t)/r; torque_i -= Ri c, torque_j -= Rj c
   double s1, s2, s3;     // the updated history
   bool sliding;          // the Coulomb limit was applied
+  bool exact = true;     // false: screened out (evaluate<_, true>), evaluate the pair in full
 };
 
 struct HookeHistory {
@@ -72,14 +74,19 @@ struct HookeHistory {
   // Evaluate one touching pair (the caller checked rsq < (Ri+Rj)^2) with
   // history (s1, s2, s3); meff = effective_mass(mi, mj). Branch-free (selects instead of jumps) so that a
   // loop over pairs vectorises; each lane computes exactly the scalar values.
-  template <bool ShearUpdate>
+  //
+  // Screen = true is the fast path of a pair loop: it leaves out the square root and the four
+  // divisions that only the Coulomb limit needs, and returns the result only where the pair is
+  // certainly below the limit, |F_t|^2 < mu^2 F_n^2 (1 - 2^-50) with mu F_n normal: there
+  // sqrt(|F_t|^2) <= mu F_n however it rounds, so the full evaluation would not slide and gives the
+  // same bits. Elsewhere (near or at the limit, NaN) it sets exact = false and the caller
+  // evaluates the pair in full from the same input. The divider is what bounds the law's loop.
+  template <bool ShearUpdate, bool Screen = false>
   inline PairResult evaluate(const PairInput& in) const {
     const double delx = in.delx, dely = in.dely, delz = in.delz, rsq = in.rsq;
-    const double radi = in.radi, radj = in.radj, vr1 = in.vr1, vr2 = in.vr2, vr3 = in.vr3;
-    const double wi1 = in.wi1, wi2 = in.wi2, wi3 = in.wi3, wj1 = in.wj1, wj2 = in.wj2, wj3 = in.wj3;
+    const double radsum = in.radsum, vr1 = in.vr1, vr2 = in.vr2, vr3 = in.vr3;
     const double meff = in.meff;
     double s1 = in.s1, s2 = in.s2, s3 = in.s3;
-    const double radsum = radi + radj;
     const double r = std::sqrt(rsq);
     const double rinv = 1.0 / r;
     const double rsqinv = 1.0 / rsq;
@@ -92,9 +99,9 @@ struct HookeHistory {
     const double vt2 = vr2 - vn2;
     const double vt3 = vr3 - vn3;
 
-    const double wr1 = (radi * wi1 + radj * wj1) * rinv;
-    const double wr2 = (radi * wi2 + radj * wj2) * rinv;
-    const double wr3 = (radi * wi3 + radj * wj3) * rinv;
+    const double wr1 = in.rw1 * rinv;  // (Ri wi + Rj wj)/r: LAMMPS's order, the sum formed first
+    const double wr2 = in.rw2 * rinv;
+    const double wr3 = in.rw3 * rinv;
 
     const double damp = meff * p.gamman * vnnr * rsqinv;
     const double ccel = p.kn * (radsum - r) * rinv - damp;
@@ -108,7 +115,8 @@ struct HookeHistory {
       s2 += vtr2 * p.dt;
       s3 += vtr3 * p.dt;
     }
-    const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
+    // |s| only matters as |s| != 0, and sqrt(q) == 0 exactly when q == 0: no square root needed
+    const double shrsq = s1 * s1 + s2 * s2 + s3 * s3;
     if constexpr (ShearUpdate) {
       const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv;
       s1 -= rsht * delx;
@@ -120,20 +128,25 @@ struct HookeHistory {
     double fs2 = -(p.kt * s2 + meff * p.gammat * vtr2);
     double fs3 = -(p.kt * s3 + meff * p.gammat * vtr3);
 
-    const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+    const double fssq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
     const double fn = p.friction * std::fabs(ccel * r);
-    const bool sliding = fs > fn;
-    const bool rescale = sliding && shrmag != 0.0;
-    const double ratio = fn / fs;
-    const double mg = meff * p.gammat;
-    s1 = rescale ? ratio * (s1 + mg * vtr1 / p.kt) - mg * vtr1 / p.kt : s1;
-    s2 = rescale ? ratio * (s2 + mg * vtr2 / p.kt) - mg * vtr2 / p.kt : s2;
-    s3 = rescale ? ratio * (s3 + mg * vtr3 / p.kt) - mg * vtr3 / p.kt : s3;
-    fs1 = rescale ? fs1 * ratio : (sliding ? 0.0 : fs1);
-    fs2 = rescale ? fs2 * ratio : (sliding ? 0.0 : fs2);
-    fs3 = rescale ? fs3 * ratio : (sliding ? 0.0 : fs3);
-
     PairResult out;
+    bool sliding = false;
+    if constexpr (Screen) {
+      out.exact = (fn > 1e-150) & (fssq < (fn * fn) * (1.0 - 0x1p-50));  // & not &&: no branch in the loop
+    } else {
+      const double fs = std::sqrt(fssq);
+      sliding = fs > fn;
+      const bool rescale = sliding && shrsq != 0.0;
+      const double ratio = fn / fs;
+      const double mg = meff * p.gammat;
+      s1 = rescale ? ratio * (s1 + mg * vtr1 / p.kt) - mg * vtr1 / p.kt : s1;
+      s2 = rescale ? ratio * (s2 + mg * vtr2 / p.kt) - mg * vtr2 / p.kt : s2;
+      s3 = rescale ? ratio * (s3 + mg * vtr3 / p.kt) - mg * vtr3 / p.kt : s3;
+      fs1 = rescale ? fs1 * ratio : (sliding ? 0.0 : fs1);
+      fs2 = rescale ? fs2 * ratio : (sliding ? 0.0 : fs2);
+      fs3 = rescale ? fs3 * ratio : (sliding ? 0.0 : fs3);
+    }
     out.fx = delx * ccel + fs1;
     out.fy = dely * ccel + fs2;
     out.fz = delz * ccel + fs3;

@@ -23,13 +23,14 @@ inline PairInput gather_pair(const Box& box, const Vec3* x, const Vec3* v, const
   in.dely = x[i].y - xjy;
   in.delz = x[i].z - xjz;
   in.rsq = in.delx * in.delx + in.dely * in.dely + in.delz * in.delz;
-  in.radi = rad[i];
-  in.radj = rad[j];
+  const double radi = rad[i], radj = rad[j];
+  in.radsum = radi + radj;
   in.vr1 = v[i].x - v[j].x;
   in.vr2 = v[i].y - v[j].y;
   in.vr3 = v[i].z - v[j].z;
-  in.wi1 = w[i].x; in.wi2 = w[i].y; in.wi3 = w[i].z;
-  in.wj1 = w[j].x; in.wj2 = w[j].y; in.wj3 = w[j].z;
+  in.rw1 = radi * w[i].x + radj * w[j].x;
+  in.rw2 = radi * w[i].y + radj * w[j].y;
+  in.rw3 = radi * w[i].z + radj * w[j].z;
   in.meff = meff;
   in.s1 = s1; in.s2 = s2; in.s3 = s3;
   return in;

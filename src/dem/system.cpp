@@ -129,6 +129,7 @@ void System::step() {
   const NveSphere nve = this->nve();
   double maxd = 0.0;
   const Vec3* ref = list_.reference_.data();
+  double t = clock_s();
 #pragma omp parallel for schedule(static) reduction(max : maxd) num_threads(nthreads())
   for (std::size_t i = 0; i < n; ++i) {
     nve.kick(p_.velocity[i], p_.omega[i], p_.force[i], p_.torque[i], p_.mass[i], p_.radius[i]);
@@ -137,11 +138,27 @@ void System::step() {
                  dz = p_.position[i].z - ref[i].z;
     maxd = std::max(maxd, dx * dx + dy * dy + dz * dz);
   }
-  if (maxd > trigger) rebuild(true);
-  else if (wedge_) refresh_images();
-  compute_forces(true);
+  auto lap = [&](double& phase) {
+    const double now = clock_s();
+    phase += now - t;
+    t = now;
+  };
+  lap(times_.integrate);
+  if (maxd > trigger) {
+    rebuild(true);
+    lap(times_.rebuild);
+  } else if (wedge_) {
+    refresh_images();
+    lap(times_.images);
+  }
+  compute_forces(true);  // times its law and sums itself
+  t = clock_s();
   add_halos_and_kick(true);
-  if (wedge_) refresh_images();  // images carry the owners' full-step velocities, as the full box does
+  lap(times_.halos_kick);
+  if (wedge_) {
+    refresh_images();  // images carry the owners' full-step velocities, as the full box does
+    lap(times_.images);
+  }
   ++step_;
 }
 

@@ -2,6 +2,7 @@
 // The DEM engine: particles in a periodic box, the contact list with history,
 // the Hooke-history contact law and the nve/sphere integrator. No files, no
 // analysis: callers own I/O.
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -22,7 +23,21 @@ struct EngineParams {
   double skin = 0.2;
   int threads = 0;       // 0: OpenMP default
   int sort_every = 0;    // re-sort particles spatially every this many list builds (0: never)
+  bool profile = false;  // time the phases of the step (phase_times()); costs a clock read per chunk
 };
+
+// Seconds spent in each phase of the steps since construction (EngineParams::profile), summed
+// over threads: the pair loop's law (gather, law, history), its ordered sums into F and T, the
+// halo sums with the final kick, the first kick and drift with the skin check, list rebuilds
+// (with the wedge's image choice) and the image refresh.
+struct PhaseTimes {
+  double law = 0, accumulate = 0, halos_kick = 0, integrate = 0, rebuild = 0, images = 0;
+  double total() const { return law + accumulate + halos_kick + integrate + rebuild + images; }
+};
+// A monotonic clock in seconds for the phase times; 0 without a clock read when not profiling.
+inline double phase_clock(bool profile) {
+  return profile ? std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() : 0.0;
+}
 
 class System {
  public:
@@ -80,6 +95,7 @@ class System {
   // contacts closed / at the Coulomb limit in the last force evaluation
   std::size_t touching() const { return touching_; }
   std::size_t sliding() const { return sliding_; }
+  const PhaseTimes& phase_times() const { return times_; }
   // Particles have changed size or position by the caller: rebuild before the next step.
   void invalidate() { needs_build_ = true; }
   bool needs_setup() const { return needs_build_; }
@@ -111,6 +127,7 @@ class System {
   void refresh_images();     // their state from their owners (every step)
   void symmetrise(std::size_t q);
   int nthreads() const;
+  double clock_s() const { return phase_clock(params_.profile); }
 
   Particles p_;
   Box box_;
@@ -123,6 +140,7 @@ class System {
   ContactHistory scratch_history_;
   std::int64_t step_ = 0;
   std::size_t touching_ = 0, sliding_ = 0;
+  PhaseTimes times_;
   bool needs_build_ = true;
   std::vector<Vec3> scratch_ref_;
   std::size_t owned_ = 0;    // particles integrated and given forces (all of them in a full-box run)

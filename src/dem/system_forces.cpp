@@ -7,15 +7,16 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "core/error.hpp"
-#include "dem/pair_gather.hpp"
+#include "dem/pair_chunk.hpp"
 
 namespace greenpack {
 
 namespace {
 
-constexpr int chunk = 2048;  // pairs evaluated together (vector lanes x unroll), then summed in order
+constexpr int chunk = pair_chunk;
 
 // Sums a chunk's pair forces in pair order. Scalar on purpose: each force
 // component is read and written as one double, so stores forward to later
@@ -64,17 +65,47 @@ __attribute__((optimize("no-tree-slp-vectorize"), noinline)) void accumulate(
   torque[3 * cur] = tx; torque[3 * cur + 1] = ty; torque[3 * cur + 2] = tz;
 }
 
-// One block: evaluate its pairs chunk by chunk with the branch-free law
-// (vectorised), then add each pair's force, in pair order, to its owner, to
-// its partner if the block owns it, else to the block's halo slot. Law is an
-// evaluator (dem/hooke_history.hpp is the model): a value type with
-// `PairResult evaluate<ShearUpdate>(const PairInput&) const`; this loop knows
+// The law over a chunk, vectorised, branch-free. Screen: the screened law (evaluate<_, true>),
+// which leaves out the Coulomb limit's square root and divisions and hands the pairs near the
+// limit back as state 3, their history untouched. Returns the number of those.
+template <class Law, bool ShearUpdate, bool Screen>
+__attribute__((noinline)) int law_chunk(const Law& law, const GatheredPairs& g, int m, const double* meff, double* s1, double* s2, double* s3,
+              double (*F)[chunk], std::int64_t* state) {
+  int full = 0;
+#pragma omp simd reduction(+ : full)
+  for (int c = 0; c < m; ++c) {
+    const double radsum = g.radsum[c];
+    const bool in_contact = g.rsq[c] < radsum * radsum;
+    PairInput in = g.input(c, meff[c], s1[c], s2[c], s3[c]);
+    // lanes out of contact are evaluated at a harmless separation, then discarded
+    in.rsq = in_contact ? in.rsq : radsum * radsum;
+    const PairResult r = law.template evaluate<ShearUpdate, Screen>(in);
+    const bool keep = in_contact & !r.exact;  // (& not &&: no branch) its history stays as it came, for the full evaluation
+    s1[c] = in_contact ? (keep ? s1[c] : r.s1) : 0.0;
+    s2[c] = in_contact ? (keep ? s2[c] : r.s2) : 0.0;
+    s3[c] = in_contact ? (keep ? s3[c] : r.s3) : 0.0;
+    // the pair's state for the slid record, in a lane as wide as the doubles': a byte store
+    // here makes the vectorised loop pack lanes and cost ~20 %; the byte loop after is cheap
+    state[c] = in_contact ? (keep ? 3 : (r.sliding ? 2 : 1)) : 0;
+    // a pair out of contact adds zeros (x + 0 == x, up to the sign of a zero)
+    F[0][c] = in_contact ? r.fx : 0.0; F[1][c] = in_contact ? r.fy : 0.0; F[2][c] = in_contact ? r.fz : 0.0;
+    F[3][c] = in_contact ? r.tx : 0.0; F[4][c] = in_contact ? r.ty : 0.0; F[5][c] = in_contact ? r.tz : 0.0;
+    full += keep ? 1 : 0;
+  }
+  return full;
+}
+
+// One block: evaluate its pairs chunk by chunk (gather, then the branch-free law vectorised
+// over the chunk), then add each pair's force, in pair order, to its owner, to its partner if
+// the block owns it, else to the block's halo slot. Law is an evaluator
+// (dem/hooke_history.hpp is the model): a value type with
+// `PairResult evaluate<ShearUpdate, Screen>(const PairInput&) const`; this loop knows
 // nothing of its formula (HOOMD's PotentialPair<Evaluator> pattern).
 template <class Law, bool ShearUpdate>
-void block_forces(const Law& law, const Box& box, const ContactList& L, const ForceBlock& b,
+void block_forces(const Law& law, const Box& box, const ContactList& L, std::size_t bi, const ForceBlock& b,
                   const Vec3* x, const Vec3* v, const Vec3* w, const double* rad, double* shear,
                   std::uint8_t* slid, Vec3* force, Vec3* torque, double* halo, std::size_t& touching,
-                  std::size_t& sliding) {
+                  std::size_t& sliding, bool profile, double& t_law, double& t_acc) {
   const std::size_t np = L.pair_count();
   const std::int32_t* owner = L.owner().data();
   const std::int32_t* partner = L.partner().data();
@@ -84,40 +115,49 @@ void block_forces(const Law& law, const Box& box, const ContactList& L, const Fo
   double* s3 = shear + 2 * np;
   std::fill(&force[b.first].x, &force[b.last].x, 0.0);
   std::fill(&torque[b.first].x, &torque[b.last].x, 0.0);
-  std::fill(halo, halo + 6 * std::size_t(b.halo_len), 0.0);
+  for (const std::int32_t q : L.halo_members(bi)) std::fill_n(halo + 6 * std::size_t(q - b.halo_first), 6, 0.0);
   alignas(64) double F[6][chunk];
-  alignas(64) std::int64_t state[chunk];  // 0: open, 1: closed, 2: closed at the Coulomb limit
+  alignas(64) std::int64_t state[chunk];  // 0: open, 1: closed, 2: closed at the Coulomb limit, 3: to evaluate in full
+  GatheredPairs g;
+  // Where most pairs are at the limit (mu = 0: all of them) the screen only adds work: the next
+  // chunk takes the full law in the vector loop instead. Either way the same bits.
+  bool screen = true;
   const std::size_t k_end = std::size_t(L.offset()[b.last]);
   for (std::size_t k0 = std::size_t(L.offset()[b.first]); k0 < k_end; k0 += chunk) {
     const int m = int(std::min<std::size_t>(chunk, k_end - k0));
-    std::size_t slide = 0, touch = 0;
-#pragma omp simd reduction(+ : slide, touch)
-    for (int c = 0; c < m; ++c) {
-      const std::size_t k = k0 + std::size_t(c);
-      PairInput in = gather_pair(box, x, v, w, rad, owner[k], partner[k], meff[k], s1[k], s2[k], s3[k]);
-      const double radsum = in.radi + in.radj;
-      const bool in_contact = in.rsq < radsum * radsum;
-      // lanes out of contact are evaluated at a harmless separation, then discarded
-      in.rsq = in_contact ? in.rsq : radsum * radsum;
-      const PairResult r = law.template evaluate<ShearUpdate>(in);
-      s1[k] = in_contact ? r.s1 : 0.0;
-      s2[k] = in_contact ? r.s2 : 0.0;
-      s3[k] = in_contact ? r.s3 : 0.0;
-      // the pair's state for the slid record, in a lane as wide as the doubles': a byte store
-      // here makes the vectorised loop pack lanes and cost ~20 %; the byte loop below is cheap
-      state[c] = in_contact ? (r.sliding ? 2 : 1) : 0;
-      // a pair out of contact adds zeros (x + 0 == x, up to the sign of a zero)
-      F[0][c] = in_contact ? r.fx : 0.0; F[1][c] = in_contact ? r.fy : 0.0; F[2][c] = in_contact ? r.fz : 0.0;
-      F[3][c] = in_contact ? r.tx : 0.0; F[4][c] = in_contact ? r.ty : 0.0; F[5][c] = in_contact ? r.tz : 0.0;
-      touch += in_contact ? 1 : 0;
-      slide += (in_contact && r.sliding) ? 1 : 0;
-    }
+    const double t0 = phase_clock(profile);
+    gather_chunk(box, x, v, w, rad, owner, partner, k0, m, g);
+    double* c1 = s1 + k0;
+    double* c2 = s2 + k0;
+    double* c3 = s3 + k0;
+    const int full = screen ? law_chunk<Law, ShearUpdate, true>(law, g, m, meff + k0, c1, c2, c3, F, state)
+                            : law_chunk<Law, ShearUpdate, false>(law, g, m, meff + k0, c1, c2, c3, F, state);
+    // the pairs at or near the Coulomb limit, in full, from the input they came with
+    if (full > 0)
+      for (int c = 0; c < m; ++c) {
+        if (state[c] != 3) continue;
+        const PairResult r = law.template evaluate<ShearUpdate>(g.input(c, meff[k0 + c], c1[c], c2[c], c3[c]));
+        c1[c] = r.s1; c2[c] = r.s2; c3[c] = r.s3;
+        state[c] = r.sliding ? 2 : 1;
+        F[0][c] = r.fx; F[1][c] = r.fy; F[2][c] = r.fz;
+        F[3][c] = r.tx; F[4][c] = r.ty; F[5][c] = r.tz;
+      }
+    screen = 8 * full < m;
     // the slid record: set at the limit, kept while closed, cleared on opening (as the history)
     std::uint8_t* flag = slid + k0;
-    for (int c = 0; c < m; ++c) flag[c] = state[c] == 0 ? std::uint8_t(0) : std::uint8_t(flag[c] | (state[c] >> 1));
+    std::size_t slide = 0, touch = 0;
+    for (int c = 0; c < m; ++c) {
+      flag[c] = state[c] == 0 ? std::uint8_t(0) : std::uint8_t(flag[c] | (state[c] >> 1));
+      slide += state[c] == 2;
+      touch += state[c] != 0;
+    }
     sliding += slide;
     touching += touch;
+    const double t1 = phase_clock(profile);
     accumulate(F, m, k0, owner, partner, rad, b, &force->x, &torque->x, halo, L.owned());
+    const double t2 = phase_clock(profile);
+    t_law += t1 - t0;
+    t_acc += t2 - t1;
   }
 }
 
@@ -127,17 +167,21 @@ void System::compute_forces(bool shear_update) {
   const ContactList& L = list_;
   const std::size_t nb = L.blocks_.size();
   std::size_t touching = 0, sliding = 0;
+  double t_law = 0, t_acc = 0;
+  const bool profile = params_.profile;
   double* shear = list_.shear_.data();
   std::uint8_t* slid = list_.slid_.data();
   double* halo = list_.halo_.data();
   const HookeHistory law = this->law();
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching, sliding) num_threads(nthreads())
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching, sliding, t_law, t_acc) num_threads(nthreads())
   for (std::size_t bi = 0; bi < nb; ++bi) {
     const ForceBlock& b = L.blocks_[bi];
     auto* fn = shear_update ? &block_forces<HookeHistory, true> : &block_forces<HookeHistory, false>;
-    fn(law, box_, L, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
-       slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding);
+    fn(law, box_, L, bi, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
+       slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding, profile, t_law, t_acc);
   }
+  times_.law += t_law;
+  times_.accumulate += t_acc;
   touching_ = touching;
   sliding_ = sliding;
 }
@@ -152,10 +196,11 @@ void System::add_halos_and_kick(bool final_kick) {
     const ForceBlock& b = L.blocks_[bi];
     for (std::int32_t e = L.incoming_offset_[bi]; e < L.incoming_offset_[bi + 1]; ++e) {
       const ForceBlock& from = L.blocks_[L.incoming_[e]];
-      const std::int32_t lo = std::max(b.first, from.halo_first);
-      const std::int32_t hi = std::min(b.last, from.halo_first + from.halo_len);
+      // the slots the earlier block wrote that fall in this one, ascending as before
+      const auto members = L.halo_members(std::size_t(L.incoming_[e]));
       const double* h = L.halo_.data() + 6 * from.halo_at;
-      for (std::int32_t q = lo; q < hi; ++q) {
+      for (auto it = std::lower_bound(members.begin(), members.end(), b.first); it != members.end() && *it < b.last; ++it) {
+        const std::int32_t q = *it;
         const double* c = h + 6 * std::size_t(q - from.halo_first);
         Vec3& f = p_.force[q];
         Vec3& t = p_.torque[q];
