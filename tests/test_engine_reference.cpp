@@ -152,10 +152,18 @@ TEST(EngineReference, ChunkGatherEqualsThePlainLoopBitForBit) {
   w[3] = {-0.0, 0.0, -0.0};  // signed zeros must come through as they are
   std::vector<std::int32_t> owner, partner;
   Rng rng(5);
-  for (int k = 0; k < 3 * pair_chunk; ++k) {
+  // a chunk of any owners (the transposing gather), then rows of 1-7 pairs of ascending owners (the
+  // owners' contiguous span), up to the last particle
+  for (int k = 0; k < 2 * pair_chunk; ++k) {
     owner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
     partner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
   }
+  for (std::int32_t i = std::int32_t(n) - 200; i < std::int32_t(n); ++i)
+    for (int r = 0, len = 1 + int(rng.uniform(0, 7)); r < len; ++r) {
+      owner.push_back(i);
+      partner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
+    }
+  ASSERT_GE(owner.size(), std::size_t(3 * pair_chunk));
   owner[10] = 3;
   partner[10] = 3;
   int crossing = 0;
@@ -163,7 +171,8 @@ TEST(EngineReference, ChunkGatherEqualsThePlainLoopBitForBit) {
     crossing += std::fabs(p.position[owner[k]].x - p.position[partner[k]].x) > 0.5 * pk.box.length;
   EXPECT_GT(crossing, 10) << "the case must cross the boundary";
   SCOPED_TRACE(std::string("gather_chunk is ") + gather_chunk_kind());
-  for (const auto& [k0, m] : std::vector<std::pair<std::size_t, int>>{{0, pair_chunk}, {37, pair_chunk}, {300, 173}, {5, 3}}) {
+  for (const auto& [k0, m] : std::vector<std::pair<std::size_t, int>>{{0, pair_chunk}, {37, pair_chunk}, {300, 173}, {5, 3},
+                                                                                  {2 * pair_chunk, pair_chunk}, {owner.size() - 99, 99}}) {
     GatheredPairs a, b;
     std::memset(&a, 0x5a, sizeof a);  // any lane left unwritten differs
     std::memset(&b, 0xa5, sizeof b);

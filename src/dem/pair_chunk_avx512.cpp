@@ -7,6 +7,8 @@
 #include "dem/pair_chunk.hpp"
 
 #ifdef __AVX512F__
+// gcc 12's own intrinsic headers trip -Wmaybe-uninitialized (their _mm512_undefined_pd operands)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 
 namespace greenpack {
@@ -35,6 +37,32 @@ inline Lanes3 transpose_gather(const Vec3* a, const std::int32_t* idx) {
           _mm512_permutex2var_pd(t0, second, t2)};
 }
 
+// The owners of eight consecutive pairs are a few consecutive particles (rows are contiguous and
+// hold about six pairs): their records are one contiguous span, read in two masked loads and
+// spread over the lanes by permutes instead of eight loads and a transpose. span = the last
+// owner minus the first, at most 4 (15 doubles: two registers); d = each lane's owner minus the first.
+struct OwnerSpan {
+  __m512i d, d3;  // as 64-bit lane indices: d and 3 d
+  __mmask8 lo, hi, one;
+};
+inline OwnerSpan owner_span(__m256i io, std::int32_t first, std::int32_t span) {
+  OwnerSpan o;
+  o.d = _mm512_cvtepi32_epi64(_mm256_sub_epi32(io, _mm256_set1_epi32(first)));
+  o.d3 = _mm512_add_epi64(o.d, _mm512_add_epi64(o.d, o.d));
+  const int doubles = 3 * (span + 1);
+  o.lo = __mmask8(doubles >= 8 ? 0xff : (1u << doubles) - 1);
+  o.hi = __mmask8(doubles > 8 ? (1u << (doubles - 8)) - 1 : 0);
+  o.one = __mmask8((1u << (span + 1)) - 1);
+  return o;
+}
+inline Lanes3 owner_gather(const Vec3* a, std::int32_t first, const OwnerSpan& o) {
+  const double* base = &a[first].x;
+  const __m512d lo = _mm512_maskz_loadu_pd(o.lo, base), hi = _mm512_maskz_loadu_pd(o.hi, base + 8);
+  const __m512i one = _mm512_set1_epi64(1);
+  const __m512i d3y = _mm512_add_epi64(o.d3, one), d3z = _mm512_add_epi64(d3y, one);
+  return {_mm512_permutex2var_pd(lo, o.d3, hi), _mm512_permutex2var_pd(lo, d3y, hi), _mm512_permutex2var_pd(lo, d3z, hi)};
+}
+
 }  // namespace
 
 void gather_chunk(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
@@ -57,20 +85,27 @@ void gather_chunk(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, c
     const std::int32_t* pj = partner + k0 + std::size_t(c);
     const __m256i io = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(oi));
     const __m256i ip = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pj));
-    const Lanes3 xi = transpose_gather(x, oi), xj = transpose_gather(x, pj);
+    // owners ascend in a contact list; the test admits any order whose lanes lie in [first, first + span]
+    const std::int32_t first = oi[0], span = oi[7] - oi[0];
+    const bool near = span >= 0 && span <= 4 &&
+                      _mm256_cmple_epu32_mask(_mm256_sub_epi32(io, _mm256_set1_epi32(first)), _mm256_set1_epi32(span)) == 0xff;
+    const OwnerSpan os = owner_span(io, first, near ? span : 0);
+    const Lanes3 xi = near ? owner_gather(x, first, os) : transpose_gather(x, oi), xj = transpose_gather(x, pj);
     const __m512d dx = separation(xi.x, xj.x), dy = separation(xi.y, xj.y), dz = separation(xi.z, xj.z);
     _mm512_store_pd(g.delx + c, dx);
     _mm512_store_pd(g.dely + c, dy);
     _mm512_store_pd(g.delz + c, dz);
     _mm512_store_pd(g.rsq + c, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                              _mm512_mul_pd(dz, dz)));
-    const __m512d ri = _mm512_i32gather_pd(io, rad, 8), rj = _mm512_i32gather_pd(ip, rad, 8);
+    const __m512d ri = near ? _mm512_permutexvar_pd(os.d, _mm512_maskz_loadu_pd(os.one, rad + first))
+                            : _mm512_i32gather_pd(io, rad, 8);
+    const __m512d rj = _mm512_i32gather_pd(ip, rad, 8);
     _mm512_store_pd(g.radsum + c, _mm512_add_pd(ri, rj));
-    const Lanes3 vi = transpose_gather(v, oi), vj = transpose_gather(v, pj);
+    const Lanes3 vi = near ? owner_gather(v, first, os) : transpose_gather(v, oi), vj = transpose_gather(v, pj);
     _mm512_store_pd(g.vr1 + c, _mm512_sub_pd(vi.x, vj.x));
     _mm512_store_pd(g.vr2 + c, _mm512_sub_pd(vi.y, vj.y));
     _mm512_store_pd(g.vr3 + c, _mm512_sub_pd(vi.z, vj.z));
-    const Lanes3 wi = transpose_gather(w, oi), wj = transpose_gather(w, pj);
+    const Lanes3 wi = near ? owner_gather(w, first, os) : transpose_gather(w, oi), wj = transpose_gather(w, pj);
     _mm512_store_pd(g.rw1 + c, _mm512_add_pd(_mm512_mul_pd(ri, wi.x), _mm512_mul_pd(rj, wj.x)));
     _mm512_store_pd(g.rw2 + c, _mm512_add_pd(_mm512_mul_pd(ri, wi.y), _mm512_mul_pd(rj, wj.y)));
     _mm512_store_pd(g.rw3 + c, _mm512_add_pd(_mm512_mul_pd(ri, wi.z), _mm512_mul_pd(rj, wj.z)));
