@@ -66,7 +66,7 @@ TEST(ContactLaw, StickingBelowAndSlidingAtCoulombLimit) {
   const double meff = 0.5;
   // sticking: small tangential slip
   {
-    const PairResult out = law.evaluate<true>({r, 0, 0, r * r, 1.0, 0, 1e-4, 0, 0, 0, 0, meff, 0, 0, 0});
+    const PairResult out = law.evaluate<true>(PairInput{r, 0, 0, r * r, 1.0, 0, 1e-4, 0, 0, 0, 0, meff, 0, 0, 0});
     const double ccel = (1.0 - r) / r;  // kn delta / r, no normal velocity
     const double st = 1e-4 * c.dt;   // s after one step
     const double ft = -(c.kt * st + meff * c.gammat * 1e-4);
@@ -82,7 +82,7 @@ TEST(ContactLaw, StickingBelowAndSlidingAtCoulombLimit) {
   {
     const double vt = 0.1;
     const double s0 = 0.02;
-    const PairResult out = law.evaluate<true>({r, 0, 0, r * r, 1.0, 0, vt, 0, 0, 0, 0, meff, 0, s0, 0});
+    const PairResult out = law.evaluate<true>(PairInput{r, 0, 0, r * r, 1.0, 0, vt, 0, 0, 0, 0, meff, 0, s0, 0});
     EXPECT_TRUE(out.sliding);
     const double fn = c.friction * std::fabs(out.fx);
     EXPECT_NEAR(std::fabs(out.fy), fn, 1e-15);
@@ -93,7 +93,7 @@ TEST(ContactLaw, StickingBelowAndSlidingAtCoulombLimit) {
   // spin alone slips the contact: w_z of i gives vtr = -(R w/r) x del
   {
     const double w = 1e-4;  // small: the contact sticks
-    const PairResult out = law.evaluate<true>({r, 0, 0, r * r, 1.0, 0, 0, 0, 0, 0, 0.5 * w, meff, 0, 0, 0});
+    const PairResult out = law.evaluate<true>(PairInput{r, 0, 0, r * r, 1.0, 0, 0, 0, 0, 0, 0.5 * w, meff, 0, 0, 0});
     // i sits at +x of j; spinning about +z its contact point moves along -y at R w:
     // the slip is (0, -R w, 0), and friction on i pushes +y
     EXPECT_NEAR(out.s2, -0.5 * w * c.dt, 1e-15);

@@ -1,7 +1,8 @@
 // The engine's full final state against a stored reference: any change to the force pass, the
 // integrator or the list must give the same bits (positions, velocities, omega, F, T, every
-// history entry and slid flag), whatever it does to the speed. The digests below were recorded
-// with the engine of 69f6cca (before the kernel work of issue 26); they are IEEE results
+// history entry and slid flag), whatever it does to the speed, with the AVX-512 kernel and with
+// the plain loops. The digests below were recorded with the engine of 69f6cca (before the kernel
+// work of issue 26); they are IEEE results
 // (no FMA contraction, no reassociation), so they hold on any x86-64 build.
 // To re-record after a deliberate change of the arithmetic: GREENPACK_PRINT_DIGESTS=1.
 #include <cstdint>
@@ -67,15 +68,16 @@ void expect_digests(const System& s, const Digests& want, const char* name) {
 
 // Jittered, polydisperse, spinning: contacts open, close and slide; a small skin rebuilds the list
 // often and the spatial re-sort permutes the particles every other build.
-EngineParams disordered_engine(int threads) {
+EngineParams disordered_engine(int threads, bool simd = true) {
   EngineParams e = test::default_engine(0.3);
+  e.simd = simd;
   e.skin = 0.05;
   e.sort_every = 2;
   e.threads = threads;
   return e;
 }
 
-// FCC with the centre cluster swollen 2 %, mu = 0.05, on the cubic wedge.
+// FCC with the centre cluster swollen 2 %: mu = 0.05 on the full box and the cubic wedge, mu = 0 on the full box.
 struct Swollen {
   Packing packing;
   Vec3 c0;
@@ -100,19 +102,26 @@ const Digests swollen_wedge_want = {
     0xcb23cc59de168a17ull, 0x030d9d11576008a6ull, 0x589cde447a6d36b7ull,
     0x18d717e3a3da452aull, 0x983d0d7619c2f448ull, 0xca3e9b609b94b5cfull,
     0x2d6377a85497d6a3ull, 0x55a521f9361c82c2ull, 0xf216602442261a65ull};
+// mu = 0: every contact slides, the pair loop takes the unscreened law chunk after chunk
+const Digests frictionless_full_want = {
+    0x74d97372af4fb017ull, 0x4bc061455f31357full, 0xb1c3695b6c660383ull,
+    0x244738863ac55398ull, 0xb1c3695b6c660383ull, 0x4d55f741e386f983ull,
+    0x982d0abebe6da527ull, 0x3b7019c37b36dd27ull, 0x66d0df6aed9886cbull};
 
 }  // namespace
 
 TEST(EngineReference, DisorderedRunWithRebuildsAndResortsEqualsTheStoredState) {
   // 13 500 particles, four force blocks: 1 and 2 threads split the pair loop differently
   const Packing pk = test::random_packing(15, 0.70, 0.08, 0.15, 31, 0.05, 0.2);
-  for (int threads : {1, 2}) {
-    System s(pk.particles, pk.box, disordered_engine(threads));
-    s.run(160);
-    EXPECT_GT(s.list_builds(), 3);
-    EXPECT_GT(s.sliding(), 0u) << "the case is meant to slide";
-    expect_digests(s, disordered_want, ("disordered, threads " + std::to_string(threads)).c_str());
-  }
+  for (const bool simd : {true, false})  // the AVX-512 kernel (where built) and the plain loops
+    for (int threads : {1, 2}) {
+      System s(pk.particles, pk.box, disordered_engine(threads, simd));
+      s.run(160);
+      EXPECT_GT(s.list_builds(), 3);
+      EXPECT_GT(s.sliding(), 0u) << "the case is meant to slide";
+      expect_digests(s, disordered_want,
+                     ("disordered, threads " + std::to_string(threads) + (simd ? "" : ", plain loops")).c_str());
+    }
   // and across a checkpoint at step 80, resumed on another thread count
   System first(pk.particles, pk.box, disordered_engine(2));
   first.run(80);
@@ -123,15 +132,26 @@ TEST(EngineReference, DisorderedRunWithRebuildsAndResortsEqualsTheStoredState) {
   expect_digests(second, disordered_want, "disordered, restarted at step 80");
 }
 
-TEST(EngineReference, SwollenFccOnTheFullBoxAndTheWedgeEqualsTheStoredState) {
+TEST(EngineReference, SwollenFccOnTheFullBoxAndTheWedgeAndFrictionlessEqualsTheStoredState) {
   const Swollen s = swollen_fcc(8);
   EngineParams e = test::default_engine(0.05);
-  {
+  for (const bool simd : {true, false}) {
+    e.simd = simd;
     System full(s.packing.particles, s.packing.box, e);
     full.run(200);
     EXPECT_GT(full.sliding(), 0u) << "the case is meant to slide";
-    expect_digests(full, swollen_full_want, "swollen FCC, full box");
+    expect_digests(full, swollen_full_want, simd ? "swollen FCC, full box" : "swollen FCC, full box, plain loops");
   }
+  e.contact.friction = 0.0;
+  for (const bool simd : {true, false}) {
+    e.simd = simd;
+    System full(s.packing.particles, s.packing.box, e);
+    full.run(200);
+    EXPECT_EQ(full.sliding(), full.touching()) << "at mu = 0 every contact slides";
+    expect_digests(full, frictionless_full_want, simd ? "swollen FCC, mu = 0" : "swollen FCC, mu = 0, plain loops");
+  }
+  e.contact.friction = 0.05;
+  e.simd = true;
   WedgeSetup ws = make_wedge_setup(s.packing.particles, s.packing.box, s.c0, SymmetryKind::cubic);
   for (int threads : {1, 2}) {
     e.threads = threads;

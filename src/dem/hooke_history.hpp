@@ -48,23 +48,33 @@ struct ContactParams {
 // One pair as the law sees it: del = xi - xj (minimum image), rsq = |del|^2, the contact
 // distance radsum = Ri + Rj, the relative velocity vr = vi - vj, the rolling sum
 // rw = Ri wi + Rj wj of the angular velocities, the effective mass and the tangential history s.
-// gather_pair (dem/pair_gather.hpp) makes it from the particle arrays.
-struct PairInput {
-  double delx, dely, delz, rsq;
-  double radsum;
-  double vr1, vr2, vr3;
-  double rw1, rw2, rw3;
-  double meff;
-  double s1, s2, s3;
+// gather_pair (dem/pair_gather.hpp) makes it from the particle arrays. D is the arithmetic type:
+// double, or a SIMD type whose lanes are pairs (dem/simd_avx512.hpp), with the same operations.
+template <class D>
+struct PairInputT {
+  D delx, dely, delz, rsq;
+  D radsum;
+  D vr1, vr2, vr3;
+  D rw1, rw2, rw3;
+  D meff;
+  D s1, s2, s3;
 };
 
-struct PairResult {
-  double fx, fy, fz;     // force on i
-  double tx, ty, tz;     // c = (del x F_t)/r; torque_i -= Ri c, torque_j -= Rj c
-  double s1, s2, s3;     // the updated history
-  bool sliding;          // the Coulomb limit was applied
-  bool exact = true;     // false: screened out (evaluate<_, true>), evaluate the pair in full
+template <class D>
+struct PairResultT {
+  using Mask = decltype(D() < D());  // bool for double
+  D fx, fy, fz;     // force on i
+  D tx, ty, tz;     // c = (del x F_t)/r; torque_i -= Ri c, torque_j -= Rj c
+  D s1, s2, s3;     // the updated history
+  Mask sliding;     // the Coulomb limit was applied
+  Mask exact;       // false: screened out (evaluate<_, true>), evaluate the pair in full
 };
+
+using PairInput = PairInputT<double>;
+using PairResult = PairResultT<double>;
+
+// the law's one branch-free choice, lane by lane (a SIMD type has its own, found by ADL)
+inline double select(bool m, double a, double b) { return m ? a : b; }
 
 struct HookeHistory {
   ContactParams p;
@@ -81,71 +91,74 @@ struct HookeHistory {
   // sqrt(|F_t|^2) <= mu F_n however it rounds, so the full evaluation would not slide and gives the
   // same bits. Elsewhere (near or at the limit, NaN) it sets exact = false and the caller
   // evaluates the pair in full from the same input. The divider is what bounds the law's loop.
-  template <bool ShearUpdate, bool Screen = false>
-  inline PairResult evaluate(const PairInput& in) const {
-    const double delx = in.delx, dely = in.dely, delz = in.delz, rsq = in.rsq;
-    const double radsum = in.radsum, vr1 = in.vr1, vr2 = in.vr2, vr3 = in.vr3;
-    const double meff = in.meff;
-    double s1 = in.s1, s2 = in.s2, s3 = in.s3;
-    const double r = std::sqrt(rsq);
-    const double rinv = 1.0 / r;
-    const double rsqinv = 1.0 / rsq;
+  template <bool ShearUpdate, bool Screen = false, class D>
+  inline PairResultT<D> evaluate(const PairInputT<D>& in) const {
+    using std::fabs;
+    using std::sqrt;
+    const D delx = in.delx, dely = in.dely, delz = in.delz, rsq = in.rsq;
+    const D radsum = in.radsum, vr1 = in.vr1, vr2 = in.vr2, vr3 = in.vr3;
+    const D meff = in.meff;
+    D s1 = in.s1, s2 = in.s2, s3 = in.s3;
+    const D r = sqrt(rsq);
+    const D rinv = 1.0 / r;
+    const D rsqinv = 1.0 / rsq;
 
-    const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
-    const double vn1 = delx * vnnr * rsqinv;
-    const double vn2 = dely * vnnr * rsqinv;
-    const double vn3 = delz * vnnr * rsqinv;
-    const double vt1 = vr1 - vn1;
-    const double vt2 = vr2 - vn2;
-    const double vt3 = vr3 - vn3;
+    const D vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
+    const D vn1 = delx * vnnr * rsqinv;
+    const D vn2 = dely * vnnr * rsqinv;
+    const D vn3 = delz * vnnr * rsqinv;
+    const D vt1 = vr1 - vn1;
+    const D vt2 = vr2 - vn2;
+    const D vt3 = vr3 - vn3;
 
-    const double wr1 = in.rw1 * rinv;  // (Ri wi + Rj wj)/r: LAMMPS's order, the sum formed first
-    const double wr2 = in.rw2 * rinv;
-    const double wr3 = in.rw3 * rinv;
+    const D wr1 = in.rw1 * rinv;  // (Ri wi + Rj wj)/r: LAMMPS's order, the sum formed first
+    const D wr2 = in.rw2 * rinv;
+    const D wr3 = in.rw3 * rinv;
 
-    const double damp = meff * p.gamman * vnnr * rsqinv;
-    const double ccel = p.kn * (radsum - r) * rinv - damp;
+    const D damp = meff * p.gamman * vnnr * rsqinv;
+    const D ccel = p.kn * (radsum - r) * rinv - damp;
 
-    const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
-    const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
-    const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
+    const D vtr1 = vt1 - (delz * wr2 - dely * wr3);
+    const D vtr2 = vt2 - (delx * wr3 - delz * wr1);
+    const D vtr3 = vt3 - (dely * wr1 - delx * wr2);
 
     if constexpr (ShearUpdate) {
-      s1 += vtr1 * p.dt;
-      s2 += vtr2 * p.dt;
-      s3 += vtr3 * p.dt;
+      s1 = s1 + vtr1 * p.dt;
+      s2 = s2 + vtr2 * p.dt;
+      s3 = s3 + vtr3 * p.dt;
     }
     // |s| only matters as |s| != 0, and sqrt(q) == 0 exactly when q == 0: no square root needed
-    const double shrsq = s1 * s1 + s2 * s2 + s3 * s3;
+    const D shrsq = s1 * s1 + s2 * s2 + s3 * s3;
     if constexpr (ShearUpdate) {
-      const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv;
-      s1 -= rsht * delx;
-      s2 -= rsht * dely;
-      s3 -= rsht * delz;
+      const D rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv;
+      s1 = s1 - rsht * delx;
+      s2 = s2 - rsht * dely;
+      s3 = s3 - rsht * delz;
     }
 
-    double fs1 = -(p.kt * s1 + meff * p.gammat * vtr1);
-    double fs2 = -(p.kt * s2 + meff * p.gammat * vtr2);
-    double fs3 = -(p.kt * s3 + meff * p.gammat * vtr3);
+    D fs1 = -(p.kt * s1 + meff * p.gammat * vtr1);
+    D fs2 = -(p.kt * s2 + meff * p.gammat * vtr2);
+    D fs3 = -(p.kt * s3 + meff * p.gammat * vtr3);
 
-    const double fssq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
-    const double fn = p.friction * std::fabs(ccel * r);
-    PairResult out;
-    bool sliding = false;
+    const D fssq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
+    const D fn = p.friction * fabs(ccel * r);
+    PairResultT<D> out;
+    out.sliding = fn < fn;  // false in every lane (NaN too)
     if constexpr (Screen) {
       out.exact = (fn > 1e-150) & (fssq < (fn * fn) * (1.0 - 0x1p-50));  // & not &&: no branch in the loop
     } else {
-      const double fs = std::sqrt(fssq);
-      sliding = fs > fn;
-      const bool rescale = sliding && shrsq != 0.0;
-      const double ratio = fn / fs;
-      const double mg = meff * p.gammat;
-      s1 = rescale ? ratio * (s1 + mg * vtr1 / p.kt) - mg * vtr1 / p.kt : s1;
-      s2 = rescale ? ratio * (s2 + mg * vtr2 / p.kt) - mg * vtr2 / p.kt : s2;
-      s3 = rescale ? ratio * (s3 + mg * vtr3 / p.kt) - mg * vtr3 / p.kt : s3;
-      fs1 = rescale ? fs1 * ratio : (sliding ? 0.0 : fs1);
-      fs2 = rescale ? fs2 * ratio : (sliding ? 0.0 : fs2);
-      fs3 = rescale ? fs3 * ratio : (sliding ? 0.0 : fs3);
+      out.exact = !out.sliding;
+      const D fs = sqrt(fssq);
+      out.sliding = fs > fn;
+      const auto rescale = out.sliding & (shrsq != 0.0);
+      const D ratio = fn / fs;
+      const D mg = meff * p.gammat;
+      s1 = select(rescale, ratio * (s1 + mg * vtr1 / p.kt) - mg * vtr1 / p.kt, s1);
+      s2 = select(rescale, ratio * (s2 + mg * vtr2 / p.kt) - mg * vtr2 / p.kt, s2);
+      s3 = select(rescale, ratio * (s3 + mg * vtr3 / p.kt) - mg * vtr3 / p.kt, s3);
+      fs1 = select(rescale, fs1 * ratio, select(out.sliding, D(0.0), fs1));
+      fs2 = select(rescale, fs2 * ratio, select(out.sliding, D(0.0), fs2));
+      fs3 = select(rescale, fs3 * ratio, select(out.sliding, D(0.0), fs3));
     }
     out.fx = delx * ccel + fs1;
     out.fy = dely * ccel + fs2;
@@ -154,7 +167,6 @@ struct HookeHistory {
     out.ty = rinv * (delz * fs1 - delx * fs3);
     out.tz = rinv * (delx * fs2 - dely * fs1);
     out.s1 = s1; out.s2 = s2; out.s3 = s3;
-    out.sliding = sliding;
     return out;
   }
 };

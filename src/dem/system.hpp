@@ -24,6 +24,9 @@ struct EngineParams {
   int threads = 0;       // 0: OpenMP default
   int sort_every = 0;    // re-sort particles spatially every this many list builds (0: never)
   bool profile = false;  // time the phases of the step (phase_times()); costs a clock read per chunk
+  // the AVX-512 pair kernel where the build has one (dem/simd_avx512.hpp); false: the plain C++
+  // loops. The same bits either way (tested): a switch for that test and for comparing speeds.
+  bool simd = true;
 };
 
 // Seconds spent in each phase of the steps since construction (EngineParams::profile), summed

@@ -11,6 +11,8 @@
 
 #include "core/error.hpp"
 #include "dem/pair_chunk.hpp"
+#include "dem/pair_gather.hpp"
+#include "dem/simd_avx512.hpp"
 
 namespace greenpack {
 
@@ -69,11 +71,11 @@ __attribute__((optimize("no-tree-slp-vectorize"), noinline)) void accumulate(
 // which leaves out the Coulomb limit's square root and divisions and hands the pairs near the
 // limit back as state 3, their history untouched. Returns the number of those.
 template <class Law, bool ShearUpdate, bool Screen>
-__attribute__((noinline)) int law_chunk(const Law& law, const GatheredPairs& g, int m, const double* meff, double* s1, double* s2, double* s3,
-              double (*F)[chunk], std::int64_t* state) {
+__attribute__((noinline)) int law_chunk(const Law& law, const GatheredPairs& g, int from, int m, const double* meff,
+                                        double* s1, double* s2, double* s3, double (*F)[chunk], std::int64_t* state) {
   int full = 0;
 #pragma omp simd reduction(+ : full)
-  for (int c = 0; c < m; ++c) {
+  for (int c = from; c < m; ++c) {
     const double radsum = g.radsum[c];
     const bool in_contact = g.rsq[c] < radsum * radsum;
     PairInput in = g.input(c, meff[c], s1[c], s2[c], s3[c]);
@@ -95,6 +97,41 @@ __attribute__((noinline)) int law_chunk(const Law& law, const GatheredPairs& g, 
   return full;
 }
 
+#ifdef __AVX512F__
+// The gather and the screened law fused over eight pairs at a time, in registers (the gather's
+// shuffles and the law's arithmetic run on different ports): the same lane-by-lane operations as
+// gather_chunk + law_chunk<_, _, true>, so the same bits. Pairs [0, m8) of the chunk, m8 a multiple of 8.
+template <class Law, bool ShearUpdate>
+int fused_chunk(const Law& law, const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+                const std::int32_t* owner, const std::int32_t* partner, int m8, const double* meff, double* s1,
+                double* s2, double* s3, double (*F)[chunk], std::int64_t* state) {
+  using simd::D8;
+  using simd::load;
+  using simd::store;
+  int full = 0;
+  for (int c = 0; c < m8; c += 8) {
+    const simd::Gathered8 g = simd::gather8(box, x, v, w, rad, owner + c, partner + c);
+    const D8 contact2 = g.radsum * g.radsum;
+    const simd::Mask8 in_contact = g.rsq < contact2;
+    // lanes out of contact are evaluated at a harmless separation, then discarded
+    const PairInputT<D8> in{g.delx, g.dely, g.delz, select(in_contact, g.rsq, contact2), g.radsum,
+                            g.vr1, g.vr2, g.vr3, g.rw1, g.rw2, g.rw3,
+                            load(meff + c), load(s1 + c), load(s2 + c), load(s3 + c)};
+    const PairResultT<D8> r = law.template evaluate<ShearUpdate, true>(in);
+    const simd::Mask8 keep = in_contact & !r.exact;  // history kept as it came, for the full evaluation
+    store(s1 + c, select(in_contact, select(keep, in.s1, r.s1), 0.0));
+    store(s2 + c, select(in_contact, select(keep, in.s2, r.s2), 0.0));
+    store(s3 + c, select(in_contact, select(keep, in.s3, r.s3), 0.0));
+    simd::store_select(state + c, in_contact, 1, keep, 3);  // screened: nothing slides here
+    store(F[0] + c, select(in_contact, r.fx, 0.0)); store(F[1] + c, select(in_contact, r.fy, 0.0));
+    store(F[2] + c, select(in_contact, r.fz, 0.0)); store(F[3] + c, select(in_contact, r.tx, 0.0));
+    store(F[4] + c, select(in_contact, r.ty, 0.0)); store(F[5] + c, select(in_contact, r.tz, 0.0));
+    full += simd::count(keep);
+  }
+  return full;
+}
+#endif
+
 // One block: evaluate its pairs chunk by chunk (gather, then the branch-free law vectorised
 // over the chunk), then add each pair's force, in pair order, to its owner, to its partner if
 // the block owns it, else to the block's halo slot. Law is an evaluator
@@ -105,7 +142,7 @@ template <class Law, bool ShearUpdate>
 void block_forces(const Law& law, const Box& box, const ContactList& L, std::size_t bi, const ForceBlock& b,
                   const Vec3* x, const Vec3* v, const Vec3* w, const double* rad, double* shear,
                   std::uint8_t* slid, Vec3* force, Vec3* torque, double* halo, std::size_t& touching,
-                  std::size_t& sliding, bool profile, double& t_law, double& t_acc) {
+                  std::size_t& sliding, bool simd, bool profile, double& t_law, double& t_acc) {
   const std::size_t np = L.pair_count();
   const std::int32_t* owner = L.owner().data();
   const std::int32_t* partner = L.partner().data();
@@ -126,17 +163,38 @@ void block_forces(const Law& law, const Box& box, const ContactList& L, std::siz
   for (std::size_t k0 = std::size_t(L.offset()[b.first]); k0 < k_end; k0 += chunk) {
     const int m = int(std::min<std::size_t>(chunk, k_end - k0));
     const double t0 = phase_clock(profile);
-    gather_chunk(box, x, v, w, rad, owner, partner, k0, m, g);
     double* c1 = s1 + k0;
     double* c2 = s2 + k0;
     double* c3 = s3 + k0;
-    const int full = screen ? law_chunk<Law, ShearUpdate, true>(law, g, m, meff + k0, c1, c2, c3, F, state)
-                            : law_chunk<Law, ShearUpdate, false>(law, g, m, meff + k0, c1, c2, c3, F, state);
+    const double* cm = meff + k0;
+    int full = 0;
+#ifdef __AVX512F__
+    constexpr bool built_simd = true;
+#else
+    constexpr bool built_simd = false;
+#endif
+    if (built_simd && simd && screen) {
+#ifdef __AVX512F__
+      const int m8 = m & ~7;  // the last pairs of a block through the plain gather and the vector loop
+      full = fused_chunk<Law, ShearUpdate>(law, box, x, v, w, rad, owner + k0, partner + k0, m8, cm, c1, c2, c3, F, state);
+      if (m8 < m) {
+        gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g, m8);
+        full += law_chunk<Law, ShearUpdate, true>(law, g, m8, m, cm, c1, c2, c3, F, state);
+      }
+#endif
+    } else {
+      if (simd) gather_chunk(box, x, v, w, rad, owner, partner, k0, m, g);
+      else gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g);
+      full = screen ? law_chunk<Law, ShearUpdate, true>(law, g, 0, m, cm, c1, c2, c3, F, state)
+                    : law_chunk<Law, ShearUpdate, false>(law, g, 0, m, cm, c1, c2, c3, F, state);
+    }
     // the pairs at or near the Coulomb limit, in full, from the input they came with
     if (full > 0)
       for (int c = 0; c < m; ++c) {
         if (state[c] != 3) continue;
-        const PairResult r = law.template evaluate<ShearUpdate>(g.input(c, meff[k0 + c], c1[c], c2[c], c3[c]));
+        const std::size_t k = k0 + std::size_t(c);
+        const PairResult r = law.template evaluate<ShearUpdate>(
+            gather_pair(box, x, v, w, rad, owner[k], partner[k], cm[c], c1[c], c2[c], c3[c]));
         c1[c] = r.s1; c2[c] = r.s2; c3[c] = r.s3;
         state[c] = r.sliding ? 2 : 1;
         F[0][c] = r.fx; F[1][c] = r.fy; F[2][c] = r.fz;
@@ -178,7 +236,7 @@ void System::compute_forces(bool shear_update) {
     const ForceBlock& b = L.blocks_[bi];
     auto* fn = shear_update ? &block_forces<HookeHistory, true> : &block_forces<HookeHistory, false>;
     fn(law, box_, L, bi, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
-       slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding, profile, t_law, t_acc);
+       slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding, params_.simd, profile, t_law, t_acc);
   }
   times_.law += t_law;
   times_.accumulate += t_acc;
