@@ -98,10 +98,10 @@ __attribute__((noinline)) int law_chunk(const Law& law, const GatheredPairs& g, 
 }
 
 #ifdef __AVX512F__
-// The gather and the screened law fused over eight pairs at a time, in registers (the gather's
-// shuffles and the law's arithmetic run on different ports): the same lane-by-lane operations as
-// gather_chunk + law_chunk<_, _, true>, so the same bits. Pairs [0, m8) of the chunk, m8 a multiple of 8.
-template <class Law, bool ShearUpdate>
+// The gather and the law fused over eight pairs at a time, in registers (the gather's shuffles
+// and the law's arithmetic run on different ports): the same lane-by-lane operations as
+// gather_chunk + law_chunk, so the same bits. Pairs [0, m8) of the chunk, m8 a multiple of 8.
+template <class Law, bool ShearUpdate, bool Screen>
 int fused_chunk(const Law& law, const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                 const std::int32_t* owner, const std::int32_t* partner, int m8, const double* meff, double* s1,
                 double* s2, double* s3, double (*F)[chunk], std::int64_t* state) {
@@ -117,18 +117,54 @@ int fused_chunk(const Law& law, const Box& box, const Vec3* x, const Vec3* v, co
     const PairInputT<D8> in{g.delx, g.dely, g.delz, select(in_contact, g.rsq, contact2), g.radsum,
                             g.vr1, g.vr2, g.vr3, g.rw1, g.rw2, g.rw3,
                             load(meff + c), load(s1 + c), load(s2 + c), load(s3 + c)};
-    const PairResultT<D8> r = law.template evaluate<ShearUpdate, true>(in);
+    const PairResultT<D8> r = law.template evaluate<ShearUpdate, Screen>(in);
     const simd::Mask8 keep = in_contact & !r.exact;  // history kept as it came, for the full evaluation
     store(s1 + c, select(in_contact, select(keep, in.s1, r.s1), 0.0));
     store(s2 + c, select(in_contact, select(keep, in.s2, r.s2), 0.0));
     store(s3 + c, select(in_contact, select(keep, in.s3, r.s3), 0.0));
-    simd::store_select(state + c, in_contact, 1, keep, 3);  // screened: nothing slides here
+    if constexpr (Screen) simd::store_select(state + c, in_contact, 1, keep, 3);  // nothing slides here
+    else simd::store_select(state + c, in_contact, 1, in_contact & r.sliding, 2);
     store(F[0] + c, select(in_contact, r.fx, 0.0)); store(F[1] + c, select(in_contact, r.fy, 0.0));
     store(F[2] + c, select(in_contact, r.fz, 0.0)); store(F[3] + c, select(in_contact, r.tx, 0.0));
     store(F[4] + c, select(in_contact, r.ty, 0.0)); store(F[5] + c, select(in_contact, r.tz, 0.0));
     full += simd::count(keep);
   }
   return full;
+}
+
+// The pairs the screen handed back (state 3), eight at a time through the full law: their
+// owners, partners, masses and histories collected, gathered and evaluated as fused_chunk does.
+template <class Law, bool ShearUpdate>
+void full_law_avx512(const Law& law, const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+                     const std::int32_t* owner, const std::int32_t* partner, int m, const double* meff, double* s1,
+                     double* s2, double* s3, double (*F)[chunk], std::int64_t* state) {
+  using simd::D8;
+  using simd::load;
+  alignas(64) int lane_pair[chunk];
+  int nf = 0;
+  for (int c = 0; c < m; ++c)
+    if (state[c] == 3) lane_pair[nf++] = c;
+  for (int q = 0; q < nf; q += 8) {
+    alignas(64) std::int32_t oi[8], pj[8];
+    alignas(64) double mm[8], a1[8], a2[8], a3[8];
+    for (int l = 0; l < 8; ++l) {  // a short last group repeats its last pair (the same result twice)
+      const int c = lane_pair[std::min(q + l, nf - 1)];
+      oi[l] = owner[c]; pj[l] = partner[c]; mm[l] = meff[c];
+      a1[l] = s1[c]; a2[l] = s2[c]; a3[l] = s3[c];
+    }
+    const simd::Gathered8 g = simd::gather8(box, x, v, w, rad, oi, pj);
+    const PairResultT<D8> r = law.template evaluate<ShearUpdate, false>(PairInputT<D8>{
+        g.delx, g.dely, g.delz, g.rsq, g.radsum, g.vr1, g.vr2, g.vr3, g.rw1, g.rw2, g.rw3, load(mm), load(a1), load(a2), load(a3)});
+    alignas(64) double out[9][8];
+    const D8* parts[9] = {&r.fx, &r.fy, &r.fz, &r.tx, &r.ty, &r.tz, &r.s1, &r.s2, &r.s3};
+    for (int e = 0; e < 9; ++e) simd::store(out[e], *parts[e]);
+    for (int l = 0; l < 8 && q + l < nf; ++l) {
+      const int c = lane_pair[q + l];
+      for (int e = 0; e < 6; ++e) F[e][c] = out[e][l];
+      s1[c] = out[6][l]; s2[c] = out[7][l]; s3[c] = out[8][l];
+      state[c] = (r.sliding.m >> l) & 1 ? 2 : 1;
+    }
+  }
 }
 #endif
 
@@ -173,34 +209,35 @@ void block_forces(const Law& law, const Box& box, const ContactList& L, std::siz
 #else
     constexpr bool built_simd = false;
 #endif
-    if (built_simd && simd && screen) {
+    if (built_simd && simd) {
 #ifdef __AVX512F__
       const int m8 = m & ~7;  // the last pairs of a block through the plain gather and the vector loop
-      full = fused_chunk<Law, ShearUpdate>(law, box, x, v, w, rad, owner + k0, partner + k0, m8, cm, c1, c2, c3, F, state);
+      full = screen ? fused_chunk<Law, ShearUpdate, true>(law, box, x, v, w, rad, owner + k0, partner + k0, m8, cm, c1, c2, c3, F, state)
+                    : fused_chunk<Law, ShearUpdate, false>(law, box, x, v, w, rad, owner + k0, partner + k0, m8, cm, c1, c2, c3, F, state);
       if (m8 < m) {
         gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g, m8);
-        full += law_chunk<Law, ShearUpdate, true>(law, g, m8, m, cm, c1, c2, c3, F, state);
+        full += screen ? law_chunk<Law, ShearUpdate, true>(law, g, m8, m, cm, c1, c2, c3, F, state)
+                       : law_chunk<Law, ShearUpdate, false>(law, g, m8, m, cm, c1, c2, c3, F, state);
       }
+      if (full > 0) full_law_avx512<Law, ShearUpdate>(law, box, x, v, w, rad, owner + k0, partner + k0, m, cm, c1, c2, c3, F, state);
 #endif
     } else {
-      if (simd) gather_chunk(box, x, v, w, rad, owner, partner, k0, m, g);
-      else gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g);
+      gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g);
       full = screen ? law_chunk<Law, ShearUpdate, true>(law, g, 0, m, cm, c1, c2, c3, F, state)
                     : law_chunk<Law, ShearUpdate, false>(law, g, 0, m, cm, c1, c2, c3, F, state);
+      // the pairs at or near the Coulomb limit, in full, from the input they came with
+      if (full > 0)
+        for (int c = 0; c < m; ++c) {
+          if (state[c] != 3) continue;
+          const std::size_t k = k0 + std::size_t(c);
+          const PairResult r = law.template evaluate<ShearUpdate>(
+              gather_pair(box, x, v, w, rad, owner[k], partner[k], cm[c], c1[c], c2[c], c3[c]));
+          c1[c] = r.s1; c2[c] = r.s2; c3[c] = r.s3;
+          state[c] = r.sliding ? 2 : 1;
+          F[0][c] = r.fx; F[1][c] = r.fy; F[2][c] = r.fz;
+          F[3][c] = r.tx; F[4][c] = r.ty; F[5][c] = r.tz;
+        }
     }
-    // the pairs at or near the Coulomb limit, in full, from the input they came with
-    if (full > 0)
-      for (int c = 0; c < m; ++c) {
-        if (state[c] != 3) continue;
-        const std::size_t k = k0 + std::size_t(c);
-        const PairResult r = law.template evaluate<ShearUpdate>(
-            gather_pair(box, x, v, w, rad, owner[k], partner[k], cm[c], c1[c], c2[c], c3[c]));
-        c1[c] = r.s1; c2[c] = r.s2; c3[c] = r.s3;
-        state[c] = r.sliding ? 2 : 1;
-        F[0][c] = r.fx; F[1][c] = r.fy; F[2][c] = r.fz;
-        F[3][c] = r.tx; F[4][c] = r.ty; F[5][c] = r.tz;
-      }
-    screen = 8 * full < m;
     // the slid record: set at the limit, kept while closed, cleared on opening (as the history)
     std::uint8_t* flag = slid + k0;
     std::size_t slide = 0, touch = 0;
@@ -209,6 +246,8 @@ void block_forces(const Law& law, const Box& box, const ContactList& L, std::siz
       slide += state[c] == 2;
       touch += state[c] != 0;
     }
+    // the next chunk is screened unless an eighth of this one was at or near the limit
+    screen = 8 * (screen ? std::size_t(full) : slide) < std::size_t(m);
     sliding += slide;
     touching += touch;
     const double t1 = phase_clock(profile);
