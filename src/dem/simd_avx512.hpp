@@ -61,7 +61,7 @@ struct Lanes3 {
 // the components of the Vec3s a[idx[0..7]], eight lanes each: each record read as one masked
 // 256-bit load and the eight transposed in registers (an element-wise gather costs about 5
 // cycles per component and eight lanes, a hardware vgatherpd about 18)
-inline Lanes3 transpose_gather(const Vec3* a, const std::int32_t* idx) {
+[[gnu::always_inline]] inline Lanes3 transpose_gather(const Vec3* a, const std::int32_t* idx) {
   const __mmask8 three = 0x7;
   auto load = [&](int l) { return _mm256_maskz_loadu_pd(three, &a[idx[l]].x); };
   const __m512d z0 = _mm512_insertf64x4(_mm512_castpd256_pd512(load(0)), load(4), 1);  // [p0 | p4]
@@ -86,7 +86,7 @@ struct OwnerSpan {
   __m512i d, d3;  // as 64-bit lane indices: d and 3 d
   __mmask8 lo, hi, one;
 };
-inline OwnerSpan owner_span(__m256i io, std::int32_t first, std::int32_t span) {
+[[gnu::always_inline]] inline OwnerSpan owner_span(__m256i io, std::int32_t first, std::int32_t span) {
   OwnerSpan o;
   o.d = _mm512_cvtepi32_epi64(_mm256_sub_epi32(io, _mm256_set1_epi32(first)));
   o.d3 = _mm512_add_epi64(o.d, _mm512_add_epi64(o.d, o.d));
@@ -96,7 +96,7 @@ inline OwnerSpan owner_span(__m256i io, std::int32_t first, std::int32_t span) {
   o.one = __mmask8((1u << (span + 1)) - 1);
   return o;
 }
-inline Lanes3 owner_gather(const Vec3* a, std::int32_t first, const OwnerSpan& o) {
+[[gnu::always_inline]] inline Lanes3 owner_gather(const Vec3* a, std::int32_t first, const OwnerSpan& o) {
   const double* base = &a[first].x;
   const __m512d lo = _mm512_maskz_loadu_pd(o.lo, base), hi = _mm512_maskz_loadu_pd(o.hi, base + 8);
   const __m512i one = _mm512_set1_epi64(1);
@@ -110,7 +110,7 @@ inline Lanes3 owner_gather(const Vec3* a, std::int32_t first, const OwnerSpan& o
 struct Gathered8 {
   D8 delx, dely, delz, rsq, radsum, vr1, vr2, vr3, rw1, rw2, rw3;
 };
-inline Gathered8 gather8(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+[[gnu::always_inline]] inline Gathered8 gather8(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                          const std::int32_t* oi, const std::int32_t* pj) {
   const __m512d L = _mm512_set1_pd(box.length), minus_L = _mm512_set1_pd(-box.length);
   const __m512d half = _mm512_set1_pd(0.5 * box.length), minus_half = _mm512_set1_pd(-(0.5 * box.length));
