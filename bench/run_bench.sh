@@ -62,3 +62,5 @@ awk -v b1="$b1" -v b2="$b2" -v bpa="$bpa" -v g1="$g1" -v g2="$g2" 'BEGIN {
   printf "  -> bound %.3g atom-steps/s on 1 core (reached %.0f %%), %.3g on 2 cores (reached %.0f %%)\n",
          b1 * 1e9 / bpa, 100 * g1 / (b1 * 1e9 / bpa), b2 * 1e9 / bpa, 100 * g2 / (b2 * 1e9 / bpa)
 }'
+# where greenpack's step goes (1 thread, phase clocks on: a separate run)
+"$BUILD/bench/engine_bench" "$CELLS" "$STEPS" 1 "$MU" 1 | sed -n 's/^phases_ns_per_atom_step /phase split, ns per atom-step (1 thread): /p'
