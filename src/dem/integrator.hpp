@@ -3,6 +3,8 @@
 // `fix nve/sphere`: I = 0.4 m R^2, half kicks with dtf = dt/2.
 //   initial: v += (dtf/m) F ; x += dt v ; w += (dtf/0.4)/(R^2 m) T
 //   final:   v += (dtf/m) F ;            w += (dtf/0.4)/(R^2 m) T
+#include <cstddef>
+
 #include "core/vec3.hpp"
 
 namespace greenpack {
@@ -13,11 +15,24 @@ struct NveSphere {
   double dtfrotate() const { return dtf() / 0.4; }
 
   inline void kick(Vec3& v, Vec3& w, const Vec3& f, const Vec3& t, double m, double r) const {
-    const double dtfm = dtf() / m;
+    kick_with(v, w, f, t, dtf() / m, dtfrotate() / (r * r * m));
+  }
+  // the same with the particle's factors dtf/m and dtfrotate/(R^2 m) given (kick_factors)
+  inline void kick_with(Vec3& v, Vec3& w, const Vec3& f, const Vec3& t, double dtfm, double dtirotate) const {
     v.x += dtfm * f.x; v.y += dtfm * f.y; v.z += dtfm * f.z;
-    const double dtirotate = dtfrotate() / (r * r * m);
     w.x += dtirotate * t.x; w.y += dtirotate * t.y; w.z += dtirotate * t.z;
   }
+  // Those factors of particles [0, n) at once: a vector loop over the unit-stride masses and radii
+  // (the two divisions per particle are most of a kick's cost when done one at a time).
+  inline void kick_factors(const double* m, const double* r, std::size_t n, double* dtfm, double* dtirotate) const {
+    const double a = dtf(), b = dtfrotate();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      dtfm[i] = a / m[i];
+      dtirotate[i] = b / (r[i] * r[i] * m[i]);
+    }
+  }
+  static constexpr std::size_t factor_chunk = 512;  // particles whose factors a loop keeps at a time
   inline void drift(Vec3& x, const Vec3& v) const {
     x.x += dt * v.x; x.y += dt * v.y; x.z += dt * v.z;
   }

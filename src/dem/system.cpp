@@ -130,13 +130,20 @@ void System::step() {
   double maxd = 0.0;
   const Vec3* ref = list_.reference_.data();
   double t = clock_s();
+  constexpr std::size_t fc = NveSphere::factor_chunk;
 #pragma omp parallel for schedule(static) reduction(max : maxd) num_threads(nthreads())
-  for (std::size_t i = 0; i < n; ++i) {
-    nve.kick(p_.velocity[i], p_.omega[i], p_.force[i], p_.torque[i], p_.mass[i], p_.radius[i]);
-    nve.drift(p_.position[i], p_.velocity[i]);
-    const double dx = p_.position[i].x - ref[i].x, dy = p_.position[i].y - ref[i].y,
-                 dz = p_.position[i].z - ref[i].z;
-    maxd = std::max(maxd, dx * dx + dy * dy + dz * dz);
+  for (std::size_t i0 = 0; i0 < n; i0 += fc) {
+    const std::size_t len = std::min(fc, n - i0);
+    double dtfm[fc], dtirotate[fc];
+    nve.kick_factors(&p_.mass[i0], &p_.radius[i0], len, dtfm, dtirotate);
+    for (std::size_t c = 0; c < len; ++c) {
+      const std::size_t i = i0 + c;
+      nve.kick_with(p_.velocity[i], p_.omega[i], p_.force[i], p_.torque[i], dtfm[c], dtirotate[c]);
+      nve.drift(p_.position[i], p_.velocity[i]);
+      const double dx = p_.position[i].x - ref[i].x, dy = p_.position[i].y - ref[i].y,
+                   dz = p_.position[i].z - ref[i].z;
+      maxd = std::max(maxd, dx * dx + dy * dy + dz * dz);
+    }
   }
   auto lap = [&](double& phase) {
     const double now = clock_s();

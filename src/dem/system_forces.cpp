@@ -308,9 +308,16 @@ void System::add_halos_and_kick(bool final_kick) {
     const std::int32_t own_end = std::min(b.last, std::int32_t(owned_));
     if (wedge_)
       for (std::int32_t q = b.first; q < own_end; ++q) symmetrise(std::size_t(q));
-    if (final_kick)
-      for (std::int32_t q = b.first; q < own_end; ++q)
-        nve.kick(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], p_.mass[q], p_.radius[q]);
+    if (final_kick) {
+      constexpr std::int32_t fc = std::int32_t(NveSphere::factor_chunk);
+      for (std::int32_t q0 = b.first; q0 < own_end; q0 += fc) {
+        const std::int32_t len = std::min(fc, own_end - q0);
+        double dtfm[fc], dtirotate[fc];
+        nve.kick_factors(&p_.mass[q0], &p_.radius[q0], std::size_t(len), dtfm, dtirotate);
+        for (std::int32_t c = 0; c < len; ++c)
+          nve.kick_with(p_.velocity[q0 + c], p_.omega[q0 + c], p_.force[q0 + c], p_.torque[q0 + c], dtfm[c], dtirotate[c]);
+      }
+    }
   }
 }
 
