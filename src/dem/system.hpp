@@ -124,7 +124,11 @@ class System {
  private:
   void rebuild(bool wrap);
   void compute_forces(bool shear_update);
-  void add_halos_and_kick(bool final_kick);
+  // the halo sums and symmetrisation, then the final half kick; with drift_next also the next
+  // step's first half kick and drift, returning the largest squared displacement from the list's
+  // reference positions (else 0)
+  double add_halos_and_kick(bool final_kick, bool drift_next = false);
+  void advance(bool drift_next);
   void sort_particles();
   void make_images();        // choose the images near the wedge (at a list build)
   void refresh_images();     // their state from their owners (every step)
@@ -144,6 +148,8 @@ class System {
   std::int64_t step_ = 0;
   std::size_t touching_ = 0, sliding_ = 0;
   PhaseTimes times_;
+  bool drifted_ = false;  // inside run(): this step's first half kick and drift are done
+  double drifted_max_displacement_ = 0;
   bool needs_build_ = true;
   std::vector<Vec3> scratch_ref_;
   std::size_t owned_ = 0;    // particles integrated and given forces (all of them in a full-box run)

@@ -283,12 +283,14 @@ void System::compute_forces(bool shear_update) {
   sliding_ = sliding;
 }
 
-void System::add_halos_and_kick(bool final_kick) {
+double System::add_halos_and_kick(bool final_kick, bool drift_next) {
   // Add the halo sums of earlier blocks, in block order, then the final half kick.
   const ContactList& L = list_;
   const NveSphere nve = this->nve();
   const std::size_t nb = L.blocks_.size();
-#pragma omp parallel for schedule(static) num_threads(nthreads())
+  const Vec3* ref = list_.reference_.data();
+  double maxd = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : maxd) num_threads(nthreads())
   for (std::size_t bi = 0; bi < nb; ++bi) {
     const ForceBlock& b = L.blocks_[bi];
     for (std::int32_t e = L.incoming_offset_[bi]; e < L.incoming_offset_[bi + 1]; ++e) {
@@ -314,11 +316,21 @@ void System::add_halos_and_kick(bool final_kick) {
         const std::int32_t len = std::min(fc, own_end - q0);
         double dtfm[fc], dtirotate[fc];
         nve.kick_factors(&p_.mass[q0], &p_.radius[q0], std::size_t(len), dtfm, dtirotate);
-        for (std::int32_t c = 0; c < len; ++c)
-          nve.kick_with(p_.velocity[q0 + c], p_.omega[q0 + c], p_.force[q0 + c], p_.torque[q0 + c], dtfm[c], dtirotate[c]);
+        for (std::int32_t c = 0; c < len; ++c) {
+          const std::size_t q = std::size_t(q0 + c);
+          nve.kick_with(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], dtfm[c], dtirotate[c]);
+          if (!drift_next) continue;
+          // the next step's first half kick (the same force and factors) and drift
+          nve.kick_with(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], dtfm[c], dtirotate[c]);
+          nve.drift(p_.position[q], p_.velocity[q]);
+          const double dx = p_.position[q].x - ref[q].x, dy = p_.position[q].y - ref[q].y,
+                       dz = p_.position[q].z - ref[q].z;
+          maxd = std::max(maxd, dx * dx + dy * dy + dz * dz);
+        }
       }
     }
   }
+  return maxd;
 }
 
 }  // namespace greenpack
