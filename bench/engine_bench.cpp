@@ -48,12 +48,13 @@ int main(int argc, char** argv) {
   // Compulsory memory traffic of one step, from the data layout (bytes; this VM has no
   // hardware counters to measure it): per pair owner + partner 8, meff 8, history read + write
   // 48, slid flag read + write 2; per particle the gather's reads of x, v, w, R 80 (partners hit
-  // cache: spatial order), zeroing F and T 48 and their sums read + written 96, the two half
-  // kicks and the drift with the skin check (x, v, w, F, T, m, R, reference read, x, v, w
-  // written) 280; per halo slot a block writes: zeroed, written, read and added 144.
+  // cache: spatial order), zeroing F and T 48 and their sums read + written 96, the half kicks
+  // and the drift with the skin check, one pass inside System::run (x, v, w, F, T, m, R,
+  // reference read, x, v, w written) 232; per halo slot a block writes: zeroed, written, read and
+  // added 144.
   const auto& L = sys.contacts();
   const double pairs = double(L.pair_count());
-  const double bytes = pairs * (8 + 8 + 48 + 2) + n * (80 + 48 + 96 + 280) + double(L.halo_slots_written()) * 144;
+  const double bytes = pairs * (8 + 8 + 48 + 2) + n * (80 + 48 + 96 + 232) + double(L.halo_slots_written()) * 144;
   std::printf("greenpack threads=%d N=%.0f swollen=%zu steps=%ld seconds=%.3f atom_steps_per_s=%.4g "
               "bytes_per_atom_step=%.0f max_force=%.6e gather=%s\n",
               threads, n, blob.size(), steps, s, n * double(steps) / s, bytes / n, sys.max_force(), gather_chunk_kind());
