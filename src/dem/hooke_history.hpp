@@ -90,7 +90,8 @@ struct HookeHistory {
   // certainly below the limit, |F_t|^2 < mu^2 F_n^2 (1 - 2^-50) with mu F_n normal: there
   // sqrt(|F_t|^2) <= mu F_n however it rounds, so the full evaluation would not slide and gives the
   // same bits. Elsewhere (near or at the limit, NaN) it sets exact = false and the caller
-  // evaluates the pair in full from the same input. The divider is what bounds the law's loop.
+  // evaluates the pair in full from the same input (square roots and divisions are the costliest
+  // operations of the law).
   template <bool ShearUpdate, bool Screen = false, class D>
   inline PairResultT<D> evaluate(const PairInputT<D>& in) const {
     using std::fabs;
