@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
   const double pairs = double(L.pair_count());
   const double bytes = pairs * (8 + 8 + 48 + 2) + n * (80 + 48 + 96 + 232) + double(L.halo_slots_written()) * 144;
   std::printf("greenpack threads=%d N=%.0f swollen=%zu steps=%ld seconds=%.3f atom_steps_per_s=%.4g "
-              "bytes_per_atom_step=%.0f max_force=%.6e gather=%s\n",
-              threads, n, blob.size(), steps, s, n * double(steps) / s, bytes / n, sys.max_force(), gather_chunk_kind());
+              "bytes_per_atom_step=%.0f max_force=%.6e kernel=%s\n",
+              threads, n, blob.size(), steps, s, n * double(steps) / s, bytes / n, sys.max_force(), pair_kernel_kind);
   if (phases) {
     const PhaseTimes& t = sys.phase_times();
     const double per = 1e9 / (n * double(steps));

@@ -18,7 +18,6 @@ add_library(greenpack
   dem/system.cpp
   dem/system_forces.cpp
   dem/pair_chunk.cpp
-  dem/pair_chunk_avx512.cpp
   dem/system_diagnostics.cpp
   dem/relaxation.cpp
   dem/contact_forces.cpp

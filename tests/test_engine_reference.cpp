@@ -16,6 +16,8 @@
 #include <gtest/gtest.h>
 
 #include "dem/pair_chunk.hpp"
+#include "dem/pair_gather.hpp"
+#include "dem/simd_avx512.hpp"
 #include "dem/symmetry.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
@@ -161,10 +163,14 @@ TEST(EngineReference, SwollenFccOnTheFullBoxAndTheWedgeAndFrictionlessEqualsTheS
   }
 }
 
-// The chunk gather the pair loop uses (AVX-512 where the build has it) against the plain loop, bit
-// for bit, on pairs that cross the periodic boundary in every direction, with signed zeros, a
-// partial last group of eight and a chunk that starts mid-list.
-TEST(EngineReference, ChunkGatherEqualsThePlainLoopBitForBit) {
+// The AVX-512 kernel's gather of eight pairs (simd::gather8) against gather_pair, lane by lane, bit
+// for bit, on pairs that cross the periodic boundary in every direction, with signed zeros: random
+// owners (the transposing path) and rows of ascending owners (the owners' contiguous span), up to
+// the last particle.
+TEST(EngineReference, EightLaneGatherEqualsThePairGatherBitForBit) {
+#ifndef __AVX512F__
+  GTEST_SKIP() << "this build has no AVX-512 kernel (pair_kernel_kind = " << pair_kernel_kind << ")";
+#else
   const Packing pk = test::random_packing(4, 0.70, 0.08, 0.15, 41, 0.05, 0.2);
   const Particles& p = pk.particles;
   const std::size_t n = p.size();
@@ -172,35 +178,38 @@ TEST(EngineReference, ChunkGatherEqualsThePlainLoopBitForBit) {
   w[3] = {-0.0, 0.0, -0.0};  // signed zeros must come through as they are
   std::vector<std::int32_t> owner, partner;
   Rng rng(5);
-  // a chunk of any owners (the transposing gather), then rows of 1-7 pairs of ascending owners (the
-  // owners' contiguous span), up to the last particle
   for (int k = 0; k < 2 * pair_chunk; ++k) {
     owner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
     partner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
   }
+  const std::size_t rows_from = owner.size();
   for (std::int32_t i = std::int32_t(n) - 200; i < std::int32_t(n); ++i)
     for (int r = 0, len = 1 + int(rng.uniform(0, 7)); r < len; ++r) {
       owner.push_back(i);
       partner.push_back(std::int32_t(rng.uniform(0, double(n)) * 0.999));
     }
-  ASSERT_GE(owner.size(), std::size_t(3 * pair_chunk));
   owner[10] = 3;
   partner[10] = 3;
   int crossing = 0;
   for (std::size_t k = 0; k < owner.size(); ++k)
     crossing += std::fabs(p.position[owner[k]].x - p.position[partner[k]].x) > 0.5 * pk.box.length;
   EXPECT_GT(crossing, 10) << "the case must cross the boundary";
-  SCOPED_TRACE(std::string("gather_chunk is ") + gather_chunk_kind());
-  for (const auto& [k0, m] : std::vector<std::pair<std::size_t, int>>{{0, pair_chunk}, {37, pair_chunk}, {300, 173}, {5, 3},
-                                                                                  {2 * pair_chunk, pair_chunk}, {owner.size() - 99, 99}}) {
-    GatheredPairs a, b;
-    std::memset(&a, 0x5a, sizeof a);  // any lane left unwritten differs
-    std::memset(&b, 0xa5, sizeof b);
-    gather_chunk(pk.box, p.position.data(), p.velocity.data(), w.data(), p.radius.data(), owner.data(), partner.data(), k0, m, a);
-    gather_chunk_plain(pk.box, p.position.data(), p.velocity.data(), w.data(), p.radius.data(), owner.data(), partner.data(), k0, m, b);
-    for (const auto member : {&GatheredPairs::delx, &GatheredPairs::dely, &GatheredPairs::delz, &GatheredPairs::rsq,
-                              &GatheredPairs::radsum, &GatheredPairs::vr1, &GatheredPairs::vr2, &GatheredPairs::vr3,
-                              &GatheredPairs::rw1, &GatheredPairs::rw2, &GatheredPairs::rw3})
-      EXPECT_EQ(0, std::memcmp(a.*member, b.*member, sizeof(double) * std::size_t(m))) << "k0 " << k0 << " m " << m;
+  int spans = 0;  // groups the owners' contiguous span serves
+  for (std::size_t k0 = 0; k0 + 8 <= owner.size(); k0 += (k0 < rows_from ? 8 : 3)) {
+    spans += k0 >= rows_from && owner[k0 + 7] - owner[k0] <= 4;
+    const simd::Gathered8 g =
+        simd::gather8(pk.box, p.position.data(), p.velocity.data(), w.data(), p.radius.data(), &owner[k0], &partner[k0]);
+    alignas(64) double lanes[11][8];
+    const simd::D8* parts[11] = {&g.delx, &g.dely, &g.delz, &g.rsq, &g.radsum, &g.vr1, &g.vr2, &g.vr3, &g.rw1, &g.rw2, &g.rw3};
+    for (int e = 0; e < 11; ++e) simd::store(lanes[e], *parts[e]);
+    for (int l = 0; l < 8; ++l) {
+      const PairInput in = gather_pair(pk.box, p.position.data(), p.velocity.data(), w.data(), p.radius.data(),
+                                       owner[k0 + l], partner[k0 + l], 0.0, 0.0, 0.0, 0.0);
+      const double want[11] = {in.delx, in.dely, in.delz, in.rsq, in.radsum, in.vr1, in.vr2, in.vr3, in.rw1, in.rw2, in.rw3};
+      for (int e = 0; e < 11; ++e)
+        EXPECT_EQ(0, std::memcmp(&lanes[e][l], &want[e], sizeof(double))) << "pair " << k0 + l << " component " << e;
+    }
   }
+  EXPECT_GT(spans, 50) << "the case must exercise the owners' span";
+#endif
 }

@@ -3,6 +3,7 @@
 // `fix nve/sphere`: I = 0.4 m R^2, half kicks with dtf = dt/2.
 //   initial: v += (dtf/m) F ; x += dt v ; w += (dtf/0.4)/(R^2 m) T
 //   final:   v += (dtf/m) F ;            w += (dtf/0.4)/(R^2 m) T
+#include <algorithm>
 #include <cstddef>
 
 #include "core/vec3.hpp"
@@ -33,6 +34,17 @@ struct NveSphere {
     }
   }
   static constexpr std::size_t factor_chunk = 512;  // particles whose factors a loop keeps at a time
+  // f(i, dtfm, dtirotate) for each particle i in [first, end), in order, the factors computed
+  // factor_chunk particles at a time by kick_factors
+  template <class F>
+  void for_each_kick(const double* m, const double* r, std::size_t first, std::size_t end, F&& f) const {
+    for (std::size_t i0 = first; i0 < end; i0 += factor_chunk) {
+      const std::size_t len = std::min(factor_chunk, end - i0);
+      double dtfm[factor_chunk], dtirotate[factor_chunk];
+      kick_factors(m + i0, r + i0, len, dtfm, dtirotate);
+      for (std::size_t c = 0; c < len; ++c) f(i0 + c, dtfm[c], dtirotate[c]);
+    }
+  }
   inline void drift(Vec3& x, const Vec3& v) const {
     x.x += dt * v.x; x.y += dt * v.y; x.z += dt * v.z;
   }

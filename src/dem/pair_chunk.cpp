@@ -1,13 +1,13 @@
-// The plain gather of a chunk, and gather_chunk where the build has no AVX-512.
+// The gather of a chunk of pairs into unit-stride arrays.
 #include "dem/pair_chunk.hpp"
 
 #include "dem/pair_gather.hpp"
 
 namespace greenpack {
 
-void gather_chunk_plain(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
-                        const std::int32_t* owner, const std::int32_t* partner, std::size_t k0, int m,
-                        GatheredPairs& g, int from) {
+void gather_chunk(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+                  const std::int32_t* owner, const std::int32_t* partner, std::size_t k0, int m, GatheredPairs& g,
+                  int from) {
   for (int c = from; c < m; ++c) {
     const std::size_t k = k0 + std::size_t(c);
     const PairInput in = gather_pair(box, x, v, w, rad, owner[k], partner[k], 0.0, 0.0, 0.0, 0.0);
@@ -17,13 +17,5 @@ void gather_chunk_plain(const Box& box, const Vec3* x, const Vec3* v, const Vec3
     g.rw1[c] = in.rw1; g.rw2[c] = in.rw2; g.rw3[c] = in.rw3;
   }
 }
-
-#ifndef __AVX512F__
-void gather_chunk(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
-                  const std::int32_t* owner, const std::int32_t* partner, std::size_t k0, int m, GatheredPairs& g) {
-  gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g);
-}
-const char* gather_chunk_kind() { return "plain"; }
-#endif
 
 }  // namespace greenpack

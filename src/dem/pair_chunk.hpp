@@ -1,10 +1,8 @@
 #pragma once
 // A chunk of the pair loop's inputs, gathered from the particle arrays into unit-stride,
-// component-major arrays, so that the contact law's loop runs with no gather in it.
-// gather_chunk is the one entry: an AVX-512 transposing gather where the build has AVX-512
-// (dem/pair_chunk_avx512.cpp), else the plain loop gather_chunk_plain. Both give the same bits
-// as gather_pair (dem/pair_gather.hpp): the same loads, the same subtractions and products in
-// the same order (tested against each other).
+// component-major arrays, so that the contact law's loop (the plain path of the force pass, and
+// the last pairs of a block on the AVX-512 path, which gathers in registers: simd::gather8) runs
+// with no gather in it. Each pair's input is gather_pair's (dem/pair_gather.hpp).
 #include <cstddef>
 #include <cstdint>
 
@@ -24,14 +22,16 @@ struct GatheredPairs {
   }
 };
 
-// Pairs k0 .. k0 + m - 1 (m <= pair_chunk) of the lists owner/partner into g.
+// Pairs k0 + c, c in [from, m) (m <= pair_chunk), of the lists owner/partner into g[c].
 void gather_chunk(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
-                  const std::int32_t* owner, const std::int32_t* partner, std::size_t k0, int m, GatheredPairs& g);
-// The plain loop, for pairs k0 + c with c in [from, m) only (gather_chunk's tail).
-void gather_chunk_plain(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
-                        const std::int32_t* owner, const std::int32_t* partner, std::size_t k0, int m,
-                        GatheredPairs& g, int from = 0);
-// which gather_chunk is: "avx512" or "plain"
-const char* gather_chunk_kind();
+                  const std::int32_t* owner, const std::int32_t* partner, std::size_t k0, int m, GatheredPairs& g,
+                  int from = 0);
+
+// the force pass's kernel in this build: "avx512" (dem/simd_avx512.hpp) or "plain"
+#ifdef __AVX512F__
+inline constexpr const char* pair_kernel_kind = "avx512";
+#else
+inline constexpr const char* pair_kernel_kind = "plain";
+#endif
 
 }  // namespace greenpack

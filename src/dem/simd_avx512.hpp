@@ -15,6 +15,7 @@
 
 #include "core/box.hpp"
 #include "core/vec3.hpp"
+#include "dem/hooke_history.hpp"
 
 namespace greenpack::simd {
 
@@ -22,7 +23,6 @@ struct Mask8 {
   __mmask8 m;
 };
 inline Mask8 operator&(Mask8 a, Mask8 b) { return {__mmask8(a.m & b.m)}; }
-inline Mask8 operator|(Mask8 a, Mask8 b) { return {__mmask8(a.m | b.m)}; }
 inline Mask8 operator!(Mask8 a) { return {__mmask8(~a.m)}; }
 inline int count(Mask8 a) { return __builtin_popcount(a.m); }
 
@@ -42,7 +42,6 @@ inline D8 fabs(D8 a) { return _mm512_abs_pd(a.v); }
 // ordered, quiet comparisons, as C++'s on doubles (NaN compares false, != true)
 inline Mask8 operator<(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
 inline Mask8 operator>(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
-inline Mask8 operator==(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_EQ_OQ)}; }
 inline Mask8 operator!=(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
 inline D8 select(Mask8 m, D8 a, D8 b) { return _mm512_mask_blend_pd(m.m, b.v, a.v); }
 inline D8 load(const double* p) { return _mm512_loadu_pd(p); }
@@ -109,6 +108,9 @@ struct OwnerSpan {
 // subtractions, products and sums in the same order.
 struct Gathered8 {
   D8 delx, dely, delz, rsq, radsum, vr1, vr2, vr3, rw1, rw2, rw3;
+  PairInputT<D8> input(D8 meff, D8 s1, D8 s2, D8 s3) const {
+    return {delx, dely, delz, rsq, radsum, vr1, vr2, vr3, rw1, rw2, rw3, meff, s1, s2, s3};
+  }
 };
 [[gnu::always_inline]] inline Gathered8 gather8(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                          const std::int32_t* oi, const std::int32_t* pj) {

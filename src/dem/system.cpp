@@ -122,43 +122,32 @@ void System::restore(std::vector<Vec3> reference, const ContactHistory& history,
   sliding_ = 0;
 }
 
-void System::step() { advance(false); }
+void System::step() { advance(std::nullopt, false); }
 
 // Inside run(), the final half kick of one step, the first half kick of the next and its drift
 // go in one pass over the particles (add_halos_and_kick(true, true)): the same operations on each
 // particle in the same order as two passes, with its force, velocity and factors read once.
 // Between the calls of step() nothing is pending: callers (FIRE) read and change the velocities.
 void System::run(std::int64_t steps) {
-  for (std::int64_t s = 0; s < steps; ++s) advance(s + 1 < steps);
+  std::optional<double> drifted;
+  for (std::int64_t s = 0; s < steps; ++s) drifted = advance(drifted, s + 1 < steps);
 }
 
-void System::advance(bool drift_next) {
+std::optional<double> System::advance(std::optional<double> drifted, bool drift_next) {
   if (needs_build_) setup();
   const std::size_t n = owned_;
   const double trigger = 0.25 * params_.skin * params_.skin;
   const NveSphere nve = this->nve();
-  double maxd = drifted_max_displacement_;
-  const Vec3* ref = list_.reference_.data();
   double t = clock_s();
-  constexpr std::size_t fc = NveSphere::factor_chunk;
-  if (!drifted_) {
-    maxd = 0.0;
+  double maxd = drifted.value_or(0.0);
+  if (!drifted) {
+    constexpr std::size_t fc = NveSphere::factor_chunk;
 #pragma omp parallel for schedule(static) reduction(max : maxd) num_threads(nthreads())
-    for (std::size_t i0 = 0; i0 < n; i0 += fc) {
-      const std::size_t len = std::min(fc, n - i0);
-      double dtfm[fc], dtirotate[fc];
-      nve.kick_factors(&p_.mass[i0], &p_.radius[i0], len, dtfm, dtirotate);
-      for (std::size_t c = 0; c < len; ++c) {
-        const std::size_t i = i0 + c;
-        nve.kick_with(p_.velocity[i], p_.omega[i], p_.force[i], p_.torque[i], dtfm[c], dtirotate[c]);
-        nve.drift(p_.position[i], p_.velocity[i]);
-        const double dx = p_.position[i].x - ref[i].x, dy = p_.position[i].y - ref[i].y,
-                     dz = p_.position[i].z - ref[i].z;
-        maxd = std::max(maxd, dx * dx + dy * dy + dz * dz);
-      }
-    }
+    for (std::size_t i0 = 0; i0 < n; i0 += fc)
+      nve.for_each_kick(p_.mass.data(), p_.radius.data(), i0, std::min(n, i0 + fc), [&](std::size_t i, double a, double b) {
+        maxd = std::max(maxd, kick_and_drift(nve, i, a, b));
+      });
   }
-  drifted_ = false;
   auto lap = [&](double& phase) {
     const double now = clock_s();
     phase += now - t;
@@ -174,14 +163,14 @@ void System::advance(bool drift_next) {
   }
   compute_forces(true);  // times its law and sums itself
   t = clock_s();
-  drifted_max_displacement_ = add_halos_and_kick(true, drift_next);
-  drifted_ = drift_next;
+  const double next_maxd = add_halos_and_kick(true, drift_next);
   lap(times_.halos_kick);
   if (wedge_ && !drift_next) {
     refresh_images();  // images carry the owners' full-step velocities, as the full box does
     lap(times_.images);
   }
   ++step_;
+  return drift_next ? std::optional<double>(next_maxd) : std::nullopt;
 }
 
 void System::make_images() {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -128,7 +129,17 @@ class System {
   // step's first half kick and drift, returning the largest squared displacement from the list's
   // reference positions (else 0)
   double add_halos_and_kick(bool final_kick, bool drift_next = false);
-  void advance(bool drift_next);
+  // One step. drifted: its first half kick and drift were done by the step before (with this
+  // largest squared displacement); returns the same for the next step when drift_next.
+  std::optional<double> advance(std::optional<double> drifted, bool drift_next);
+  // particle i's first half kick and drift; its squared displacement from the list's reference
+  double kick_and_drift(const NveSphere& nve, std::size_t i, double dtfm, double dtirotate) {
+    nve.kick_with(p_.velocity[i], p_.omega[i], p_.force[i], p_.torque[i], dtfm, dtirotate);
+    nve.drift(p_.position[i], p_.velocity[i]);
+    const Vec3& ref = list_.reference_[i];
+    const double dx = p_.position[i].x - ref.x, dy = p_.position[i].y - ref.y, dz = p_.position[i].z - ref.z;
+    return dx * dx + dy * dy + dz * dz;
+  }
   void sort_particles();
   void make_images();        // choose the images near the wedge (at a list build)
   void refresh_images();     // their state from their owners (every step)
@@ -148,8 +159,6 @@ class System {
   std::int64_t step_ = 0;
   std::size_t touching_ = 0, sliding_ = 0;
   PhaseTimes times_;
-  bool drifted_ = false;  // inside run(): this step's first half kick and drift are done
-  double drifted_max_displacement_ = 0;
   bool needs_build_ = true;
   std::vector<Vec3> scratch_ref_;
   std::size_t owned_ = 0;    // particles integrated and given forces (all of them in a full-box run)

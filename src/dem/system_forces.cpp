@@ -112,10 +112,9 @@ int fused_chunk(const Law& law, const Box& box, const Vec3* x, const Vec3* v, co
     const simd::Gathered8 g = simd::gather8(box, x, v, w, rad, owner + c, partner + c);
     const D8 contact2 = g.radsum * g.radsum;
     const simd::Mask8 in_contact = g.rsq < contact2;
+    PairInputT<D8> in = g.input(load(meff + c), load(s1 + c), load(s2 + c), load(s3 + c));
     // lanes out of contact are evaluated at a harmless separation, then discarded
-    const PairInputT<D8> in{g.delx, g.dely, g.delz, select(in_contact, g.rsq, contact2), g.radsum,
-                            g.vr1, g.vr2, g.vr3, g.rw1, g.rw2, g.rw3,
-                            load(meff + c), load(s1 + c), load(s2 + c), load(s3 + c)};
+    in.rsq = select(in_contact, g.rsq, contact2);
     const PairResultT<D8> r = law.template evaluate<ShearUpdate, Screen>(in);
     const simd::Mask8 keep = in_contact & !r.exact;  // history kept as it came, for the full evaluation
     store(s1 + c, select(in_contact, select(keep, in.s1, r.s1), 0.0));
@@ -151,9 +150,8 @@ void full_law_avx512(const Law& law, const Box& box, const Vec3* x, const Vec3* 
       oi[l] = owner[c]; pj[l] = partner[c]; mm[l] = meff[c];
       a1[l] = s1[c]; a2[l] = s2[c]; a3[l] = s3[c];
     }
-    const simd::Gathered8 g = simd::gather8(box, x, v, w, rad, oi, pj);
-    const PairResultT<D8> r = law.template evaluate<ShearUpdate, false>(PairInputT<D8>{
-        g.delx, g.dely, g.delz, g.rsq, g.radsum, g.vr1, g.vr2, g.vr3, g.rw1, g.rw2, g.rw3, load(mm), load(a1), load(a2), load(a3)});
+    const PairResultT<D8> r = law.template evaluate<ShearUpdate, false>(
+        simd::gather8(box, x, v, w, rad, oi, pj).input(load(mm), load(a1), load(a2), load(a3)));
     alignas(64) double out[9][8];
     const D8* parts[9] = {&r.fx, &r.fy, &r.fz, &r.tx, &r.ty, &r.tz, &r.s1, &r.s2, &r.s3};
     for (int e = 0; e < 9; ++e) simd::store(out[e], *parts[e]);
@@ -177,7 +175,7 @@ template <class Law, bool ShearUpdate>
 void block_forces(const Law& law, const Box& box, const ContactList& L, std::size_t bi, const ForceBlock& b,
                   const Vec3* x, const Vec3* v, const Vec3* w, const double* rad, double* shear,
                   std::uint8_t* slid, Vec3* force, Vec3* torque, double* halo, std::size_t& touching,
-                  std::size_t& sliding, bool simd, bool profile, double& t_law, double& t_acc) {
+                  std::size_t& sliding, [[maybe_unused]] bool simd, bool profile, double& t_law, double& t_acc) {
   const std::size_t np = L.pair_count();
   const std::int32_t* owner = L.owner().data();
   const std::int32_t* partner = L.partner().data();
@@ -204,24 +202,20 @@ void block_forces(const Law& law, const Box& box, const ContactList& L, std::siz
     const double* cm = meff + k0;
     int full = 0;
 #ifdef __AVX512F__
-    constexpr bool built_simd = true;
-#else
-    constexpr bool built_simd = false;
-#endif
-    if (built_simd && simd) {
-#ifdef __AVX512F__
+    if (simd) {
       const int m8 = m & ~7;  // the last pairs of a block through the plain gather and the vector loop
       full = screen ? fused_chunk<Law, ShearUpdate, true>(law, box, x, v, w, rad, owner + k0, partner + k0, m8, cm, c1, c2, c3, F, state)
                     : fused_chunk<Law, ShearUpdate, false>(law, box, x, v, w, rad, owner + k0, partner + k0, m8, cm, c1, c2, c3, F, state);
       if (m8 < m) {
-        gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g, m8);
+        gather_chunk(box, x, v, w, rad, owner, partner, k0, m, g, m8);
         full += screen ? law_chunk<Law, ShearUpdate, true>(law, g, m8, m, cm, c1, c2, c3, F, state)
                        : law_chunk<Law, ShearUpdate, false>(law, g, m8, m, cm, c1, c2, c3, F, state);
       }
       if (full > 0) full_law_avx512<Law, ShearUpdate>(law, box, x, v, w, rad, owner + k0, partner + k0, m, cm, c1, c2, c3, F, state);
+    } else
 #endif
-    } else {
-      gather_chunk_plain(box, x, v, w, rad, owner, partner, k0, m, g);
+    {
+      gather_chunk(box, x, v, w, rad, owner, partner, k0, m, g);
       full = screen ? law_chunk<Law, ShearUpdate, true>(law, g, 0, m, cm, c1, c2, c3, F, state)
                     : law_chunk<Law, ShearUpdate, false>(law, g, 0, m, cm, c1, c2, c3, F, state);
       // the pairs at or near the Coulomb limit, in full, from the input they came with
@@ -287,7 +281,6 @@ double System::add_halos_and_kick(bool final_kick, bool drift_next) {
   const ContactList& L = list_;
   const NveSphere nve = this->nve();
   const std::size_t nb = L.blocks_.size();
-  const Vec3* ref = list_.reference_.data();
   double maxd = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : maxd) num_threads(nthreads())
   for (std::size_t bi = 0; bi < nb; ++bi) {
@@ -309,25 +302,13 @@ double System::add_halos_and_kick(bool final_kick, bool drift_next) {
     const std::int32_t own_end = std::min(b.last, std::int32_t(owned_));
     if (wedge_)
       for (std::int32_t q = b.first; q < own_end; ++q) symmetrise(std::size_t(q));
-    if (final_kick) {
-      constexpr std::int32_t fc = std::int32_t(NveSphere::factor_chunk);
-      for (std::int32_t q0 = b.first; q0 < own_end; q0 += fc) {
-        const std::int32_t len = std::min(fc, own_end - q0);
-        double dtfm[fc], dtirotate[fc];
-        nve.kick_factors(&p_.mass[q0], &p_.radius[q0], std::size_t(len), dtfm, dtirotate);
-        for (std::int32_t c = 0; c < len; ++c) {
-          const std::size_t q = std::size_t(q0 + c);
-          nve.kick_with(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], dtfm[c], dtirotate[c]);
-          if (!drift_next) continue;
-          // the next step's first half kick (the same force and factors) and drift
-          nve.kick_with(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], dtfm[c], dtirotate[c]);
-          nve.drift(p_.position[q], p_.velocity[q]);
-          const double dx = p_.position[q].x - ref[q].x, dy = p_.position[q].y - ref[q].y,
-                       dz = p_.position[q].z - ref[q].z;
-          maxd = std::max(maxd, dx * dx + dy * dy + dz * dz);
-        }
-      }
-    }
+    if (final_kick)
+      nve.for_each_kick(p_.mass.data(), p_.radius.data(), std::size_t(b.first), std::size_t(std::max(b.first, own_end)),
+                        [&](std::size_t q, double a, double c) {
+                          nve.kick_with(p_.velocity[q], p_.omega[q], p_.force[q], p_.torque[q], a, c);
+                          // the next step's first half kick (the same force and factors) and drift
+                          if (drift_next) maxd = std::max(maxd, kick_and_drift(nve, q, a, c));
+                        });
   }
   return maxd;
 }
