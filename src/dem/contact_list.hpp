@@ -75,11 +75,12 @@ class ContactList {
   const std::vector<Vec3>& reference() const { return reference_; }  // positions at build (for the skin check)
   std::int32_t owned() const { return owned_; }   // particles [0, owned) have rows and receive forces
   std::int64_t builds() const { return builds_; }
-  std::size_t halo_slots() const { return halo_.size() / 6; }  // one per particle a block shares with an earlier one
   std::span<const std::int32_t> halo_members(std::size_t block) const {
     return {halo_members_.data() + halo_member_offset_[block], halo_members_.data() + halo_member_offset_[block + 1]};
   }
-  std::size_t halo_slots_written() const { return halo_members_.size(); }  // of those, the ones its pairs write
+  // the halo slots the blocks' pairs write (a block's halo spans every particle beyond it up to its
+  // farthest partner, one slot each; only these are zeroed and added)
+  std::size_t halo_slots_written() const { return halo_members_.size(); }
 
  private:
   friend class System;  // the force pass writes the history, the slid flags and the halos in place

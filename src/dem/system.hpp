@@ -32,8 +32,9 @@ struct EngineParams {
 
 // Seconds spent in each phase of the steps since construction (EngineParams::profile), summed
 // over threads: the pair loop's law (gather, law, history), its ordered sums into F and T, the
-// halo sums with the final kick, the first kick and drift with the skin check, list rebuilds
-// (with the wedge's image choice) and the image refresh.
+// halo sums with the final kick (inside run() also the next step's first kick and drift), the
+// first kick and drift with the skin check where a step does them itself, list rebuilds (with the
+// wedge's image choice) and the image refresh.
 struct PhaseTimes {
   double law = 0, accumulate = 0, halos_kick = 0, integrate = 0, rebuild = 0, images = 0;
   double total() const { return law + accumulate + halos_kick + integrate + rebuild + images; }
