@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/constants.hpp"
+#include "dem/hertz_history.hpp"
 #include "dem/system.hpp"
 #include "helpers.hpp"
 
@@ -144,4 +145,99 @@ TEST(ContactLaw, ObliqueCollisionTorqueAndSpin) {
   // Momentum change equals the impulse of the contact force
   EXPECT_NEAR(m * (p.velocity[0].y - v0.y), jf.y, 1e-3 * std::fabs(jf.y));
   EXPECT_NEAR(m * (p.velocity[0].x - v0.x), jf.x, 1e-3 * std::fabs(jf.x));
+}
+
+// Hertz-Mindlin: the linear law's forces times g = sqrt(delta R_eff), the Coulomb limit intact.
+TEST(HertzLaw, ForcesAreTheLinearLawsScaledBySqrtOfOverlapTimesEffectiveRadius) {
+  ContactParams c;
+  c.friction = 0.5;
+  c.dt = 0.01;
+  const HookeHistory hooke{c};
+  const HertzHistory hertz{c};
+  const double meff = 0.5, R = 0.5, reff = R * R / (R + R);
+  auto pair = [&](double r, double vt, double s0) {
+    PairInput in{r, 0, 0, r * r, 2 * R, 0, vt, 0, 0, 0, 0, meff, 0, s0, 0};
+    in.radi = in.radj = R;
+    return in;
+  };
+  // F_n = kn sqrt(R_eff) delta^(3/2), for overlaps over two decades
+  for (double delta : {1e-4, 1e-3, 1e-2}) {
+    const PairResult out = hertz.evaluate<true>(pair(2 * R - delta, 0, 0));
+    // (delta itself is Ri + Rj - r in floating point: relative 1e-12 at delta = 1e-4)
+    EXPECT_NEAR(out.fx, c.kn * std::sqrt(reff) * std::pow(delta, 1.5), 1e-10 * c.kn * std::sqrt(reff) * std::pow(delta, 1.5)) << delta;
+  }
+  // sticking: both forces exactly g times Hooke's (the same history update)
+  const double r = 0.99, g = std::sqrt((2 * R - r) * R * R / (2 * R));
+  {
+    const PairResult a = hooke.evaluate<true>(pair(r, 1e-4, 0)), b = hertz.evaluate<true>(pair(r, 1e-4, 0));
+    EXPECT_FALSE(b.sliding);
+    EXPECT_DOUBLE_EQ(b.fx, g * a.fx);
+    EXPECT_DOUBLE_EQ(b.fy, g * a.fy);
+    EXPECT_DOUBLE_EQ(b.s2, a.s2);
+    EXPECT_DOUBLE_EQ(b.tz, g * a.tz);
+  }
+  // sliding: |F_t| = mu |F_n|, and the rescaled history gives that force back through the scaled spring
+  {
+    const double vt = 0.1, s0 = 0.02;
+    const PairResult out = hertz.evaluate<true>(pair(r, vt, s0));
+    EXPECT_TRUE(out.sliding);
+    EXPECT_NEAR(std::fabs(out.fy), c.friction * std::fabs(out.fx), 1e-17);
+    EXPECT_LT(out.fy, 0.0);
+    EXPECT_NEAR(-g * (c.kt * out.s2 + meff * c.gammat * vt), out.fy, 1e-17);
+  }
+  // the screen's fast path gives the full law's bits where it answers
+  {
+    const PairResult full = hertz.evaluate<true>(pair(r, 1e-4, 0)), screened = hertz.evaluate<true, true>(pair(r, 1e-4, 0));
+    EXPECT_TRUE(screened.exact);
+    EXPECT_EQ(full.fx, screened.fx);
+    EXPECT_EQ(full.fy, screened.fy);
+    EXPECT_EQ(full.s2, screened.s2);
+  }
+}
+
+// Its energy: dE/d delta = F_n, and the tangent stiffnesses the continuum references use
+TEST(HertzLaw, EnergyAndTangentStiffnessesAreTheForcesDerivatives) {
+  ContactParams c;
+  c.kn = 2.0;
+  c.kt = 3.0;
+  const double reff = 0.25, delta = 4e-3, h = 1e-7;
+  const double fn = c.kn * std::sqrt(reff) * std::pow(delta, 1.5);
+  const double dE = (HertzScaling::elastic_energy(c, delta + h, reff, 0) - HertzScaling::elastic_energy(c, delta - h, reff, 0)) / (2 * h);
+  EXPECT_NEAR(dE, fn, 1e-8 * fn);
+  const double kn_tangent = (c.kn * std::sqrt(reff) * (std::pow(delta + h, 1.5) - std::pow(delta - h, 1.5))) / (2 * h);
+  EXPECT_NEAR(HertzScaling::normal_stiffness(c, delta, reff), kn_tangent, 1e-8 * kn_tangent);
+  EXPECT_DOUBLE_EQ(HertzScaling::tangential_stiffness(c, delta, reff), c.kt * std::sqrt(delta * reff));
+  // the tangential spring at the present overlap: (1/2) kt g s^2
+  EXPECT_DOUBLE_EQ(HertzScaling::elastic_energy(c, delta, reff, 1e-6) - HertzScaling::elastic_energy(c, delta, reff, 0),
+                   0.5 * c.kt * std::sqrt(delta * reff) * 1e-6);
+  EXPECT_DOUBLE_EQ(HookeScaling::elastic_energy(c, delta, reff, 1e-6), 0.5 * c.kn * delta * delta + 0.5 * c.kt * 1e-6);
+}
+
+// An undamped Hertzian head-on collision is elastic: the speed comes back, the energy (kinetic +
+// the law's elastic energy) holds through the contact, and the contact lasts Hertz's time
+// t_c = 2.9432 delta_max / v, delta_max = (5 m_eff v^2 / (4 k))^(2/5) for F = k delta^(3/2),
+// k = kn sqrt(R_eff) (2.9432 = 2 times the integral of 1/sqrt(1 - x^(5/2)) over [0, 1]).
+TEST(HertzLaw, UndampedHeadOnCollisionIsElasticAndLastsHertzsContactTime) {
+  EngineParams e = test::default_engine(0.0, 1e-3);
+  e.contact.law = ContactLaw::hertz;
+  e.contact.gamman = e.contact.gammat = 0;
+  const double vrel = 0.02;
+  System s = two_particles(vrel, 0.0, e);
+  const double e0 = s.kinetic_energy() + s.elastic_energy();
+  double worst = 0;
+  int contact_steps = 0;
+  bool touched = false;
+  for (int k = 0; k < 40000 && !(touched && s.touching() == 0); ++k) {
+    s.step();
+    touched = touched || s.touching() > 0;
+    contact_steps += s.touching() > 0;
+    worst = std::max(worst, std::fabs(s.kinetic_energy() + s.elastic_energy() - e0));
+  }
+  const Particles& p = s.particles();
+  const double v1 = p.velocity[0].x - p.velocity[1].x;
+  EXPECT_NEAR(-v1 / vrel, 1.0, 1e-5);
+  EXPECT_LT(worst, 1e-5 * e0);
+  const double meff = 0.5 * p.mass[0], k = e.contact.kn * std::sqrt(0.25);
+  const double delta_max = std::pow(5 * meff * vrel * vrel / (4 * k), 0.4), tc = 2.9432 * delta_max / vrel;
+  EXPECT_NEAR(contact_steps * e.contact.dt, tc, 2e-3 * tc);
 }

@@ -27,11 +27,36 @@ void expect_identical(const Particles& a, const Particles& b) {
   EXPECT_TRUE(same(a.id, b.id));
 }
 
-EngineParams sliding_engine(int threads) {
+EngineParams sliding_engine(int threads, ContactLaw law = ContactLaw::hooke) {
   EngineParams e = test::default_engine(0.3);
   e.skin = 0.05;  // several rebuilds during the run
   e.threads = threads;
+  e.contact.law = law;
   return e;
+}
+
+// 240 steps unbroken against 120, a checkpoint, and 120 more on another thread count
+void expect_restart_equals_unbroken_run(ContactLaw law) {
+  Packing pk = test::random_packing(5, 0.70, 0.08, 0.15, 22, 0.05, 0.2);
+  System unbroken(pk.particles, pk.box, sliding_engine(2, law));
+  unbroken.run(240);
+
+  System first(pk.particles, pk.box, sliding_engine(2, law));
+  first.run(120);
+  const std::string path = test::temp_dir("ckpt") + "/state.ckpt";
+  write_checkpoint(path, Checkpoint::capture(first));
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  const Checkpoint c = read_checkpoint(path);
+  EXPECT_EQ(c.step, 120);
+  EXPECT_EQ(c.engine.contact.law, law);
+  System second = c.resume(1);  // another thread count too
+  second.run(120);
+  EXPECT_EQ(second.step_count(), 240);
+  expect_identical(unbroken.particles(), second.particles());
+  // and the history
+  const ContactHistory a = unbroken.history(), b = second.history();
+  EXPECT_EQ(a.partner_id, b.partner_id);
+  EXPECT_EQ(0, std::memcmp(a.shear.data(), b.shear.data(), a.shear.size() * sizeof(double)));
 }
 
 }  // namespace
@@ -52,26 +77,24 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
   }
 }
 
-TEST(Determinism, CheckpointRestartEqualsUnbrokenRun) {
-  Packing pk = test::random_packing(5, 0.70, 0.08, 0.15, 22, 0.05, 0.2);
-  System unbroken(pk.particles, pk.box, sliding_engine(2));
-  unbroken.run(240);
+TEST(Determinism, CheckpointRestartEqualsUnbrokenRun) { expect_restart_equals_unbroken_run(ContactLaw::hooke); }
 
-  System first(pk.particles, pk.box, sliding_engine(2));
-  first.run(120);
-  const std::string path = test::temp_dir("ckpt") + "/state.ckpt";
-  write_checkpoint(path, Checkpoint::capture(first));
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  const Checkpoint c = read_checkpoint(path);
-  EXPECT_EQ(c.step, 120);
-  System second = c.resume(1);  // another thread count too
-  second.run(120);
-  EXPECT_EQ(second.step_count(), 240);
-  expect_identical(unbroken.particles(), second.particles());
-  // and the history
-  const ContactHistory a = unbroken.history(), b = second.history();
-  EXPECT_EQ(a.partner_id, b.partner_id);
-  EXPECT_EQ(0, std::memcmp(a.shear.data(), b.shear.data(), a.shear.size() * sizeof(double)));
+// a Hertz checkpoint carries its law (version 4) and resumes it
+TEST(Determinism, HertzCheckpointRestartEqualsUnbrokenRun) { expect_restart_equals_unbroken_run(ContactLaw::hertz); }
+
+TEST(Determinism, HertzBitIdenticalForAnyThreadCountAndEitherKernel) {
+  Packing pk = test::random_packing(15, 0.70, 0.08, 0.15, 21, 0.05, 0.2);
+  System ref(pk.particles, pk.box, sliding_engine(1, ContactLaw::hertz));
+  ref.run(150);
+  EXPECT_GT(ref.sliding(), 0u);
+  for (int t : {1, 2, 3}) {
+    EngineParams e = sliding_engine(t, ContactLaw::hertz);
+    e.simd = t != 1;  // 1 thread: the plain loops against the reference's AVX-512 kernel (where the build has one)
+    System s(pk.particles, pk.box, e);
+    s.run(150);
+    SCOPED_TRACE("threads = " + std::to_string(t));
+    expect_identical(ref.particles(), s.particles());
+  }
 }
 
 // a restart that has not stepped yet reports the saved state's contacts (simulate.json of a

@@ -92,6 +92,23 @@ TEST(Lammps, RandomPolydisperseSliding500Steps) {
   expect_round_off(a);
 }
 
+// Hertz-Mindlin (contact.law = hertz) against gran/hertz/history on the same two cases
+TEST(Lammps, HertzFccSwollenCentre200Steps) {
+  Packing pk = make_fcc(6, 0.742);
+  const std::size_t c0 = centre_particle(pk.particles, pk.box);
+  swell(pk.particles, cluster_within(pk.particles, pk.box, c0, 1.2), 0.02, unit_density);
+  EngineParams e = test::default_engine(0.05);
+  e.contact.law = ContactLaw::hertz;
+  expect_round_off(compare_with_lammps(pk, e, 200, "hertz_fcc_swollen"));
+}
+
+TEST(Lammps, HertzRandomPolydisperseSliding500Steps) {
+  Packing pk = test::random_packing(5, 0.70, 0.08, 0.15, 42, 0.05, 0.2);
+  EngineParams e = test::default_engine(0.3);
+  e.contact.law = ContactLaw::hertz;
+  expect_round_off(compare_with_lammps(pk, e, 500, "hertz_random_sliding"));
+}
+
 TEST(Lammps, ContactDumpImportGivesTheNativeField) {
   // a sliding packing, its history built over 100 steps, then brought to rest
   // and dumped by `run 0`: LAMMPS evaluates the dumped pair forces with the

@@ -62,12 +62,13 @@ double field_difference(const std::string& a_npy, const std::string& b_npy) {
   return peak > 0 ? worst / peak : worst;
 }
 
-void compare_engines(double mu, int ranks) {
+// LAW: contact.law (the default, hooke, when empty)
+void compare_engines(double mu, int ranks, const std::string& law = "") {
   if (!have("lmp")) GTEST_SKIP() << "lmp (LAMMPS) is not installed: `make deps` installs it";
   if (ranks > 1 && !mpirun_works()) GTEST_SKIP() << "mpirun cannot start " << ranks << " ranks here";
   char tag[64];
-  std::snprintf(tag, sizeof tag, "mu%g_r%d", mu, ranks);
-  const std::string m = " --set contact.friction=" + std::to_string(mu);
+  std::snprintf(tag, sizeof tag, "mu%g_r%d%s", mu, ranks, law.c_str());
+  const std::string m = " --set contact.friction=" + std::to_string(mu) + (law.empty() ? "" : " --set contact.law=" + law);
   const std::string native = run_point(std::string("native_") + tag, m);
   const std::string lammps = run_point(std::string("lammps_") + tag, m + " --set engine.name=lammps --set engine.ranks=" +
                                                                          std::to_string(ranks) + (ranks > 1 ? " --set " + launcher : ""));
@@ -80,9 +81,9 @@ void compare_engines(double mu, int ranks) {
   const double th = rel(a["theta_mu"], b["theta_mu"]), xi = rel(a["xi_mu"], b["xi_mu"]);
   const double field = field_difference(native + "/response.npy", lammps + "/response.npy");
   const long long sa = a["steps"], sb = b["steps"];
-  std::printf("[ LAMMPS   ] engine mu = %g, %d rank(s): F_app %.3e, background %.3e, theta_mu %.3e, xi_mu %.3e (relative), "
+  std::printf("[ LAMMPS   ] engine %s mu = %g, %d rank(s): F_app %.3e, background %.3e, theta_mu %.3e, xi_mu %.3e (relative), "
               "field %.3e of its maximum, steps %lld vs %lld; contacts %zu/%zu\n",
-              mu, ranks, f, bg, th, xi, field, sa, sb, a["contacts"]["final"].get<std::size_t>(),
+              law.empty() ? "hooke" : law.c_str(), mu, ranks, f, bg, th, xi, field, sa, sb, a["contacts"]["final"].get<std::size_t>(),
               b["contacts"]["final"].get<std::size_t>());
   EXPECT_LT(f, 1e-6);
   EXPECT_LT(bg, 1e-6);
@@ -101,6 +102,7 @@ TEST(LammpsEngine, MatchesNativeMu005OneRank) { compare_engines(0.05, 1); }
 TEST(LammpsEngine, MatchesNativeMu1OneRank) { compare_engines(1.0, 1); }
 TEST(LammpsEngine, MatchesNativeMu005TwoRanks) { compare_engines(0.05, 2); }
 TEST(LammpsEngine, MatchesNativeMu1TwoRanks) { compare_engines(1.0, 2); }
+TEST(LammpsEngine, HertzMatchesNativeMu005OneRank) { compare_engines(0.05, 1, "hertz"); }
 
 TEST(LammpsEngine, CalibrationThroughRepeatedRuns) {
   if (!have("lmp")) GTEST_SKIP() << "lmp (LAMMPS) is not installed";
@@ -116,7 +118,31 @@ TEST(LammpsEngine, CalibrationThroughRepeatedRuns) {
               b["calibration"].size(), rel(a["swelling"], b["swelling"]), rel(a["apparent_force"], b["apparent_force"]));
 }
 
-// greenpack export lammps, the deck run as a user would, the dumps coarse-grained by greenpack cg --lammps
+namespace {
+
+// greenpack export lammps (with EXTRA options) into DIR, the deck run as a user would on RANKS,
+// the dumps coarse-grained by greenpack cg --lammps: the field's largest difference from NATIVE's
+double exported_deck_field_difference(const std::string& native, const std::string& extra, int ranks, const std::string& dir) {
+  fs::remove_all(dir);
+  test::Cli r = test::run_cli("export lammps " + point + extra + " -o " + dir);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  for (const char* f : {"packing.data", "relax.in", "README.txt"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  const std::string readme = test::slurp(dir + "/README.txt");
+  EXPECT_NE(readme.find("mpirun -np R lmp -in relax.in"), std::string::npos);
+  EXPECT_NE(readme.find("greenpack cg --lammps"), std::string::npos);
+  const std::string mpi = ranks > 1 ? "mpirun --allow-run-as-root --oversubscribe -np 2 " : "";
+  r = test::run_shell("cd " + dir + " && " + mpi + "lmp -in relax.in > screen.txt 2>&1");
+  EXPECT_EQ(r.rc, 0) << test::slurp(dir + "/screen.txt");
+  EXPECT_NE(test::slurp(dir + "/log.lammps").find("GREENPACK relax steps"), std::string::npos);
+  r = test::run_cli("cg --quiet --lammps " + dir + "/final_atoms.dump " + dir + "/final_contacts.dump --lammps-initial " + dir +
+                    "/initial_atoms.dump " + dir + "/initial_contacts.dump -o " + dir +
+                    "/cg --set cg.precision=float64 --set cg.save_field=npy");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  return field_difference(native + "/response.npy", dir + "/cg/response.npy");
+}
+
+}  // namespace
+
 TEST(LammpsEngine, ExportedDeckRunsUnchangedAndItsDumpsImport) {
   if (!have("lmp")) GTEST_SKIP() << "lmp (LAMMPS) is not installed";
   const std::string base = test::temp_dir("lmp_export");
@@ -126,27 +152,22 @@ TEST(LammpsEngine, ExportedDeckRunsUnchangedAndItsDumpsImport) {
       std::printf("[ LAMMPS   ] mpirun cannot start 2 ranks here: the exported deck is run on 1 rank only\n");
       continue;
     }
-    const std::string dir = base + "/deck" + std::to_string(ranks);
-    fs::remove_all(dir);
-    test::Cli r = test::run_cli("export lammps " + point + " -o " + dir);
-    ASSERT_EQ(r.rc, 0) << r.out;
-    for (const char* f : {"packing.data", "relax.in", "README.txt"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
-    const std::string readme = test::slurp(dir + "/README.txt");
-    EXPECT_NE(readme.find("mpirun -np R lmp -in relax.in"), std::string::npos);
-    EXPECT_NE(readme.find("greenpack cg --lammps"), std::string::npos);
-    const std::string mpi = ranks > 1 ? "mpirun --allow-run-as-root --oversubscribe -np 2 " : "";
-    r = test::run_shell("cd " + dir + " && " + mpi + "lmp -in relax.in > screen.txt 2>&1");
-    ASSERT_EQ(r.rc, 0) << test::slurp(dir + "/screen.txt");
-    const std::string log = test::slurp(dir + "/log.lammps");
-    EXPECT_NE(log.find("GREENPACK relax steps"), std::string::npos);
-    r = test::run_cli("cg --quiet --lammps " + dir + "/final_atoms.dump " + dir + "/final_contacts.dump --lammps-initial " + dir +
-                      "/initial_atoms.dump " + dir + "/initial_contacts.dump -o " + dir +
-                      "/cg --set cg.precision=float64 --set cg.save_field=npy");
-    ASSERT_EQ(r.rc, 0) << r.out;
-    const double d = field_difference(native + "/response.npy", dir + "/cg/response.npy");
+    const double d = exported_deck_field_difference(native, "", ranks, base + "/deck" + std::to_string(ranks));
     std::printf("[ LAMMPS   ] exported deck on %d rank(s), imported by greenpack cg --lammps: field %.3e of its maximum\n", ranks, d);
     EXPECT_LT(d, 1e-6);
   }
+}
+
+// the Hertz law's deck names gran/hertz/history, and gives the native Hertz field
+TEST(LammpsEngine, HertzExportedDeckRunsAndItsDumpsImport) {
+  if (!have("lmp")) GTEST_SKIP() << "lmp (LAMMPS) is not installed";
+  const std::string dir = test::temp_dir("lmp_export") + "/hertz";
+  const std::string native = run_point("export_native_hertz", "--set contact.law=hertz");
+  const double d = exported_deck_field_difference(native, " --set contact.law=hertz", 1, dir);
+  EXPECT_NE(test::slurp(dir + "/relax.in").find("\npair_style gran/hertz/history "), std::string::npos);
+  EXPECT_NE(test::slurp(dir + "/README.txt").find("gran/hertz/history + nve/sphere"), std::string::npos);
+  std::printf("[ LAMMPS   ] exported Hertz deck, imported by greenpack cg --lammps: field %.3e of its maximum\n", d);
+  EXPECT_LT(d, 1e-6);
 }
 
 TEST(LammpsEngine, FailuresAreClear) {

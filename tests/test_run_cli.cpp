@@ -258,3 +258,49 @@ TEST(RunCli, OutputKeysChooseTheFilesARunKeeps) {
   std::snprintf(line, sizeof line, "disk for the points to run: about %.3g GB", 108.0 * double(estimated_disk(paper)) / 1e9);
   EXPECT_NE(dry.out.find(line), std::string::npos) << dry.out;
 }
+
+// contact.law = hertz through the command line: a run with its record, the lattice's reference
+// where the tangent stiffnesses agree (kt/kn = 1.5) and a note where they do not, the point hash
+// that tells it from Hooke (and the Hooke hash unchanged by naming the default), a restart that
+// keeps the checkpoint's law when a stiffness key is given, and a clear refusal of an unknown law.
+TEST(RunCli, HertzLawRunsRecordsItsReferenceRestartsAndIsRefusedWhenUnknown) {
+  const std::string d = test::temp_dir("run_cli_hertz");
+  auto json_of = [&](const std::string& dir, const char* file = "run.json") {
+    return nlohmann::json::parse(test::slurp(d + "/" + dir + "/" + file));
+  };
+  ASSERT_EQ(test::run_cli("run -o " + d + "/hooke" + small).rc, 0);
+  ASSERT_EQ(test::run_cli("run -o " + d + "/hooke_named" + small + " --set contact.law=hooke").rc, 0);
+  test::Cli r = test::run_cli("run -o " + d + "/hertz" + small + " --set contact.law=hertz");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  ASSERT_EQ(test::run_cli("run -o " + d + "/hertz15" + small + " --set contact.law=hertz --set contact.kt_over_kn=1.5").rc, 0);
+  const auto hooke = json_of("hooke"), named = json_of("hooke_named"), hertz = json_of("hertz"), hertz15 = json_of("hertz15");
+  EXPECT_EQ(hooke["point_hash"], named["point_hash"]);
+  EXPECT_NE(hooke["point_hash"], hertz["point_hash"]);
+  EXPECT_EQ(hertz["config"]["contact"]["law"], "hertz");
+  EXPECT_TRUE(hertz["converged"].get<bool>());
+  EXPECT_GT(hertz["apparent_force"].get<double>(), 0);
+  // a softer law: the same swelling loads the packing less than Hooke's kn = 1 does
+  EXPECT_LT(hertz["apparent_force"].get<double>(), hooke["apparent_force"].get<double>());
+  const auto& ref = hertz["analysis"]["dilatation_reference"], ref15 = hertz15["analysis"]["dilatation_reference"];
+  EXPECT_TRUE(ref["shear_modulus"].is_null());
+  EXPECT_NE(ref["note"].get<std::string>().find("contact.kt_over_kn = 1.5"), std::string::npos) << ref.dump();
+  ASSERT_TRUE(ref15["shear_modulus"].is_number()) << ref15.dump();
+  // G = 2 k_t' / a with the tangent stiffness (3/2) kn sqrt(R_eff delta_0) of the lattice's overlap
+  const double a = hertz15["box_length"].get<double>() / 6, delta0 = 1 - a / std::sqrt(2.0);
+  EXPECT_NEAR(ref15["shear_modulus"].get<double>(), 2 * 1.5 * std::sqrt(0.25 * delta0) / a, 1e-12);
+  // a restart with a stiffness key keeps the checkpoint's law; naming the law changes it
+  const std::string sim = " --quiet --set packing.cells=4 --set perturbation.swelling=0.02 --set perturbation.cluster_radius=1.2";
+  ASSERT_EQ(test::run_cli("simulate --set simulate.steps=20 --set contact.law=hertz -o " + d + "/s" + sim).rc, 0);
+  EXPECT_EQ(read_checkpoint(d + "/s/final.ckpt").engine.contact.law, ContactLaw::hertz);
+  const std::string restart = " --set simulate.steps=10 --set simulate.restart=" + d + "/s/final.ckpt";
+  ASSERT_EQ(test::run_cli("simulate -o " + d + "/s_kn --quiet --set contact.kn=2" + restart).rc, 0);
+  EXPECT_EQ(read_checkpoint(d + "/s_kn/final.ckpt").engine.contact.law, ContactLaw::hertz);
+  EXPECT_EQ(json_of("s_kn", "simulate.json")["config"]["contact"]["law"], "hertz");
+  ASSERT_EQ(test::run_cli("simulate -o " + d + "/s_hooke --quiet --set contact.law=hooke" + restart).rc, 0);
+  EXPECT_EQ(read_checkpoint(d + "/s_hooke/final.ckpt").engine.contact.law, ContactLaw::hooke);
+  // an unknown law: the key, the value and the laws there are
+  r = test::run_cli("run -o " + d + "/bad" + small + " --set contact.law=hertzian");
+  EXPECT_EQ(r.rc, 2);
+  for (const char* w : {"contact.law", "hertzian", "hooke", "hertz"}) EXPECT_NE(r.out.find(w), std::string::npos) << w << ": " << r.out;
+  EXPECT_FALSE(std::filesystem::exists(d + "/bad/run.json"));
+}

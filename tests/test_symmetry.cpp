@@ -19,6 +19,7 @@
 #include "io/field_file.hpp"
 #include "dem/symmetry.hpp"
 #include "dem/unfold.hpp"
+#include "dem/contact_law.hpp"
 #include "helpers.hpp"
 #include "perturb/swelling.hpp"
 #include "packing/fcc_wedge.hpp"
@@ -211,14 +212,16 @@ TEST(Symmetry, UnperturbedLatticeUnfoldsToSixNContacts) {
 
 // The oracle: the full box. Sliding contacts (s = 0.02) and the linear regime (s = 1e-4).
 TEST(Symmetry, WedgeEqualsFullBox) {
-  struct Case { int cells; double mu, s; SymmetryKind kind; };
+  struct Case { int cells; double mu, s; SymmetryKind kind; ContactLaw law = ContactLaw::hooke; };
   const std::vector<Case> cases = {
       {4, 0.05, 0.02, SymmetryKind::cubic}, {4, 0.0, 0.02, SymmetryKind::cubic}, {4, 1.0, 0.02, SymmetryKind::cubic},
       {5, 0.05, 0.02, SymmetryKind::cubic}, {6, 0.05, 0.02, SymmetryKind::cubic}, {5, 0.05, 1e-4, SymmetryKind::cubic},
-      {5, 1.0, 1e-4, SymmetryKind::cubic},  {5, 0.05, 0.02, SymmetryKind::octant}, {6, 0.0, 0.02, SymmetryKind::octant}};
+      {5, 1.0, 1e-4, SymmetryKind::cubic},  {5, 0.05, 0.02, SymmetryKind::octant}, {6, 0.0, 0.02, SymmetryKind::octant},
+      {5, 0.05, 0.02, SymmetryKind::cubic, ContactLaw::hertz}, {5, 0.05, 0.02, SymmetryKind::octant, ContactLaw::hertz}};
   for (const Case& c : cases) {
     const SymSetup s = swollen(c.cells, c.s);
-    const EngineParams e = test::default_engine(c.mu);
+    EngineParams e = test::default_engine(c.mu);
+    e.contact.law = c.law;
     System full(s.packing.particles, s.packing.box, e);
     WedgeSetup ws = make_wedge_setup(s.packing.particles, s.packing.box, s.c0, c.kind);
     System wedge(ws.owned, s.packing.box, e, ws.spec);
@@ -229,9 +232,9 @@ TEST(Symmetry, WedgeEqualsFullBox) {
       slide_full += full.sliding();
     }
     const Agreement a = compare(full, wedge, ws);
-    std::printf("[ WEDGE    ] cells %d %s mu %.2f s %.0e: %zu owned + %zu images of N = %zu; 300 steps: "
+    std::printf("[ WEDGE    ] %s cells %d %s mu %.2f s %.0e: %zu owned + %zu images of N = %zu; 300 steps: "
                 "|dx| %.2e d, |df| %.2e of max %.3e, contacts %zu full / %zu unfolded, %zu sliding contact-steps\n",
-                c.cells, symmetry_name(c.kind), c.mu, c.s, wedge.owned_count(), wedge.particles().size() - wedge.owned_count(),
+                contact_law_name(c.law), c.cells, symmetry_name(c.kind), c.mu, c.s, wedge.owned_count(), wedge.particles().size() - wedge.owned_count(),
                 full.particles().size(), a.x, a.f, a.fmax, a.full_contacts, a.unfolded_contacts, slide_full);
     EXPECT_LT(a.x, 1e-10);
     EXPECT_LT(a.f, 1e-8);

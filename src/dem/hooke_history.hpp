@@ -1,6 +1,7 @@
 #pragma once
-// Linear spring-dashpot contact with Coulomb friction and tangential history:
-// the model of LAMMPS `pair_style gran/hooke/history kn kt gn gt mu 1`.
+// Spring-dashpot contact with Coulomb friction and tangential history, linear (Hooke): the model
+// of LAMMPS `pair_style gran/hooke/history kn kt gn gt mu 1`; the same skeleton with every force
+// scaled by the overlap (Hertz–Mindlin) is dem/hertz_history.hpp.
 //
 // For a pair in contact (r = |del| < Ri + Rj), del = xi - xj, vr = vi - vj,
 // meff = mi mj / (mi + mj):
@@ -14,17 +15,25 @@
 //     (F_t = 0 when |s| was 0)
 //   force on i: F = F_n + F_t (on j: -F); torque on i: -Ri c, on j: -Rj c,
 //   with c = (del x F_t)/r.
+// A scaled law (GranularHistory<Scaling> with Scaling::unit false) multiplies ccel, and the tangential
+// force before the limit, by a factor g of the pair (Hertz: g = sqrt(delta Ri Rj / (Ri + Rj))); the
+// Coulomb rescale of s keeps /kt, so the rescaled force still has magnitude fn.
 // The arithmetic below is written in LAMMPS's operation order so that results
 // agree to the last bit for the same inputs; it is a value type with no
 // allocation, I/O or branches, so one definition serves any loop: the
 // vectorised CPU pair loop now, a GPU kernel later.
 #include <cmath>
+#include <cstdint>
 
 #include "core/constants.hpp"
 
 namespace greenpack {
 
+// The contact laws a run can choose (contact.law); dem/contact_law.hpp registers each one's evaluator.
+enum class ContactLaw : std::uint8_t { hooke = 0, hertz = 1 };
+
 struct ContactParams {
+  ContactLaw law = ContactLaw::hooke;
   double kn = 1.0;
   double kt = 1.0;
   double gamman = 2.0 * 1.4142135623730951;  // critical damping for m = 1
@@ -47,7 +56,9 @@ struct ContactParams {
 
 // One pair as the law sees it: del = xi - xj (minimum image), rsq = |del|^2, the contact
 // distance radsum = Ri + Rj, the relative velocity vr = vi - vj, the rolling sum
-// rw = Ri wi + Rj wj of the angular velocities, the effective mass and the tangential history s.
+// rw = Ri wi + Rj wj of the angular velocities, the effective mass, the tangential history s,
+// and the radii themselves (read by a scaled law only: a linear law leaves them unread, and an
+// optimiser drops their gather).
 // gather_pair (dem/pair_gather.hpp) makes it from the particle arrays. D is the arithmetic type:
 // double, or a SIMD type whose lanes are pairs (dem/simd_avx512.hpp), with the same operations.
 template <class D>
@@ -58,6 +69,7 @@ struct PairInputT {
   D rw1, rw2, rw3;
   D meff;
   D s1, s2, s3;
+  D radi, radj;
 };
 
 template <class D>
@@ -76,7 +88,25 @@ using PairResult = PairResultT<double>;
 // the law's one branch-free choice, lane by lane (a SIMD type has its own, found by ADL)
 inline double select(bool m, double a, double b) { return m ? a : b; }
 
-struct HookeHistory {
+// The linear law's scaling: none. Each law's scaling type carries what the rest of the program
+// needs to know of the law: its name (contact.law), its LAMMPS pair style (the same five
+// coefficients kn kt gamma_n gamma_t mu follow it), a pair's elastic energy, and the tangent
+// stiffnesses at an overlap (the continuum references' moduli).
+struct HookeScaling {
+  static constexpr bool unit = true;
+  static constexpr const char* name = "hooke";
+  static constexpr const char* lammps_style = "gran/hooke/history";
+  // overlap delta, effective radius reff = Ri Rj/(Ri + Rj), history |s|^2
+  static double elastic_energy(const ContactParams& p, double delta, double /*reff*/, double ssq) {
+    return 0.5 * p.kn * delta * delta + 0.5 * p.kt * ssq;
+  }
+  static double normal_stiffness(const ContactParams& p, double /*delta*/, double /*reff*/) { return p.kn; }
+  static double tangential_stiffness(const ContactParams& p, double /*delta*/, double /*reff*/) { return p.kt; }
+};
+
+template <class Scaling>
+struct GranularHistory {
+  using scaling = Scaling;
   ContactParams p;
 
   static double effective_mass(double mi, double mj) { return mi * mj / (mi + mj); }
@@ -117,7 +147,12 @@ struct HookeHistory {
     const D wr3 = in.rw3 * rinv;
 
     const D damp = meff * p.gamman * vnnr * rsqinv;
-    const D ccel = p.kn * (radsum - r) * rinv - damp;
+    D ccel = p.kn * (radsum - r) * rinv - damp;
+    D g = D(1.0);  // the law's scale factor (1: linear, not applied)
+    if constexpr (!Scaling::unit) {
+      g = Scaling::factor(in, r);
+      ccel = ccel * g;
+    }
 
     const D vtr1 = vt1 - (delz * wr2 - dely * wr3);
     const D vtr2 = vt2 - (delx * wr3 - delz * wr1);
@@ -140,6 +175,11 @@ struct HookeHistory {
     D fs1 = -(p.kt * s1 + meff * p.gammat * vtr1);
     D fs2 = -(p.kt * s2 + meff * p.gammat * vtr2);
     D fs3 = -(p.kt * s3 + meff * p.gammat * vtr3);
+    if constexpr (!Scaling::unit) {  // -g (kt s + meff gt vtr): the negation is exact, so the same bits
+      fs1 = fs1 * g;
+      fs2 = fs2 * g;
+      fs3 = fs3 * g;
+    }
 
     const D fssq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
     const D fn = p.friction * fabs(ccel * r);
@@ -171,5 +211,7 @@ struct HookeHistory {
     return out;
   }
 };
+
+using HookeHistory = GranularHistory<HookeScaling>;
 
 }  // namespace greenpack

@@ -15,6 +15,7 @@ void gather_chunk(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, c
     g.radsum[c] = in.radsum;
     g.vr1[c] = in.vr1; g.vr2[c] = in.vr2; g.vr3[c] = in.vr3;
     g.rw1[c] = in.rw1; g.rw2[c] = in.rw2; g.rw3[c] = in.rw3;
+    g.radi[c] = in.radi; g.radj[c] = in.radj;
   }
 }
 

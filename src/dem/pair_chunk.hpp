@@ -17,8 +17,9 @@ constexpr int pair_chunk = 256;  // pairs gathered, evaluated and summed togethe
 struct GatheredPairs {
   alignas(64) double delx[pair_chunk], dely[pair_chunk], delz[pair_chunk], rsq[pair_chunk], radsum[pair_chunk];
   alignas(64) double vr1[pair_chunk], vr2[pair_chunk], vr3[pair_chunk], rw1[pair_chunk], rw2[pair_chunk], rw3[pair_chunk];
+  alignas(64) double radi[pair_chunk], radj[pair_chunk];  // a scaled law's (Hertz) only
   PairInput input(int c, double meff, double s1, double s2, double s3) const {
-    return {delx[c], dely[c], delz[c], rsq[c], radsum[c], vr1[c], vr2[c], vr3[c], rw1[c], rw2[c], rw3[c], meff, s1, s2, s3};
+    return {delx[c], dely[c], delz[c], rsq[c], radsum[c], vr1[c], vr2[c], vr3[c], rw1[c], rw2[c], rw3[c], meff, s1, s2, s3, radi[c], radj[c]};
   }
 };
 

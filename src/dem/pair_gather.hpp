@@ -33,6 +33,7 @@ inline PairInput gather_pair(const Box& box, const Vec3* x, const Vec3* v, const
   in.rw3 = radi * w[i].z + radj * w[j].z;
   in.meff = meff;
   in.s1 = s1; in.s2 = s2; in.s3 = s3;
+  in.radi = radi; in.radj = radj;
   return in;
 }
 

@@ -108,8 +108,9 @@ struct OwnerSpan {
 // subtractions, products and sums in the same order.
 struct Gathered8 {
   D8 delx, dely, delz, rsq, radsum, vr1, vr2, vr3, rw1, rw2, rw3;
+  D8 radi, radj;  // a scaled law's (Hertz) only; a linear law leaves them unread
   PairInputT<D8> input(D8 meff, D8 s1, D8 s2, D8 s3) const {
-    return {delx, dely, delz, rsq, radsum, vr1, vr2, vr3, rw1, rw2, rw3, meff, s1, s2, s3};
+    return {delx, dely, delz, rsq, radsum, vr1, vr2, vr3, rw1, rw2, rw3, meff, s1, s2, s3, radi, radj};
   }
 };
 [[gnu::always_inline]] inline Gathered8 gather8(const Box& box, const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
@@ -140,6 +141,8 @@ struct Gathered8 {
   const D8 ri = near ? _mm512_permutexvar_pd(os.d, _mm512_maskz_loadu_pd(os.one, rad + first)) : _mm512_i32gather_pd(io, rad, 8);
   const D8 rj = _mm512_i32gather_pd(ip, rad, 8);
   g.radsum = ri + rj;
+  g.radi = ri;
+  g.radj = rj;
   const Lanes3 vi = owner3(v), vj = transpose_gather(v, pj);
   g.vr1 = vi.x - vj.x;
   g.vr2 = vi.y - vj.y;

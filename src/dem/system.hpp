@@ -151,9 +151,8 @@ class System {
   Particles p_;
   Box box_;
   EngineParams params_;
-  // the contact law and the integrator are made from params_ where they are used: one copy
-  // of the contact parameters, whatever set_friction, set_dt or set_damping change
-  HookeHistory law() const { return HookeHistory{params_.contact}; }
+  // the contact law (with_contact_law) and the integrator are made from params_ where they are
+  // used: one copy of the contact parameters, whatever set_friction, set_dt or set_damping change
   NveSphere nve() const { return NveSphere{params_.contact.dt}; }
   ContactList list_;
   ContactHistory scratch_history_;

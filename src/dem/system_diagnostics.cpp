@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "dem/contact_law.hpp"
 
 namespace greenpack {
 
@@ -126,18 +127,21 @@ double System::kinetic_energy() const {
 }
 
 double System::elastic_energy() const {
-  double e = 0;
-  const auto& L = list_;
-  for (std::size_t i = 0; i + 1 < L.offset_.size(); ++i)
-    for (std::int32_t k = L.offset_[i]; k < L.offset_[i + 1]; ++k) {
-      const std::int32_t j = L.partner_[k];
-      const Vec3 d = box_.min_image(p_.position[i], p_.position[j]);
-      const double delta = p_.radius[i] + p_.radius[j] - norm(d);
-      if (delta <= 0) continue;
-      const double s1 = L.shear(k, 0), s2 = L.shear(k, 1), s3 = L.shear(k, 2);
-      e += 0.5 * params_.contact.kn * delta * delta + 0.5 * params_.contact.kt * (s1 * s1 + s2 * s2 + s3 * s3);
-    }
-  return e;
+  return with_contact_law(params_.contact, [&](const auto law) {
+    using Scaling = typename decltype(law)::scaling;
+    double e = 0;
+    const auto& L = list_;
+    for (std::size_t i = 0; i + 1 < L.offset_.size(); ++i)
+      for (std::int32_t k = L.offset_[i]; k < L.offset_[i + 1]; ++k) {
+        const std::int32_t j = L.partner_[k];
+        const Vec3 d = box_.min_image(p_.position[i], p_.position[j]);
+        const double ri = p_.radius[i], rj = p_.radius[j], delta = ri + rj - norm(d);
+        if (delta <= 0) continue;
+        const double s1 = L.shear(k, 0), s2 = L.shear(k, 1), s3 = L.shear(k, 2);
+        e += Scaling::elastic_energy(law.p, delta, ri * rj / (ri + rj), s1 * s1 + s2 * s2 + s3 * s3);
+      }
+    return e;
+  });
 }
 
 Vec3 System::momentum() const {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "dem/contact_law.hpp"
 #include "dem/pair_chunk.hpp"
 #include "dem/pair_gather.hpp"
 #include "dem/simd_avx512.hpp"
@@ -262,14 +263,21 @@ void System::compute_forces(bool shear_update) {
   double* shear = list_.shear_.data();
   std::uint8_t* slid = list_.slid_.data();
   double* halo = list_.halo_.data();
-  const HookeHistory law = this->law();
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching, sliding, t_law, t_acc) num_threads(nthreads())
-  for (std::size_t bi = 0; bi < nb; ++bi) {
-    const ForceBlock& b = L.blocks_[bi];
-    auto* fn = shear_update ? &block_forces<HookeHistory, true> : &block_forces<HookeHistory, false>;
-    fn(law, box_, L, bi, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
-       slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding, params_.simd, profile, t_law, t_acc);
-  }
+  // the law chosen once per pass, each law's block loop compiled for it
+  with_contact_law(params_.contact, [&](const auto law) {
+    using Law = decltype(law);
+    auto* fn = shear_update ? &block_forces<Law, true> : &block_forces<Law, false>;
+    std::size_t n_touching = 0, n_sliding = 0;  // locals: OpenMP reduces variables, not a lambda's captures
+    double dt_law = 0, dt_acc = 0;
+    const int threads = nthreads();
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : n_touching, n_sliding, dt_law, dt_acc) num_threads(threads)
+    for (std::size_t bi = 0; bi < nb; ++bi) {
+      const ForceBlock& b = L.blocks_[bi];
+      fn(law, box_, L, bi, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
+         slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, n_touching, n_sliding, params_.simd, profile, dt_law, dt_acc);
+    }
+    touching = n_touching, sliding = n_sliding, t_law = dt_law, t_acc = dt_acc;
+  });
   times_.law += t_law;
   times_.accumulate += t_acc;
   touching_ = touching;

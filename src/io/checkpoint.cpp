@@ -98,9 +98,12 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       for (int d = 0; d < 3; ++d) w.put(c.history.shear[3 * e + d]);
       w.put(std::uint8_t(std::size_t(e) < c.history.slid.size() ? c.history.slid[e] : 0));
     }
-  // a full-box checkpoint is written as version 2 (no wedge section), byte for byte as before
+  // a full-box Hooke checkpoint is written as version 2 (no wedge section), byte for byte as
+  // before; a wedge Hooke one as version 3; another law adds its section (version 4)
+  const bool law_section = c.engine.contact.law != ContactLaw::hooke;
+  const std::uint32_t version = law_section ? 4u : c.wedge ? 3u : 2u;
+  if (version >= 3) w.put(std::uint8_t(c.wedge ? 1 : 0));
   if (c.wedge) {
-    w.put(std::uint8_t(1));
     const WedgeSpec& ws = *c.wedge;
     const WedgeGeometry& g = ws.geometry;
     w.put(std::int32_t(g.group.kind == SymmetryKind::cubic ? 2 : 1));
@@ -111,9 +114,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     };
     ints(ws.stab_offset); ints(ws.stab_ops); ints(ws.coset_offset); ints(ws.coset_ops); ints(ws.orbit_size);
   }
+  if (law_section) w.put(std::uint8_t(c.engine.contact.law));
   Writer h;
   for (char ch : magic) h.put(ch);
-  h.put(c.wedge ? checkpoint_version : std::uint32_t(2)); h.put(std::uint32_t(0x01020304));
+  h.put(version); h.put(std::uint32_t(0x01020304));
   h.put(std::uint64_t(w.buf.size())); h.put(fnv1a(w.buf.data(), w.buf.size()));
 
   write_file_atomically(path, [&](std::ostream& out) {
@@ -240,6 +244,12 @@ Checkpoint read_checkpoint(const std::string& path) {
   r.get_array(p.radius, n); r.get_array(p.mass, n); r.get_array(p.id, n);
   read_history(r, n, version, c.history);
   if (version >= 3 && r.get<std::uint8_t>() != 0) c.wedge = read_wedge(r, n, c.box);
+  if (version >= 4) {
+    const std::uint8_t law = r.get<std::uint8_t>();
+    if (law != std::uint8_t(ContactLaw::hooke) && law != std::uint8_t(ContactLaw::hertz))
+      throw Error("checkpoint " + path + ": contact law " + std::to_string(law) + " is not one this build knows (0 hooke, 1 hertz)");
+    k.law = ContactLaw(law);
+  }
   if (r.at != size) throw Error("checkpoint " + path + ": payload has unread bytes");
   return c;
 }

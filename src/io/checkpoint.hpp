@@ -8,7 +8,9 @@
 //   N x (3 f64) x, v, omega, force, torque, reference; N f64 radius, mass; N i64 id;
 //   u64 H, H x (i64 id_i, i64 id_j, 3 f64 shear, u8 slid),
 //   version 3 only (a symmetry-reduced run; a full box is written as version 2): u8 1, i32 kind (1 octant, 2 cubic), 3 f64 c0, f64 tol, then
-//   u64 count + i32 values for stab_offset, stab_ops, coset_offset, coset_ops, orbit_size
+//   u64 count + i32 values for stab_offset, stab_ops, coset_offset, coset_ops, orbit_size;
+//   version 4 (a contact law other than Hooke): u8 wedge flag (0: full box; 1: the wedge section
+//   above follows), then u8 the law (ContactLaw: 1 hertz)
 // A symmetry-reduced run keeps its owned particles only (N is their count) with the spec of
 // its wedge; the images are made again from the positions of the last list build, as the
 // unbroken run made them. Version 2 had no wedge byte, version 1 no slid byte either; both
@@ -23,7 +25,9 @@
 
 namespace greenpack {
 
-inline constexpr std::uint32_t checkpoint_version = 3;
+// 2: full box; 3: with the wedge section; 4: and the contact law after it (written only for a law
+// other than Hooke, so that Hooke checkpoints stay what they were)
+inline constexpr std::uint32_t checkpoint_version = 4;
 
 struct Checkpoint {
   std::int64_t step = 0;

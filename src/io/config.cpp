@@ -289,6 +289,8 @@ nlohmann::json Config::result_keys_of(nlohmann::json j) {
                       j["engine"]["name"] == "native";
   if (native) j.erase("engine");
   else j["engine"] = {{"name", j["engine"]["name"]}};
+  // the linear law named only when another is chosen, likewise (contact.law came later)
+  if (j.contains("contact") && j["contact"].is_object() && j["contact"].value("law", "hooke") == "hooke") j["contact"].erase("law");
   // which files a run keeps, not what they hold: the same point
   j.erase("output");
   // the calibration's starting iterate: the calibrated s and F_app it leads to agree with those

@@ -33,6 +33,7 @@ struct Config {
     std::string symmetry = "auto";     // auto, full, cubic, octant (DESIGN.md section 13)
   } packing;
   struct {
+    std::string law = "hooke";  // the contact law: hooke or hertz (dem/contact_law.hpp)
     double kn = 1, kt_over_kn = 1, restitution = 0, gammat_over_gamman = 0.5, friction = 0.05;
     double density = 1.909859317102744;  // 6/pi: unit mass for unit diameter
   } contact;

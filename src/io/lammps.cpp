@@ -1,5 +1,7 @@
 #include "io/lammps.hpp"
 
+#include "dem/contact_law.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -40,13 +42,13 @@ std::string lammps_input(const std::string& data_file, const std::string& dump_f
   std::snprintf(buf, sizeof buf,
                 "units lj\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n"
                 "atom_modify map array\nread_data %s\n"
-                "pair_style gran/hooke/history %.17g %.17g %.17g %.17g %.17g 1\npair_coeff * *\n"
+                "pair_style %s %.17g %.17g %.17g %.17g %.17g 1\npair_coeff * *\n"
                 "neighbor %.17g bin\nneigh_modify delay 0 every 1 check yes\n"
                 "timestep %.17g\nfix 1 all nve/sphere\nthermo %ld\n"
                 "dump d all custom %ld %s id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz\n"
                 "dump_modify d sort id format float %%.17g\n"
                 "run %ld\n",
-                data_file.c_str(), c.kn, c.kt, c.gamman, c.gammat, c.friction, skin, c.dt,
+                data_file.c_str(), lammps_pair_style(c), c.kn, c.kt, c.gamman, c.gammat, c.friction, skin, c.dt,
                 steps > 0 ? steps : 1, steps > 0 ? steps : 1, dump_file.c_str(), steps);
   return buf;
 }

@@ -16,7 +16,7 @@ namespace greenpack {
 // Masses must be sphere_mass(radius, density): LAMMPS recomputes them from that.
 void write_lammps_data(const std::string& path, const Particles& p, const Box& box, double density);
 
-// An input deck: read_data, gran/hooke/history with these parameters,
+// An input deck: read_data, the law's pair style (gran/hooke/history or gran/hertz/history) with these parameters,
 // nve/sphere, `steps` steps, and a dump of the final state sorted by id.
 std::string lammps_input(const std::string& data_file, const std::string& dump_file,
                          const ContactParams& c, double skin, long steps);

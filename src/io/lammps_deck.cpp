@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "dem/contact_law.hpp"
 #include "io/atomic_file.hpp"
 
 namespace greenpack {
@@ -42,7 +43,7 @@ std::string lammps_point_deck(const LammpsPointDeck& d) {
   const ContactParams& c = d.contact;
   o += "units lj\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\n";
   o.append("read_data ").append(d.data_file).append("\n");
-  put("pair_style gran/hooke/history %.17g %.17g %.17g %.17g %.17g 1\npair_coeff * *\n", c.kn, c.kt, c.gamman, c.gammat, c.friction);
+  put("pair_style %s %.17g %.17g %.17g %.17g %.17g 1\npair_coeff * *\n", lammps_pair_style(c), c.kn, c.kt, c.gamman, c.gammat, c.friction);
   put("neighbor %.17g bin\nneigh_modify delay 0 every 1 check yes\ntimestep %.17g\nfix gp_nve all nve/sphere\n", d.skin, c.dt);
   o += "# the residual: the largest |F| and |T|/R\n"
        "variable gp_fa atom sqrt(fx*fx+fy*fy+fz*fz)\n"

@@ -13,6 +13,7 @@
 #include "analysis/dilatation_reference.hpp"
 #include "core/decimal.hpp"
 #include "core/error.hpp"
+#include "dem/contact_law.hpp"
 #include "io/csv.hpp"
 
 namespace greenpack {
@@ -83,12 +84,29 @@ void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, doubl
   const double kt = number("contact", "kt_over_kn", defaults.contact.kt_over_kn);
   const double a = box_length / cells;
   in.strength_from_swelling = dilatation_strength_from_swelling(swelling, cluster_size, 1.0, a);
-  if (kt != 1) {
+  // the law's tangent stiffnesses at the lattice's background overlap (unit diameters: delta_0 =
+  // 1 - a/sqrt 2, R_eff = 1/4); the lattice is isotropic (lambda = 0) only where they are equal
+  ContactParams law;
+  const std::string law_name = config.is_object() && config.contains("contact") && config["contact"].is_object()
+                                   ? config["contact"].value("law", std::string("hooke")) : std::string("hooke");
+  if (!contact_law_from_name(law_name, &law.law)) law.law = ContactLaw::hooke;
+  law.kn = kn;
+  law.kt = kt * kn;
+  const double delta0 = 1.0 - a / std::sqrt(2.0), reff = 0.25;
+  const auto [kn_tangent, kt_tangent] = with_contact_law(law, [&](auto l) {
+    using S = typename decltype(l)::scaling;
+    return std::pair{S::normal_stiffness(law, delta0, reff), S::tangential_stiffness(law, delta0, reff)};
+  });
+  if (!(std::fabs(kt_tangent - kn_tangent) <= 1e-12 * kn_tangent)) {
     in.shear_modulus = 0;
-    in.reference_note = "contact.kt_over_kn != 1: the FCC lattice is not isotropic, no lambda = 0 reference";
+    in.reference_note = law.law == ContactLaw::hooke
+                            ? "contact.kt_over_kn != 1: the FCC lattice is not isotropic, no lambda = 0 reference"
+                            : std::string("contact.law = ") + law_name + ": the tangent stiffnesses at the background overlap differ (kt/kn = " +
+                                  std::to_string(kt_tangent / kn_tangent) + "; Hertz needs contact.kt_over_kn = 1.5 for 1), so the FCC lattice is "
+                                  "elastically cubic, not isotropic: no lambda = 0 reference";
     return;
   }
-  in.shear_modulus = fcc_shear_modulus(kn, a);
+  in.shear_modulus = fcc_shear_modulus(kn_tangent, a);
   if (number("packing", "jitter", 0) != 0 || number("packing", "polydispersity", 0) != 0 || number("packing", "vacancies", 0) != 0)
     in.reference_note = "disordered packing: G is the perfect lattice's";
 }

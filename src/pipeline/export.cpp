@@ -7,6 +7,7 @@
 
 #include "pipeline/commands.hpp"
 #include "core/error.hpp"
+#include "dem/contact_law.hpp"
 #include "greenpack_version.hpp"
 #include "io/config.hpp"
 #include "perturb/lammps_relaxation.hpp"
@@ -33,7 +34,7 @@ int export_command(const std::string& format, const std::string& config_path, co
   const double s = cfg.perturbation.swelling;
   char readme[4096];
   std::snprintf(readme, sizeof readme,
-                "greenpack %s: one point as a LAMMPS input (gran/hooke/history + nve/sphere, the model of greenpack's engine)\n"
+                "greenpack %s: one point as a LAMMPS input (%s + nve/sphere, the model of greenpack's engine)\n"
                 "N = %zu particles, box L = %.17g, friction mu = %.17g, swelling s = %.17g of %zu particles (LAMMPS ids in relax.in)\n\n"
                 "Files\n"
                 "  packing.data   the prepared, unperturbed packing (atom_style sphere; LAMMPS id = greenpack id + 1)\n"
@@ -49,7 +50,7 @@ int export_command(const std::string& format, const std::string& config_path, co
                 "               --lammps-initial initial_atoms.dump initial_contacts.dump -o cg\n"
                 "then, for F_app, the background stress and the analysis in one go, let greenpack drive LAMMPS:\n"
                 "  greenpack run CONFIG --set engine.name=lammps --set engine.ranks=R -o RUN_DIR\n",
-                version, packing.particles.size(), packing.box.length, cfg.contact.friction, s, u.cluster.size(),
+                version, lammps_pair_style(pp.engine.contact), packing.particles.size(), packing.box.length, cfg.contact.friction, s, u.cluster.size(),
                 pp.initial_relax.tolerance, pp.relax.tolerance, pp.relax.check_every, (long long)pp.relax.max_steps);
   write_lammps_point(out_dir, packing, u.base.particles(), u.cluster, s, pp, readme);
   std::printf("greenpack export lammps: N = %zu, s = %g on %zu particles, mu = %g\n  %s/relax.in, packing.data, README.txt\n"

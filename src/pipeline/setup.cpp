@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "core/memory.hpp"
+#include "dem/contact_law.hpp"
 #include "io/checkpoint.hpp"
 #include "io/json_file.hpp"
 #include "packing/compression.hpp"
@@ -28,6 +29,7 @@ double reference_pair_mass(const Config& c) { return 0.5 * (c.contact.density * 
 EngineParams engine_params(const Config& c) {
   EngineParams e;
   auto& k = e.contact;
+  if (!contact_law_from_name(c.contact.law, &k.law)) throw Error("contact.law = \"" + c.contact.law + "\" is not a contact law (hooke or hertz)");
   k.kn = c.contact.kn;
   k.kt = c.contact.kt_over_kn * c.contact.kn;
   k.gamman = ContactParams::gamman_for_restitution(c.contact.restitution, k.kn, reference_pair_mass(c));

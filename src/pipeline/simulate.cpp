@@ -13,6 +13,7 @@
 
 #include "pipeline/commands.hpp"
 #include "core/error.hpp"
+#include "dem/contact_law.hpp"
 #include "core/progress.hpp"
 #include "dem/relaxation.hpp"
 #include "greenpack_version.hpp"
@@ -56,7 +57,7 @@ EngineParams restart_engine(const Config& cfg, EngineParams e, const nlohmann::j
     throw Error(k + " cannot change on a restart: the packing, its masses and its swelling come from the checkpoint " +
                 cfg.simulate.restart + (known ? " (made with " + k + " = " + made_with[sec][leaf].dump() + ")"
                                               : " (no simulate.json beside it records the value)") +
-                "; remove the key (a restart may change contact.kn, contact.kt_over_kn, contact.restitution, "
+                "; remove the key (a restart may change contact.law, contact.kn, contact.kt_over_kn, contact.restitution, "
                 "contact.gammat_over_gamman, contact.friction, integration.* and simulate.*)");
   }
   const EngineParams c = engine_params(cfg);
@@ -64,12 +65,14 @@ EngineParams restart_engine(const Config& cfg, EngineParams e, const nlohmann::j
   if (cfg.was_given("integration.skin")) e.skin = c.skin;
   if (cfg.was_given("integration.sort_every")) e.sort_every = c.sort_every;
   if (cfg.was_given("contact.friction")) e.contact.friction = c.contact.friction;
-  for (const char* k : {"contact.kn", "contact.kt_over_kn", "contact.restitution", "contact.gammat_over_gamman"})
+  for (const char* k : {"contact.law", "contact.kn", "contact.kt_over_kn", "contact.restitution", "contact.gammat_over_gamman"})
     if (cfg.was_given(k)) {
       const double mu = e.contact.friction, dt = e.contact.dt;
+      const ContactLaw law = cfg.was_given("contact.law") ? c.contact.law : e.contact.law;  // the checkpoint's unless named
       e.contact = c.contact;
       e.contact.friction = mu;
       e.contact.dt = dt;
+      e.contact.law = law;
       break;
     }
   return e;
@@ -80,6 +83,7 @@ EngineParams restart_engine(const Config& cfg, EngineParams e, const nlohmann::j
 nlohmann::json ran_config(const Config& cfg, const EngineParams& e, const std::string& checkpoint, const nlohmann::json& made_with) {
   nlohmann::json j = cfg.to_json();
   const double kn = e.contact.kn, g = e.contact.gamman;
+  j["contact"]["law"] = contact_law_name(e.contact.law);
   j["contact"]["kn"] = kn;
   j["contact"]["kt_over_kn"] = e.contact.kt / kn;
   j["contact"]["restitution"] = ContactParams::restitution_for_gamman(g, kn, reference_pair_mass(cfg));
