@@ -759,3 +759,126 @@ TEST(Report, EveryTextPrintsAtLeastSevenPointsAtTheWidthTheFigureIsLaidOutFor) {
   }
   EXPECT_EQ(widths.size(), 2u) << "both single- and double-column figures";
 }
+
+// Labels placed apart: where they fit, each at least a gap from the next in the order given, moved
+// as little as it can (a crowd spreads about its middle), kept inside the range; a stack taller
+// than the range is centred on it.
+TEST(Report, CurveLabelsAreSpreadApartInTheirOrderByAsLittleAsTheyCan) {
+  using greenpack::report_detail::spread_apart;
+  auto near = [](const std::vector<double>& got, const std::vector<double>& want) {
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-12) << i;
+  };
+  near(spread_apart({0.1, 0.5, 0.9}, 0.1, 0, 1), {0.1, 0.5, 0.9});       // apart already: not moved
+  near(spread_apart({0.5, 0.5, 0.5}, 0.1, 0, 1), {0.4, 0.5, 0.6});       // a crowd about its middle
+  near(spread_apart({0.0, 0.01, 0.5}, 0.1, 0, 1), {0.0, 0.1, 0.5});      // the lowest kept in the range
+  near(spread_apart({0.95, 1.0, 1.0}, 0.1, 0, 1), {0.8, 0.9, 1.0});      // and the highest
+  near(spread_apart({0.2, 0.25, 0.7, 0.72}, 0.1, 0, 1), {0.175, 0.275, 0.66, 0.76});  // two crowds, each on its own
+  const std::vector<double> tall = spread_apart(std::vector<double>(12, 0.3), 0.1, 0, 1);
+  EXPECT_NEAR(tall.front() + tall.back(), 1.0, 1e-12);  // centred
+  for (std::size_t i = 1; i < tall.size(); ++i) EXPECT_NEAR(tall[i] - tall[i - 1], 0.1, 1e-12);
+  EXPECT_TRUE(spread_apart({}, 0.1, 0, 1).empty());
+}
+
+// The figures that draw one curve per friction (Figs. 4, 16, 21) or per F_app (Figs. 5, 7, 8)
+// label each curve with its mu (or F_app), in the curve's colour, right of the frame (not on the
+// data), and no two labels of a figure overlap: their centres at least a line of their font apart
+// in the frame the script fixes. Where the labels replace the key, there is none.
+TEST(Report, SeriesFiguresLabelEachCurveWithItsValueInItsColourAndNoTwoLabelsOverlap) {
+  using greenpack::report_detail::fmt;
+  const std::string d = test::temp_dir("report_labels") + "/sweep";
+  std::filesystem::remove_all(d);
+  const test::Cli r = test::run_cli("sweep --quiet -o " + d + " --jobs 2 --set packing.cells=6 --set perturbation.cluster_radius=1.2"
+                                    " --set sweep.friction=0,0.1,1 --set sweep.force=0.01,0.05");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::string rd = d + "/report";
+  const auto scripts = gnuplot_scripts(rd);
+  struct Labelled {
+    std::string script;
+    bool by_mu;  // labelled by friction (else by F_app)
+  };
+  const std::vector<Labelled> figures = {{"fig04_profiles_mu.gp", true},     {"fig16_slid_fraction.gp", true}, {"fig21_radial_load.gp", true},
+                                         {"fig05_profiles_force.gp", false}, {"fig07_boussinesq.gp", false},   {"fig08_fwhm.gp", false}};
+  const std::regex label_re(R"re(set label ([0-9]+) '([^']*)' at screen ([-0-9.e]+), graph ([-0-9.e]+) left font ',([0-9.]+)' tc rgb '([^']*)')re");
+  int checked = 0;
+  for (const auto& fig : figures) {
+    if (!scripts.count(fig.script)) continue;  // not drawn in this sweep (the page says why)
+    ++checked;
+    const std::string& gp = scripts.at(fig.script);
+    const std::string name = fig.script.substr(0, fig.script.size() - 3);
+    // the frame: the png's size and font scale, and the margins the labels are placed in
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(gp, m, std::regex(R"(set terminal pngcairo size ([0-9]+),([0-9]+) enhanced font "Sans,[0-9.]+" fontscale ([0-9.]+))")))
+        << name;
+    const double W = std::stod(m[1]), H = std::stod(m[2]), S = std::stod(m[3]);
+    double margin[3];
+    const char* side[] = {"t", "b", "r"};
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(std::regex_search(gp, m, std::regex("set " + std::string(side[i]) + R"(margin at screen ([0-9.e-]+))"))) << name << side[i];
+      margin[i] = std::stod(m[1]);
+    }
+    const double top = margin[0], bottom = margin[1], right = margin[2];
+    ASSERT_GT(top - bottom, 0.3) << name;
+    struct Label {
+      std::string text, rgb;
+      double x, y, px;
+    };
+    std::vector<Label> labels;
+    for (auto it = std::sregex_iterator(gp.begin(), gp.end(), label_re); it != std::sregex_iterator(); ++it) {
+      const auto& l = *it;
+      labels.push_back({l[2], l[6], std::stod(l[3]), std::stod(l[4]), std::stod(l[5]) * 96 / 72 * S});
+      EXPECT_GE(std::stod(l[5]), 7.0) << name;
+    }
+    // each curve: the first plot item of a point's .dat file (the simulation's curve; Fig. 8: of a
+    // block of its one file), its colour, and the value its label must show
+    std::vector<std::pair<std::string, std::string>> curves;  // expected label text, colour
+    for (const auto& items : plot_items(gp))
+      for (const auto& it : items) {
+        std::smatch f, c;
+        if (!std::regex_search(it, c, std::regex(R"re(lc rgb '([^']*)')re"))) continue;
+        if (fig.script == "fig08_fwhm.gp") {
+          if (!std::regex_search(it, f, std::regex(R"(index ([0-9]+) u 1:3 w l)"))) continue;
+          // the block's F_app: column 2 of its rows
+          const std::vector<std::vector<double>> rows = dat_rows(test::slurp(rd + "/fig08_fwhm.dat"));
+          std::set<double> forces;
+          for (const auto& row : rows) forces.insert(row[1]);
+          ASSERT_LT(std::stoul(f[1]), forces.size()) << it;
+          curves.push_back({"F_{app} = " + fmt(*std::next(forces.begin(), long(std::stoul(f[1])))), c[1]});
+          continue;
+        }
+        if (!std::regex_search(it, f, std::regex("'(" + name + R"(_(?:mu0_)?[0-9]+\.dat)')"))) continue;
+        if (std::any_of(curves.begin(), curves.end(), [&](const auto& e) { return e.first == f[1].str(); })) continue;
+        curves.push_back({f[1], c[1]});
+      }
+    for (auto& [file, rgb] : curves) {
+      if (file.rfind("F_{app}", 0) == 0) continue;  // (Fig. 8's, named above)
+      const std::string header = test::slurp(rd + "/" + file).substr(0, 400);
+      ASSERT_TRUE(std::regex_search(header, m, std::regex(R"(; mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << file;
+      file = fig.by_mu ? "μ = " + fmt(std::stod(m[1])) : "F_{app} = " + fmt(std::stod(m[2]));
+    }
+    ASSERT_GE(curves.size(), 2u) << name;
+    EXPECT_EQ(labels.size(), curves.size()) << name;
+    for (const auto& [text, rgb] : curves) {
+      const bool found = std::any_of(labels.begin(), labels.end(), [&](const Label& l) { return l.rgb == rgb && l.text == text; });
+      EXPECT_TRUE(found) << name << ": no label '" << text << "' in " << rgb;
+    }
+    // right of the frame, inside the figure, and no two closer than a line of their font
+    std::vector<double> ys;
+    for (const Label& l : labels) {
+      EXPECT_GT(l.x, right) << name << ": " << l.text;
+      EXPECT_LE(l.x + 0.55 * l.px * greenpack::report_detail::visible_chars(l.text) / W, 1.0) << name << ": " << l.text;
+      const double screen_y = bottom + l.y * (top - bottom);
+      EXPECT_GE(screen_y, 0.0) << name << ": " << l.text;
+      EXPECT_LE(screen_y, 1.0) << name << ": " << l.text;
+      ys.push_back(l.y);
+    }
+    std::sort(ys.begin(), ys.end());
+    for (std::size_t i = 1; i < ys.size(); ++i)
+      EXPECT_GE((ys[i] - ys[i - 1]) * (top - bottom) * H, labels[0].px) << name << ": labels at graph " << ys[i - 1] << " and " << ys[i];
+    // the labels replace the key (a legend of line styles or marks, where one is left, is drawn across the top)
+    EXPECT_FALSE(std::regex_search(gp, std::regex(R"((^|\n)[ \t]*set key)"))) << name;
+    for (const auto& items : plot_items(gp))
+      for (const auto& it : items) EXPECT_NE(it.find(" notitle"), std::string::npos) << name << ": " << it;
+  }
+  EXPECT_GE(checked, 4) << "too few of the series figures drawn to check";
+}

@@ -243,12 +243,18 @@ void Report::fig16_slid_fraction() {
     std::vector<std::string> files;
     // the source and its first layers, r < r_min, which the analysis leaves out: shaded
     const double r_min = (pts.empty() ? frictionless[0] : pts[0])->analysis().r_min;
-    std::string body = "set xlabel 'r (d)'\nset ylabel 'slid fraction of the contacts (dimensionless)'\n" + std::string(key_above) +
-                       "set yrange [-0.04:1.1]\nset ytics 0, 0.2, 1\nset xrange [0:*]\n";
+    std::string body = "set xlabel 'r (d)'\nset ylabel 'slid fraction of the contacts (dimensionless)'\nunset key\n"
+                       "set ytics 0, 0.2, 1\nset xrange [0:*]\n";
     if (r_min > 0)
       body += "set object 1 rect from graph 0, graph 0 to first " + fmt(r_min, 6) + ", graph 1 fc rgb '#e8e8e8' fs solid noborder behind\n"
               "set label 1 'r < r_{min}' at first " + fmt(0.5 * r_min, 6) + ", graph 0.5 center rotate by 90 font ',9' tc rgb 'gray30'\n";
-    body += "plot ";
+    std::string items;
+    std::vector<CurveLabel> labels;
+    auto curve = [&](const std::string& text, const std::string& rgb, const Point& p) {
+      CurveLabel c{text, rgb, {}, {}};
+      for (const auto& [r, q] : frac[&p]) c.x.push_back(r), c.y.push_back(q);
+      labels.push_back(std::move(c));
+    };
     for (std::size_t k = 0; k < frictionless.size(); ++k) {
       const Point& p = *frictionless[k];
       const std::string name = dat(f.name + "_mu0_" + std::to_string(k) + ".dat", "r slid_fraction per radial layer; " + plain(p),
@@ -256,20 +262,24 @@ void Report::fig16_slid_fraction() {
                                      for (const auto& [r, q] : frac[&p]) o << r << " " << nan_or(q) << "\n";
                                    });
       files.push_back(name);
-      body += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb 'gray35' t 'μ = 0 (apart)', \\\n     ";
+      items += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb 'gray35' notitle, \\\n     ";
+      curve("μ = 0", "gray35", p);
     }
+    std::vector<double> frictions;  // the friction colours' series
+    for (const Point* p : pts) frictions.push_back(p->mu);
     std::string per, marks, rs_marks;
     const std::string mname = f.name + "_xi.dat";
     for (std::size_t k = 0; k < pts.size(); ++k) {
       const Point& p = *pts[k];
       const auto& v = frac[&p];
+      const std::string rgb = friction_rgb(p.mu, frictions);
       const std::string name = dat(f.name + "_" + std::to_string(k) + ".dat", "r slid_fraction per radial layer; " + plain(p),
                                    [&](std::ostream& o) {
                                      for (const auto& [r, q] : v) o << r << " " << nan_or(q) << "\n";
                                    });
       files.push_back(name);
-      body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:2 w lp pt 7 ps 0.5 lw 2" + series_colour(k) + " t " +
-              gq("μ = " + fmt(p.mu));
+      items += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:2 w lp pt 7 ps 0.5 lw 2 lc rgb '" + rgb + "' notitle";
+      curve("μ = " + fmt(p.mu), rgb, p);
       // xi_mu on the curve: the fraction interpolated between the layers about it
       const double xi = row_num(p, "xi_mu");
       std::string xtext;
@@ -283,29 +293,38 @@ void Report::fig16_slid_fraction() {
           for (const auto& [r, s] : v)
             if (std::isfinite(s) && std::fabs(r - xi) < best) best = std::fabs(r - xi), q = s;
         }
-        marks += nan_or(xi) + " " + nan_or(q) + " " + (row_flag(p, "box_limited") ? "1" : "0") + " " + series_colour_number(k) + "\n";
+        marks += nan_or(xi) + " " + nan_or(q) + " " + (row_flag(p, "box_limited") ? "1" : "0") + " " + rgb_number(rgb) + "\n";
         xtext = "xi_mu = " + fmt(xi) + " d" + (row_flag(p, "box_limited") ? " (box-limited)" : "");
       } else {
         xtext = !std::isfinite(xi) ? "no xi_mu" : xi > 0 ? "spans the domain (xi_mu >= the scan limit " + fmt(xi) + " d)" : "isotropic (xi_mu = 0)";
       }
       const double rs = p.run.R_s.value_or(std::nan(""));
-      if (std::isfinite(rs)) rs_marks += nan_or(rs) + " " + series_colour_number(k) + "\n";
+      if (std::isfinite(rs)) rs_marks += nan_or(rs) + " " + rgb_number(rgb) + "\n";
       per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + xtext + ", R_s " +
              (std::isfinite(rs) ? "= " + fmt(rs) + " d" : std::string("undefined (nothing slid)")) +
              ", " + fmt(double(p.run.slid_contacts), 9) + " slid contacts";
     }
+    // the marks' legend across the top (the curves carry their frictions as labels)
+    std::vector<LegendEntry> legend;
     if (!marks.empty()) {
       dat(mname, "xi_mu, slid fraction there, box_limited, curve colour 0xRRGGBB (points with xi_mu > 0)", [&](std::ostream& o) { o << marks; });
       files.push_back(mname);
-      body += ", \\\n     " + gq(mname) + " u 1:($3 > 0 ? 1/0 : $2):4 w p pt 7 ps 2.2 lc rgb variable notitle, " + gq(mname) +
-              " u 1:($3 > 0 ? $2 : 1/0):4 w p pt 6 ps 2.2 lw 2 lc rgb variable notitle, keyentry w p pt 7 ps 2.2 lc rgb 'black' t "
-              "'ξ_μ', keyentry w p pt 6 ps 2.2 lw 2 lc rgb 'black' t 'ξ_μ box-lim.'";
+      items += ", \\\n     " + gq(mname) + " u 1:($3 > 0 ? 1/0 : $2):4 w p pt 7 ps 2.2 lc rgb variable notitle, " + gq(mname) +
+               " u 1:($3 > 0 ? $2 : 1/0):4 w p pt 6 ps 2.2 lw 2 lc rgb variable notitle";
+      legend.push_back({"pt 7 ps 2.2 lc rgb 'black'", false, "ξ_μ"});
+      legend.push_back({"pt 6 ps 2.2 lw 2 lc rgb 'black'", false, "ξ_μ box-lim."});
     }
     if (!rs_marks.empty()) {  // R_s of each curve along the top (it may lie beyond the scanned layers)
       const std::string rname = dat(f.name + "_R_s.dat", "R_s, curve colour 0xRRGGBB (points where something slid)", [&](std::ostream& o) { o << rs_marks; });
       files.push_back(rname);
-      body += ", \\\n     " + gq(rname) + " u 1:(1.05):2 w p pt 11 ps 1.6 lc rgb variable notitle, keyentry w p pt 11 ps 1.6 lc rgb 'black' t 'R_s'";
+      items += ", \\\n     " + gq(rname) + " u 1:(1.05):2 w p pt 11 ps 1.6 lc rgb variable notitle";
+      legend.push_back({"pt 11 ps 1.6 lc rgb 'black'", false, "R_s"});
     }
+    const int width = 760, height = 760;
+    const double em = font_px(width, Print::single_column);
+    double legend_px = 0;
+    if (!legend.empty()) body += legend_across_top(legend, width, height, em, &legend_px);
+    body += curve_labels(labels, {width, height, em, -0.04, 1.1, legend_px}) + "plot " + items + "\n";
     const double w = setting(*pts[0], "shell_width");
     std::string others;
     for (const Point* p : without)
@@ -314,7 +333,7 @@ void Report::fig16_slid_fraction() {
                 "radial layers of " + fmt(w) + " d about the source, against their distance r, at F_app = " + fmt(Fs) +
                 " (the F_app with the most points that have a slid fraction: " + std::to_string(pts.size()) +
                 (tie ? ", a tie broken by the most points with a finite xi_mu, " + std::to_string(most_finite) + ", then the larger F_app" : "") +
-                "), one curve per friction; large circles mark xi_mu on each curve where it is finite (> 0 and not spanning the domain; "
+                "), one curve per friction, labelled with it at its right end; large circles mark xi_mu on each curve where it is finite (> 0 and not spanning the domain; "
                 "open: box-limited); triangles along the top: each curve's R_s. " + per + "." +
                 (frictionless.empty() ? std::string("")
                                       : " mu = 0 is drawn apart (grey dash-dotted): without friction every contact is free to slide, so its "
@@ -322,7 +341,7 @@ void Report::fig16_slid_fraction() {
                 (r_min > 0 ? " Shaded: r < r_min = " + fmt(r_min) + " d, the source and the layers next to it, which the analysis leaves out." : "") +
                 (others.empty() ? "" : " Not drawn at this F_app, no slid fraction in shells.csv (analysed before the sliding record): " +
                                            others + ".");
-    render(f, 760, 760, Print::single_column, body);
+    render(f, width, height, Print::single_column, body);
     use(f, files);
   }
 }
@@ -409,13 +428,15 @@ void Report::fig21_radial_load() {
     return missing(f, "no point at the largest F_app has analysis/radial_force.csv (analysed by an older greenpack, or by greenpack "
                       "analyze without the run's contact lists)");
   std::vector<std::string> files;
-  std::string body = "set xlabel 'R (d)'\nset ylabel 'F_{rad} R / (4 F_{app} P(R)) (d)'\n" + std::string(key_above) + "set xzeroaxis lt 0\nplot ";
-  std::string marks, per;
+  std::string body = "set xlabel 'R (d)'\nset ylabel 'F_{rad} R / (4 F_{app} P(R)) (d)'\nunset key\nset xzeroaxis lt 0\nset autoscale xfix\n";
+  std::string items, marks, per;
+  std::vector<CurveLabel> labels;
+  double lo = 0, hi = 0;  // the drawn values' range (the axis at zero inside it)
   std::vector<double> frictions;  // the friction colours' series (mu = 0 is black)
   for (const Point* p : pick) frictions.push_back(p->mu);
   for (std::size_t k = 0; k < pick.size(); ++k) {
     const Point& p = *pick[k];
-    const std::string colour = friction_colour(p.mu, frictions);
+    const std::string rgb = friction_rgb(p.mu, frictions), colour = " lc rgb '" + rgb + "'";
     const CsvTable t = read_csv((p.dir / "analysis" / "radial_force.csv").string());
     const double F = p.row.apparent_force;
     const bool corrected = std::find(t.names.begin(), t.names.end(), "F_rad_R_over_periodic_factor") != t.names.end();
@@ -425,8 +446,15 @@ void Report::fig21_radial_load() {
                                    for (std::size_t i = 0; i < t.rows(); ++i) o << t["R"][i] << " " << nan_or(t["F_rad"][i]) << " " << nan_or(y[i] / (4 * F)) << "\n";
                                  });
     files.push_back(name);
-    body += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:3 w l lw 2" + colour + " t " + gq("μ = " + fmt(p.mu));
-    if (std::isfinite(p.row.R_s) && p.mu > 0)
+    items += std::string(k ? ", \\\n     " : "") + gq(name) + " u 1:3 w l lw 2" + colour + " notitle";
+    CurveLabel c{"μ = " + fmt(p.mu), rgb, t["R"], {}};
+    for (double v : y) c.y.push_back(v / (4 * F));
+    for (double v : c.y)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    labels.push_back(std::move(c));
+    // R_s as a tick, where it lies on the axis (the axis ends at the scan limit: arrows are not clipped)
+    const double r_end = t["R"].empty() ? std::nan("") : *std::max_element(t["R"].begin(), t["R"].end());
+    if (std::isfinite(p.row.R_s) && p.mu > 0 && p.row.R_s <= r_end)
       marks += "set arrow from " + fmt(p.row.R_s, 6) + ", graph 0 to " + fmt(p.row.R_s, 6) + ", graph 0.12 nohead lw 2" + colour + "\n";
     // the far value: F_rad R / 4 F_app at the largest and the smallest R past R_s (or r_min)
     double near = std::nan(""), far = std::nan("");
@@ -439,13 +467,15 @@ void Report::fig21_radial_load() {
     per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + fmt(near) + " d at R = " + fmt(from) + " d, " + fmt(far) +
            " d at the scan limit";
   }
-  body = marks + body;
+  const int width = 760, height = 640;
+  const double pad = 0.05 * (hi > lo ? hi - lo : 1);
+  body += marks + curve_labels(labels, {width, height, font_px(width, Print::single_column), lo - pad, hi + pad, 0}) + "plot " + items + "\n";
   f.caption = "F_rad(R), the radial force the contacts crossing the sphere of radius R about the source carry (f . r_hat on the outer "
               "particle, final minus initial state; analysis/radial_force.csv), times R over 4 F_app and over the periodic box's factor "
-              "P(R) = 1 + 2 pi R^3 / (3 L^3), F_app = " + fmt(fmax()) + ", from R_c to the scan limit. A centre of dilatation in this "
+              "P(R) = 1 + 2 pi R^3 / (3 L^3), F_app = " + fmt(fmax()) + ", from R_c to the scan limit, each curve labelled with its friction at its right end. A centre of dilatation in this "
               "box carries F_rad = 4 F_hemi ~ P(R)/R: a flat line, at about R_c + 2 d (where F_rad = 4 F_app). A load carried undiminished (F_rad constant, as through a point force's hemisphere) rises as R. "
-              "Ticks at the bottom: each point's R_s. " + per + ".";
-  render(f, 760, 640, Print::single_column, body);
+              "Ticks at the bottom: each point's R_s (none where it lies beyond the scan limit). " + per + ".";
+  render(f, width, height, Print::single_column, body);
   use(f, files);
 }
 

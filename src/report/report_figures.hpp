@@ -82,13 +82,15 @@ inline constexpr const char* series_colours[] = {"#0072b2", "#d55e00", "#009e73"
                                                  "#000000", "#44aa99", "#332288", "#999933", "#aa4499", "#117733", "#999999"};
 inline constexpr std::size_t n_series_colours = sizeof series_colours / sizeof series_colours[0];
 inline std::string series_colour(std::size_t k) { return std::string(" lc rgb '") + series_colours[k % n_series_colours] + "'"; }
-// the same colour as an integer 0xRRGGBB, for `lc rgb variable` columns
-inline std::string series_colour_number(std::size_t k) { return std::to_string(std::stol(series_colours[k % n_series_colours] + 1, nullptr, 16)); }
 
 // A friction series' colour: sequential in log mu and in rank among FRICTIONS (viridis, its light yellow
 // end left out so every curve stays visible on white), mu = 0 black; distinct frictions get
-// distinct colours, and the order of the colours is the order of the frictions.
-std::string friction_colour(double mu, const std::vector<double>& frictions);
+// distinct colours, and the order of the colours is the order of the frictions. friction_rgb is the
+// colour itself ("#rrggbb"), for labels (`tc rgb`) and `lc rgb variable` columns.
+std::string friction_rgb(double mu, const std::vector<double>& frictions);
+inline std::string friction_colour(double mu, const std::vector<double>& frictions) { return " lc rgb '" + friction_rgb(mu, frictions) + "'"; }
+// "#rrggbb" as the integer 0xRRGGBB of an `lc rgb variable` column
+inline std::string rgb_number(const std::string& rgb) { return std::to_string(std::stol(rgb.substr(1), nullptr, 16)); }
 
 inline bool is_number(const json& o, const char* k) { return o.is_object() && o.contains(k) && o[k].is_number(); }
 
@@ -137,6 +139,38 @@ struct LegendEntry {
 };
 // BELOW, when given, receives the px from the figure's top to below the legend's last row.
 std::string legend_across_top(const std::vector<LegendEntry>& entries, int width_px, int height_px, double font_px, double* below = nullptr);
+// The characters a gnuplot enhanced text shows (markup left out, a UTF-8 character counted once),
+// for the width it takes: about half a font size each.
+double visible_chars(const std::string& text);
+
+// Labels on the curves of one plot, in place of a key, so that a reader finds each curve's friction
+// (or F_app) on the curve and need not match colours against a key: each curve's text in its own
+// colour just right of the frame, level with the curve's last finite point and joined to it by a
+// dotted leader in the same colour (dotted: where a curve ends short of the frame's edge, the leader
+// must not read as more of the curve). The labels keep the order of the curves' ends (a crowd of
+// converging ends: the order where its curves come apart) and, where two would come closer than a
+// line of their text, are moved apart by as little as they can (spread_apart). The commands fix the
+// frame (its top, bottom and right margins, the room for the labels, and the y range), since the
+// labels' spacing is measured in it.
+struct CurveLabel {
+  std::string text;          // gnuplot enhanced text, e.g. "μ = 0.002"
+  std::string rgb;           // its curve's colour, "#rrggbb" or a gnuplot colour name
+  std::vector<double> x, y;  // the curve as drawn, in the plot's units (NaN: not drawn there); no finite point: no label
+};
+struct LabelFrame {
+  int width = 0, height = 0;  // the figure (px)
+  double font_px = 0;         // the terminal's 9 pt font (Report::font_px)
+  double ylo = 0, yhi = 1;    // the linear y range, which the commands set
+  double top_px = 0;          // px above the frame kept free (a legend across the top, legend_across_top's BELOW)
+};
+inline constexpr double curve_label_pt = 8;  // the labels' font (pt at print size; the key's is 9)
+inline constexpr int curve_label_tag = 200;  // the labels' and leaders' tags (legend_across_top uses 100 on)
+std::string curve_labels(const std::vector<CurveLabel>& curves, const LabelFrame& frame);
+// Positions for label centres wanted at Y (ascending), at least GAP apart in that order and within
+// [LO, HI] where they fit (centred on the middle where they do not), the sum of the squared moves
+// the least: the order-keeping (isotonic) fit of y_i - i GAP, clamped, plus i GAP.
+std::vector<double> spread_apart(const std::vector<double>& y, double gap, double lo, double hi);
+
 // The fits of one panel (text, colour) as labels in its top right corner, where the falling data
 // leave room; a panel's plot is followed by `unset label`.
 std::string fit_labels(const std::vector<std::pair<std::string, std::string>>& fits);
