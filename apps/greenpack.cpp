@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "greenpack_version.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "pipeline/analysis_step.hpp"
 #include "pipeline/cg_step.hpp"
 #include "pipeline/commands.hpp"

@@ -1,4 +1,4 @@
-// Engine benchmark on the input of DESIGN.md section 11 (bench/lammps/fcc_swollen.in):
+// Engine benchmark on the input of docs/validation.md, "Engine benchmark" (bench/lammps/fcc_swollen.in):
 // FCC n x n x n cells at phi = 0.742, particles within 3 d of the box centre
 // swollen to diameter 1.02, `steps` steps of gran/hooke/history + nve/sphere.
 // Prints one line: threads, N, steps, seconds, atom-steps/s, bytes moved per atom-step (modelled);

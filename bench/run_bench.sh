@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make bench`: greenpack against LAMMPS, side by side on the same input
-# (bench/lammps/fcc_swollen.in; DESIGN.md section 11), on 1 and 2 cores.
+# (bench/lammps/fcc_swollen.in; docs/validation.md, "Engine benchmark"), on 1 and 2 cores.
 # Prints a table of atom-steps/s, ratios and peak memory per particle.
 # Environment: CELLS (default 40 -> N = 256000), STEPS (200), MU (0.05).
 set -euo pipefail

@@ -53,8 +53,8 @@ add_library(greenpack
   report/fig_collapse.cpp
   report/escape.cpp
   perturb/swelling.cpp
-  io/config.cpp
-  io/config_schema.cpp
+  config/config.cpp
+  config/config_schema.cpp
   io/checkpoint.cpp
   io/lammps.cpp
   io/lammps_deck.cpp
@@ -69,8 +69,8 @@ add_library(greenpack
   io/work_lock.cpp
   io/input_file.cpp
   io/thermo_log.cpp
-  io/run_record.cpp
-  io/summary_record.cpp
+  records/run_record.cpp
+  records/summary_record.cpp
   pipeline/setup.cpp
   pipeline/cg_step.cpp
   pipeline/analysis_step.cpp

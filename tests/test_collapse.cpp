@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "io/summary_record.hpp"
+#include "records/summary_record.hpp"
 #include "sweep/collapse.hpp"
 
 using namespace greenpack;

@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "helpers.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "pipeline/setup.hpp"
 
 using namespace greenpack;

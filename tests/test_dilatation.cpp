@@ -1,4 +1,4 @@
-// The parameter-free dilatation reference (DESIGN.md section 6; issue 10
+// The parameter-free dilatation reference (docs/definitions.md, "Dilatation reference"; issue 10
 // item 3): the FFT field against its closed form far from the source, its
 // trace and cubic symmetry, the strength from F_hemi(R) R, and a no-slip
 // greenpack run against it.

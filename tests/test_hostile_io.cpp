@@ -24,7 +24,7 @@
 #include "helpers.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/contacts_file.hpp"
 #include "io/csv.hpp"
 #include "io/field_file.hpp"

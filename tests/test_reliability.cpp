@@ -15,7 +15,7 @@
 #include "core/process.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "sweep/grid.hpp"
 
 namespace greenpack {

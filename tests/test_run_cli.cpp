@@ -8,7 +8,7 @@
 #include "io/csv.hpp"
 #include "io/checkpoint.hpp"
 #include "io/lammps.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "pipeline/setup.hpp"
 
 using namespace greenpack;

@@ -11,8 +11,8 @@
 #include "core/error.hpp"
 #include "helpers.hpp"
 #include "io/json_file.hpp"
-#include "io/run_record.hpp"
-#include "io/summary_record.hpp"
+#include "records/run_record.hpp"
+#include "records/summary_record.hpp"
 
 using namespace greenpack;
 

@@ -1,4 +1,4 @@
-// The sliding record (DESIGN.md section 6, "Sliding and opening"): the
+// The sliding record (docs/definitions.md, "Slid" and "Opened and closed contacts"): the
 // engine's per-contact `slid` flag (set at the Coulomb limit, carried through
 // list rebuilds, cleared when the contact opens), bit-identical for any thread
 // count and across checkpoint/restart; the record of a run (slid, opened and

@@ -20,7 +20,7 @@
 #include "packing/disorder.hpp"
 #include "sweep/guess.hpp"
 #include "sweep/power_law.hpp"
-#include "io/run_record.hpp"
+#include "records/run_record.hpp"
 #include "sweep/summary.hpp"
 
 using namespace greenpack;

@@ -1,4 +1,4 @@
-// Symmetry-reduced runs (DESIGN.md section 13): the group, orbits and
+// Symmetry-reduced runs (docs/definitions.md, "Symmetry-reduced runs"): the group, orbits and
 // stabilisers, the symmetry check, and the wedge against the full box.
 #include <algorithm>
 #include <cmath>

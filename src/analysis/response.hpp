@@ -1,5 +1,5 @@
 #pragma once
-// Analysis of one response field (DESIGN.md section 6): pure functions from
+// Analysis of one response field (docs/definitions.md, "Analysis origin and axes" onward): pure functions from
 // the sigma_zz field on the periodic grid, the source centre c0, the source
 // radius R_c and F_app to profiles, maps, the angular scan and the scalars
 // theta_mu, xi_mu, Delta / Delta_B and the Boussinesq and

@@ -1,5 +1,5 @@
 #pragma once
-// The FFT method (DESIGN.md section 5). The field is the Gaussian phi
+// The FFT method (docs/definitions.md, "Coarse-grained stress"). The field is the Gaussian phi
 // convolved with line sources of density F (x) r_ij along every branch, so:
 //  1. sample each branch at Gauss-Legendre points (cg.line_points) and deposit
 //     those point sources on the grid with a centred B-spline of order p

@@ -1,5 +1,5 @@
 #pragma once
-// Goldhirsch coarse graining with a Gaussian of width w (DESIGN.md section 5):
+// Goldhirsch coarse graining with a Gaussian of width w (docs/definitions.md, "Coarse-grained stress"):
 //   sigma_ab(r) = sum over contacts of F_a r_b  Int_0^1 phi(r - r_i + s r_ij) ds,
 //   phi(R) = exp(-|R|^2/w^2) / (pi^{3/2} w^3),
 // with F the force on i from j and r_ij = r_i - r_j (each contact once: the

@@ -1,5 +1,5 @@
 #pragma once
-// A deposit grid filled from its irreducible wedge (DESIGN.md section 13).
+// A deposit grid filled from its irreducible wedge (docs/definitions.md, "Symmetry-reduced runs").
 // When the contacts are symmetric under a point group G about c0 (a
 // symmetry-reduced run), so is the deposited field:
 //   sigma(g x) = R_g sigma(x) R_g^T,  i.e.  sigma'_ab = s_a s_b sigma_{p(a) p(b)}

@@ -1,6 +1,6 @@
 #pragma once
 // Point symmetry of a packing about a lattice site c0, composed with the
-// periodic shifts of the box (DESIGN.md section 13): the group, the
+// periodic shifts of the box (docs/definitions.md, "Symmetry-reduced runs"): the group, the
 // irreducible wedge, orbits, stabilisers and the check that a setup is
 // symmetric. A group element g is a signed permutation of the axes acting on
 // u = x - c0: (g u)_a = sign[a] u[perm[a]]; polar vectors (positions,

@@ -47,7 +47,7 @@ inline double phase_clock(bool profile) {
 class System {
  public:
   System(Particles particles, Box box, EngineParams params);
-  // A symmetry-reduced run (DESIGN.md section 13): `owned` are the orbit
+  // A symmetry-reduced run (docs/definitions.md, "Symmetry-reduced runs"): `owned` are the orbit
   // representatives (ids 0..R-1, in the order of the spec's per-particle
   // lists); image particles are generated from them after the owned ones and
   // refreshed every step. Pairs with an image act on the owned particle only.

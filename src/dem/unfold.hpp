@@ -1,5 +1,5 @@
 #pragma once
-// The full-box state of a symmetry-reduced run (DESIGN.md section 13): the
+// The full-box state of a symmetry-reduced run (docs/definitions.md, "Symmetry-reduced runs"): the
 // union of the images of the wedge under the group, boundary duplicates
 // removed. What every stage after the engine consumes.
 #include <functional>

@@ -1,6 +1,6 @@
 #pragma once
 // The perfect lattice's wedge about a site, generated without listing the full box: the
-// orbit representatives are the sites in the closed wedge (DESIGN.md section 13), and every
+// orbit representatives are the sites in the closed wedge (docs/definitions.md, "Symmetry-reduced runs"), and every
 // image's id follows from its position. What make_wedge_setup finds on make_fcc's particles,
 // to the bit, in the memory of the wedge.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// F_app, measured (DESIGN.md section 4): with the contact forces of the final
+// F_app, measured (docs/definitions.md, "F_app"): with the contact forces of the final
 // state minus those of the initial state,
 //   F_hemi(R) = sum of f_z over contacts crossing the sphere of radius R about
 //               c0 whose outer particle lies in the lower half (z > z0), force

@@ -1,6 +1,6 @@
 #pragma once
-// The sliding record of one perturbation (DESIGN.md section 6, "Sliding and
-// opening"): from the contact lists of the initial (unperturbed) and final
+// The sliding record of one perturbation (docs/definitions.md, "Slid", "Opened and
+// closed contacts"): from the contact lists of the initial (unperturbed) and final
 // states, which contacts slid, opened or newly closed, and where the slid
 // ones lie about the source centre c0.
 //

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/response.hpp"
-#include "io/config.hpp"
-#include "io/run_record.hpp"
+#include "config/config.hpp"
+#include "records/run_record.hpp"
 #include "perturb/sliding_record.hpp"
 
 namespace greenpack {
@@ -21,7 +21,7 @@ AnalysisParams analysis_settings(const Config& cfg);
 // of analysis.shell_width to scan. SOURCE names where R_c comes from, for the message.
 void check_room_to_scan(double r_c, double box_length, const AnalysisParams& p, const std::string& source);
 
-// The dilatation reference's inputs (DESIGN.md section 6) from a run's record:
+// The dilatation reference's inputs (docs/definitions.md, "Dilatation reference", "G of the lattice", "Strength A") from a run's record:
 // the Gaussian width, G of its FCC lattice (G = 2 kn / a, a = box_length /
 // packing.cells; only for kt = kn, the isotropic case), A from the swelling
 // alone, and the F_hemi(R), F_rad(R) samples of the F_app window.

@@ -16,7 +16,7 @@
 #include "greenpack_version.hpp"
 #include "io/contacts_file.hpp"
 #include "io/json_file.hpp"
-#include "io/run_record.hpp"
+#include "records/run_record.hpp"
 #include "io/staged_directory.hpp"
 #include "io/lammps.hpp"
 #include "dem/symmetry.hpp"

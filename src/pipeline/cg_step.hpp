@@ -9,7 +9,7 @@
 
 #include "cg/direct.hpp"
 #include "cg/fft_stress.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/field_file.hpp"
 
 namespace greenpack {

@@ -9,7 +9,7 @@
 #include "core/error.hpp"
 #include "dem/contact_law.hpp"
 #include "greenpack_version.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "perturb/lammps_relaxation.hpp"
 #include "pipeline/setup.hpp"
 

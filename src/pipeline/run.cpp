@@ -20,11 +20,11 @@
 #include "core/memory.hpp"
 #include "core/progress.hpp"
 #include "greenpack_version.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/contacts_file.hpp"
 #include "io/csv.hpp"
 #include "io/json_file.hpp"
-#include "io/run_record.hpp"
+#include "records/run_record.hpp"
 #include "io/staged_directory.hpp"
 #include "io/vtk.hpp"
 #include "perturb/lammps_relaxation.hpp"
@@ -268,7 +268,7 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   } else {
     rec.engine = {{"name", "native"}};
   }
-  rec.relaxations = int(r.calibration.size());  // full relaxations of the swollen state (DESIGN.md section 12)
+  rec.relaxations = int(r.calibration.size());  // full relaxations of the swollen state (docs/definitions.md, "Calibration")
   // the first iterate: perturbation.swelling_guess (a sweep's estimate) or perturbation.swelling
   rec.swelling_guess = r.calibration.empty() ? r.swelling : r.calibration.front().swelling;
   rec.swelling_guess_source = settings.swelling_guessed ? "perturbation.swelling_guess" : "perturbation.swelling";

@@ -3,7 +3,7 @@
 #include <optional>
 
 #include "dem/system.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "packing/fcc.hpp"
 #include "perturb/protocol.hpp"
 #include "pipeline/analysis_step.hpp"
@@ -13,7 +13,7 @@ namespace greenpack {
 
 EngineParams engine_params(const Config& c);
 // The effective mass of the reference pair the damping keys refer to: two
-// unit-diameter particles of contact.density, meff = m/2 (DESIGN.md section 1).
+// unit-diameter particles of contact.density, meff = m/2 (docs/definitions.md, "Units").
 double reference_pair_mass(const Config& c);
 // The protocol's parameters of `greenpack run` (engine.* aside).
 ProtocolParams protocol_params(const Config& c);

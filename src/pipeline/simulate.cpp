@@ -18,7 +18,7 @@
 #include "dem/relaxation.hpp"
 #include "greenpack_version.hpp"
 #include "io/checkpoint.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/json_file.hpp"
 #include "io/vtk.hpp"
 #include "perturb/swelling.hpp"

@@ -193,7 +193,7 @@ void warn_if_lammps_oversubscribes(const Config& cfg, int jobs, int local_ranks,
                  (long long)(long(jobs) * cfg.engine.ranks * local_ranks), cores);
 }
 
-// A point's first swelling iterate (DESIGN.md section 12): from the finished, calibrated points
+// A point's first swelling iterate (docs/definitions.md, "Calibration"): from the finished, calibrated points
 // of its friction below it in F_app that USABLE allows; 0 when there are none.
 double first_swelling_guess(const SweepPoint& point, const std::vector<SweepPoint>& all, const std::vector<bool>& usable,
                             const fs::path& root) {
@@ -217,7 +217,7 @@ std::size_t run_points(const std::vector<SweepPoint>& todo, const std::vector<Ch
   const auto t0 = clock::now();
   const std::vector<SweepPoint>& all = plan.all;
   // a point's first swelling iterate, when it starts: from the finished points of its friction
-  // below it in F_app (calibrated ones of this configuration: the point hash), DESIGN.md section 12.
+  // below it in F_app (calibrated ones of this configuration: the point hash), docs/definitions.md, "Calibration".
   // A point starts only once every point below it of its friction that this rank runs has ended,
   // so its guess -- and its result -- never depends on timing, --jobs or an interruption; under
   // mpirun only points finished before the sweep started or run by this rank count.

@@ -5,7 +5,7 @@
 // whose points are not in the sweep say so instead of failing.
 #include <string>
 
-#include "io/summary_record.hpp"
+#include "records/summary_record.hpp"
 
 namespace greenpack {
 

@@ -20,8 +20,8 @@
 
 #include "core/box.hpp"
 #include "io/csv.hpp"
-#include "io/run_record.hpp"
-#include "io/summary_record.hpp"
+#include "records/run_record.hpp"
+#include "records/summary_record.hpp"
 #include "report/escape.hpp"
 #include "report/report.hpp"
 #include "sweep/power_law.hpp"

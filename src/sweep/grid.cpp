@@ -7,7 +7,7 @@
 
 #include "core/decimal.hpp"
 #include "core/error.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 namespace greenpack {
 

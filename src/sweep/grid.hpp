@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/run_record.hpp"
+#include "records/run_record.hpp"
 
 namespace greenpack {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Power laws of the sweep (DESIGN.md section 7), by least squares in log-log:
+// Power laws of the sweep (docs/definitions.md, "Power-law fits"), by least squares in log-log:
 //   y = C x^-a           (per F_app series: xi_mu or theta_mu against mu)
 //   y = C F^g mu^-a      (jointly over all series)
 // with the usual standard errors of the coefficients (residual variance
@@ -29,7 +29,7 @@ struct PowerLaw {
 PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& y);
 PowerLaw fit_joint_power_law(const std::vector<double>& mu, const std::vector<double>& force, const std::vector<double>& y);
 
-// What a friction series must offer before its power law is reported (DESIGN.md section 7).
+// What a friction series must offer before its power law is reported (docs/definitions.md, "Power-law fits").
 struct FitRules {
   int min_points = 4;          // at least this many usable points
   double min_mu_ratio = 3;     // spanning at least this ratio mu_hi / mu_lo

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "io/run_record.hpp"
-#include "io/summary_record.hpp"
+#include "records/run_record.hpp"
+#include "records/summary_record.hpp"
 
 namespace greenpack {
 

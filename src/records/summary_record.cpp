@@ -1,4 +1,4 @@
-#include "io/summary_record.hpp"
+#include "records/summary_record.hpp"
 
 #include <cmath>
 #include <filesystem>

@@ -1,4 +1,4 @@
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 #include <toml++/toml.h>
 
@@ -14,7 +14,7 @@
 #include "core/decimal.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
-#include "io/config_schema.hpp"
+#include "config/config_schema.hpp"
 
 namespace greenpack {
 

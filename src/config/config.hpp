@@ -1,6 +1,6 @@
 #pragma once
 // Configuration: dotted TOML keys (the same in files and in --set), each with
-// a type, a default (DESIGN.md section 1) and an allowed range. Unknown keys,
+// a type, a default (docs/definitions.md, "Units") and an allowed range. Unknown keys,
 // wrong types and out-of-range values are errors naming the key and what is allowed.
 #include <cstdint>
 #include <functional>
@@ -30,7 +30,7 @@ struct Config {
     std::string protocol = "lattice";  // "lattice" (placed at phi) or "compress"
     double phi_start = 0.70;           // compression start
     std::int64_t compression_stages = 10;
-    std::string symmetry = "auto";     // auto, full, cubic, octant (DESIGN.md section 13)
+    std::string symmetry = "auto";     // auto, full, cubic, octant (docs/definitions.md, "Symmetry-reduced runs")
   } packing;
   struct {
     std::string law = "hooke";  // the contact law: hooke or hertz (dem/contact_law.hpp)

@@ -1,12 +1,12 @@
 #pragma once
-// Internal to io/config.cpp and io/config_schema.cpp: the table of configuration keys, each
+// Internal to config/config.cpp and config/config_schema.cpp: the table of configuration keys, each
 // bound to its field of a Config, with its allowed range or choices and its help text. One
 // table serves loading, checking, --help, --print-config and the echo in run.json.
 #include <string>
 #include <variant>
 #include <vector>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 namespace greenpack::config_schema {
 

@@ -1,4 +1,4 @@
-#include "io/config_schema.hpp"
+#include "config/config_schema.hpp"
 
 #include <limits>
 

@@ -1,4 +1,4 @@
-#include "io/run_record.hpp"
+#include "records/run_record.hpp"
 
 #include <cmath>
 #include <filesystem>
