@@ -23,6 +23,7 @@ add_executable(greenpack_tests
   test_sliding.cpp
   test_reliability.cpp
   test_dilatation.cpp
+  test_point_force.cpp
   test_symmetry.cpp
   test_run_record.cpp
 )
@@ -40,7 +41,8 @@ string(CONCAT GP_TESTS_E2E "RunCli.*:CgCli.*:Cli.*:Sweep.*:AnalysisRuns.*:Report
     ":Symmetry.RunRecordsTheSymmetry*:Symmetry.RunOnTheWedge*:Sliding.RunDirectoryHoldsTheRecord"
     ":Sliding.SimulateReportsTheRecord*:Dilatation.NoSlipRunMatchesTheReference:Analysis.BadParametersNameTheKey"
     ":HostileIo.NpyInCAndFortranOrder*:HostileIo.HostileSweepPath*:HostileIo.SummaryAndReport*"
-    ":HostileIo.TwoHundredRandomCorruptions*:HostileIo.CorruptPackingCache*:HostileTable.*")
+    ":HostileIo.TwoHundredRandomCorruptions*:HostileIo.CorruptPackingCache*:HostileTable.*"
+    ":PointForce.NoSlip*:PointForce.Inputs*")
 foreach(label lammps chromium e2e unit)
   if(label STREQUAL "unit")
     set(filter "*-${GP_TESTS_LAMMPS}:${GP_TESTS_CHROMIUM}:${GP_TESTS_E2E}")

@@ -101,11 +101,14 @@ std::vector<double> octant_reference(const CgGrid& grid, double w, double amp, S
 
 }  // namespace
 
-std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, double G, double A, StressComponent c,
-                                         int threads, const FieldLayout& layout) {
+namespace {
+
+// A periodic zero-mean field on the whole grid from its Fourier coefficients: SPECTRAL(k, k2, g)
+// gives the coefficient with the Gaussian's factor g, before the source's phase, real or (IMAGINARY)
+// i times the value returned; the mean and the Nyquist modes are left out. One inverse FFT.
+template <bool Imaginary, class Spectral>
+std::vector<double> periodic_field(const CgGrid& grid, Vec3 c0, double w, int threads, const char* what, Spectral spectral) {
   const int n = grid.n;
-  if (n < 2) throw Error("dilatation reference: the grid needs at least 2 points per side");
-  if (layout.octant) return octant_reference(grid, w, 8 * pi * G * A / (grid.length * grid.length * grid.length), c);
   const int nt = threads > 0 ? threads : omp_get_max_threads();
   const int nc = n / 2 + 1;  // complex points along x
   const std::size_t row = 2 * std::size_t(nc);  // padded real row
@@ -115,14 +118,9 @@ std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, 
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     plan = fftw_plan_dft_c2r_3d(n, n, n, ac, a.data(), FFTW_ESTIMATE);
-    if (!plan) throw Error("FFTW could not plan the dilatation reference transform");
+    if (!plan) throw Error(std::string("FFTW could not plan the ") + what + " transform");
   }
-  const double L = grid.length, V = L * L * L;
-  const double amp = 8 * pi * G * A / V;
-  // the component's tensor indices
-  static const int ia[6] = {0, 1, 2, 0, 1, 0}, ib[6] = {0, 1, 2, 1, 2, 2};
-  const int ci = ia[int(c)], cj = ib[int(c)];
-  const bool diag = ci == cj;
+  const double L = grid.length;
   const bool even = n % 2 == 0;
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (int z = 0; z < n; ++z) {
@@ -139,11 +137,15 @@ std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, 
         }
         const double k[3] = {2 * pi * mx / L, 2 * pi * my / L, 2 * pi * mz / L};
         const double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
-        const double t = (diag ? 1.0 : 0.0) - k[ci] * k[cj] / k2;
-        const double f = amp * std::exp(-k2 * w * w / 4) * t;
+        const double f = spectral(k, k2, std::exp(-k2 * w * w / 4));
         const double ph = -(k[0] * c0.x + k[1] * c0.y + k[2] * c0.z);
-        v[x][0] = f * std::cos(ph);
-        v[x][1] = f * std::sin(ph);
+        if constexpr (Imaginary) {  // i f e^{i ph}
+          v[x][0] = -(f * std::sin(ph));
+          v[x][1] = f * std::cos(ph);
+        } else {
+          v[x][0] = f * std::cos(ph);
+          v[x][1] = f * std::sin(ph);
+        }
       }
     }
   }
@@ -157,6 +159,35 @@ std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, 
     std::memmove(a.data() + r * n, a.data() + r * row, sizeof(double) * std::size_t(n));
   a.resize(grid.points());
   return a;
+}
+
+// the component's tensor indices
+constexpr int tensor_i[6] = {0, 1, 2, 0, 1, 0}, tensor_j[6] = {0, 1, 2, 1, 2, 2};
+
+}  // namespace
+
+std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double w, double G, double A, StressComponent c,
+                                         int threads, const FieldLayout& layout) {
+  if (grid.n < 2) throw Error("dilatation reference: the grid needs at least 2 points per side");
+  const double L = grid.length, V = L * L * L;
+  if (layout.octant) return octant_reference(grid, w, 8 * pi * G * A / V, c);
+  const double amp = 8 * pi * G * A / V;
+  const int ci = tensor_i[int(c)], cj = tensor_j[int(c)];
+  const double diag = ci == cj ? 1.0 : 0.0;
+  return periodic_field<false>(grid, c0, w, threads, "dilatation reference", [&](const double* k, double k2, double g) {
+    return amp * g * (diag - k[ci] * k[cj] / k2);  // (amp g) t: the order the reference always had
+  });
+}
+
+std::vector<double> point_force_reference(const CgGrid& grid, Vec3 c0, double w, double force, StressComponent c, int threads) {
+  if (grid.n < 2) throw Error("point-force reference: the grid needs at least 2 points per side");
+  const double V = grid.length * grid.length * grid.length;
+  const int ci = tensor_i[int(c)], cj = tensor_j[int(c)];
+  // sigma^cp_ij(k) = -i (F/V) (k_i delta_jz + k_j delta_iz - k_i k_j k_z / k^2) / k^2
+  return periodic_field<true>(grid, c0, w, threads, "point-force reference", [&](const double* k, double k2, double g) {
+    const double t = (k[ci] * (cj == 2) + k[cj] * (ci == 2) - k[ci] * k[cj] * k[2] / k2) / k2;
+    return -(force / V) * g * t;
+  });
 }
 
 ShellComparison compare_by_shell(const FieldView& m, const FieldView& ref, Vec3 c0, const std::vector<double>& centres, double sw,
@@ -267,18 +298,22 @@ DilatationResult analyze_dilatation(const AnalysisInput& in, const AnalysisResul
   double fac = 0;
   for (double R : out.radius) fac += hemisphere_periodic_factor(R, in.grid.length);
   out.periodic_factor = fac / double(m);
-  if (!(in.shear_modulus > 0) || !(in.width > 0)) {
+  const bool point = in.point_force > 0;
+  if (!(point || in.shear_modulus > 0) || !(in.width > 0)) {
     if (out.note.empty()) out.note = "no shear modulus or Gaussian width given";
     return out;
   }
-  out.strength = strength_from_hemisphere(out.radius, out.hemisphere_force, in.shear_modulus, in.grid.length);
   std::vector<double> centres;
   for (const auto& s : res.shells)
     if (s.valid) centres.push_back(s.r);
   // on the measured field's layout (an octant's reference is 1/8 of the whole grid's)
   const FieldLayout& layout = in.sigma_zz.layout();
-  const std::vector<double> ref = dilatation_reference(in.grid, in.origin, in.width, in.shear_modulus, out.strength,
-                                                       StressComponent::zz, p.threads, layout);
+  if (point && layout.octant) throw Error("the point-force reference is made on the whole grid: a point force runs on the full box");
+  if (!point) out.strength = strength_from_hemisphere(out.radius, out.hemisphere_force, in.shear_modulus, in.grid.length);
+  const std::vector<double> ref =
+      point ? point_force_reference(in.grid, in.origin, in.width, in.point_force, StressComponent::zz, p.threads)
+            : dilatation_reference(in.grid, in.origin, in.width, in.shear_modulus, out.strength, StressComponent::zz, p.threads,
+                                   layout);
   const FieldView ref_view(in.grid, ref.data(), layout, StressComponent::zz);
   out.shells = compare_by_shell(in.sigma_zz, ref_view, in.origin, centres, p.shell_width, p.threads);
   {  // its profile at the deepest layer, averaged as the layers are; the reference has zero mean,

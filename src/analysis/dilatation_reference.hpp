@@ -50,6 +50,15 @@ std::vector<double> dilatation_reference(const CgGrid& grid, Vec3 c0, double wid
                                          double strength, StressComponent c = StressComponent::zz, int threads = 0,
                                          const FieldLayout& layout = {});
 
+// The periodic point-force (Kelvin) reference: component C of sigma^cp (zero mean) of a force F
+// along +z at C0, balanced by a uniform body force, in the isotropic continuum with lambda = 0
+// (nu = 0), smoothed by the Gaussian of width W, on the whole grid. With lambda = 0 the stress of
+// a given force does not depend on G:
+//   sigma^cp_ij(k) = -i (F/V) (k_i delta_jz + k_j delta_iz - k_i k_j k_z / k^2) / k^2
+// (docs/definitions.md, "Point-force reference").
+std::vector<double> point_force_reference(const CgGrid& grid, Vec3 c0, double width, double force,
+                                          StressComponent c = StressComponent::zz, int threads = 0);
+
 // The relative L2 error of a measured field against the reference, per radial
 // shell about c0 (minimum image): for shell k (centre r_k, nodes with
 // int(r / shell_width) = round(r_k / shell_width - 1/2)),

@@ -51,6 +51,7 @@ struct AnalysisInput {
   // the dilatation reference (analysis/dilatation_reference.hpp); not computed while shear_modulus = 0
   double width = 0;                   // w of the coarse-graining Gaussian
   double shear_modulus = 0;           // G of the lattice
+  double point_force = 0;             // > 0: the source is this point force, the reference Kelvin's (no G needed)
   double strength_from_swelling = std::numeric_limits<double>::quiet_NaN();  // A from s alone
   std::string reference_note{};       // why there is no reference (shear_modulus = 0), or a caveat
   std::vector<double> hemisphere_radius{}, hemisphere_force{};  // F_hemi(R) over the F_app window

@@ -291,6 +291,8 @@ nlohmann::json Config::result_keys_of(nlohmann::json j) {
   else j["engine"] = {{"name", j["engine"]["name"]}};
   // the linear law named only when another is chosen, likewise (contact.law came later)
   if (j.contains("contact") && j["contact"].is_object() && j["contact"].value("law", "hooke") == "hooke") j["contact"].erase("law");
+  if (j.contains("perturbation") && j["perturbation"].is_object() && j["perturbation"].value("kind", "swelling") == "swelling")
+    j["perturbation"].erase("kind");
   // which files a run keeps, not what they hold: the same point
   j.erase("output");
   // the calibration's starting iterate: the calibrated s and F_app it leads to agree with those

@@ -42,6 +42,7 @@ struct Config {
     std::int64_t threads = 0, sort_every = 0;
   } integration;
   struct {
+    std::string kind = "swelling";  // the perturbation: swelling or point_force (perturb/point_force.hpp)
     double cluster_fraction = 0.003, cluster_radius = 0, swelling = 0.01;
     double force = 0, force_tolerance = 0.02;  // target F_app (0: use swelling as given)
     // the calibration's first iterate (0: use swelling); a sweep sets it from the finished

@@ -31,6 +31,7 @@ std::vector<Key> schema(Config& c) {
       {"integration.sort_every", &c.integration.sort_every, 0, 1e9, false, false, {}, "spatial re-sort every this many list builds (0: never)"},
       {"perturbation.cluster_fraction", &c.perturbation.cluster_fraction, 0, 1, false, false, {}, "largest fraction of N in the swollen cluster (complete shells)"},
       {"perturbation.cluster_radius", &c.perturbation.cluster_radius, 0, inf, false, false, {}, "swell within this radius of c0 instead (0: use cluster_fraction)"},
+      {"perturbation.kind", &c.perturbation.kind, 0, 0, false, false, {"swelling", "point_force"}, "the perturbation: swelling (the source cluster's diameters d -> d(1+s), s calibrated to perturbation.force) or point_force (a force perturbation.force along +z, towards the lower hemisphere of F_app, on the centre particle, balanced by a uniform force on every particle; full box, no calibration)"},
       {"perturbation.swelling", &c.perturbation.swelling, -1, 10, true, false, {}, "swelling s: d -> d(1+s) (0: none)"},
       {"perturbation.force", &c.perturbation.force, 0, inf, false, false, {}, "target apparent force F_app, in k d; s is calibrated to it (0: use perturbation.swelling)"},
       {"perturbation.swelling_guess", &c.perturbation.swelling_guess, 0, 10, false, false, {}, "first iterate of the F_app calibration (0: use perturbation.swelling); greenpack sweep sets it from finished points of the same friction; not part of the point hash"},

@@ -44,6 +44,16 @@ inline double phase_clock(bool profile) {
   return profile ? std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() : 0.0;
 }
 
+// A constant external force, added to the contact forces of every force evaluation: ON_EVERY on
+// each particle, and ON_ONE besides on the particle whose id is ONE_ID. The engine knows no
+// perturbation; a point load balanced by a uniform body force (so that a periodic box can come
+// to rest) is one use (perturb/point_force).
+struct ExternalForce {
+  Vec3 on_every;
+  std::int64_t one_id = -1;
+  Vec3 on_one;
+};
+
 class System {
  public:
   System(Particles particles, Box box, EngineParams params);
@@ -83,6 +93,10 @@ class System {
     params_.contact.gammat = gammat;
   }
   const ContactList& contacts() const { return list_; }
+  // From the next force evaluation on (a full-box run only: a wedge's owned particles stand for
+  // several, and the force breaks the group); nullopt: none. Not in checkpoints.
+  void set_external_force(std::optional<ExternalForce> f);
+  const std::optional<ExternalForce>& external_force() const { return external_; }
   // Forget which contacts have slid (the record of a new relaxation starts here).
   void clear_slid() { list_.clear_slid(); }
   // contacts whose slid flag is set
@@ -166,6 +180,7 @@ class System {
   std::vector<std::int32_t> image_owner_;
   std::vector<std::uint8_t> image_op_;
   std::vector<Vec3> image_shift_;  // multiple of L added to c0 + g (x_owner - c0)
+  std::optional<ExternalForce> external_;
 };
 
 }  // namespace greenpack

@@ -282,6 +282,18 @@ void System::compute_forces(bool shear_update) {
   times_.accumulate += t_acc;
   touching_ = touching;
   sliding_ = sliding;
+  if (external_) {  // after the pair sums, before the halos: the same order for any thread count
+    const ExternalForce& e = *external_;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      p_.force[i] += e.on_every;
+      if (p_.id[i] == e.one_id) p_.force[i] += e.on_one;
+    }
+  }
+}
+
+void System::set_external_force(std::optional<ExternalForce> f) {
+  if (f && wedge_) throw Error("an external force needs the full box: a symmetry-reduced run's particles stand for their images");
+  external_ = f;
 }
 
 double System::add_halos_and_kick(bool final_kick, bool drift_next) {

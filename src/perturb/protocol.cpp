@@ -10,11 +10,13 @@
 #include "dem/symmetry.hpp"
 #include "dem/unfold.hpp"
 #include "packing/fcc_wedge.hpp"
+#include "perturb/point_force.hpp"
 #include "perturb/swelling.hpp"
 
 namespace greenpack {
 
 const char* relax_method_name(RelaxMethod m) { return m == RelaxMethod::fire ? "fire" : "damped"; }
+const char* perturbation_name(Perturbation p) { return p == Perturbation::point_force ? "point_force" : "swelling"; }
 
 RelaxMethod parse_relax_method(const std::string& name) {
   if (name == "damped") return RelaxMethod::damped;
@@ -383,6 +385,11 @@ void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::fun
 
 // The protocol from START (BOX its box). The full box relaxes from START.full.
 static ProtocolResult run_protocol_from(Start& start, const Box& box, const ProtocolParams& params, const ProtocolObserver& observer) {
+  if (params.perturbation == Perturbation::point_force && (start.wedge || params.external))
+    throw Error("perturbation.kind = point_force runs in greenpack's own engine on the full box (packing.symmetry = full or auto, "
+                "engine.name = native)");
+  if (params.perturbation == Perturbation::point_force && !(params.force_target > 0))
+    throw Error("perturbation.kind = point_force needs the force: perturbation.force > 0 (in k d)");
   ProtocolResult out;
   out.box = box;
   out.symmetry = start.wedge ? symmetry_name(start.wedge->spec.geometry.group.kind) : "full";
@@ -425,25 +432,34 @@ static ProtocolResult run_protocol_from(Start& start, const Box& box, const Prot
     if (start.wedge) return relax_on_wedge(*start.wedge, cluster, s, params, box, relaxation, observer, drop_kept);
     System sys = *base;
     sys.clear_slid();  // the slid record covers this relaxation only
-    swell(sys.particles_mut(), cluster, s, params.density);
+    const bool point = params.perturbation == Perturbation::point_force;
+    if (point) sys.set_external_force(point_force_load(s, out.c0_id, sys.particles().size()));
+    else swell(sys.particles_mut(), cluster, s, params.density);
     sys.invalidate();
-    RelaxRecord rec = relax_with(sys, params, params.relax, "relax s=" + std::to_string(s), relaxation, observer);
+    RelaxRecord rec = relax_with(sys, params, params.relax, (point ? "relax F=" : "relax s=") + std::to_string(s), relaxation, observer);
     drop_kept();
     return {std::move(rec), snapshot(sys)};
   };
   // a relaxation's result kept, with its F_app (from the contacts that reach the window)
+  const bool point = params.perturbation == Perturbation::point_force;
   auto keep = [&](double s, Relaxed&& r) {
-    out.swelling = s;
+    out.swelling = point ? 0.0 : s;
+    out.point_force = point ? s : 0.0;
     out.relax = std::move(r.first);
     out.final_state = std::move(r.second);
     out.apparent = measure_apparent_force(near_initial, out.final_state.contacts_where(near), centre, box,
                                           out.cluster_radius, params.apparent);
-    out.calibration.push_back({s, out.apparent.apparent_force, out.relax.steps, out.relax.converged});
+    out.calibration.push_back({out.swelling, out.apparent.apparent_force, out.relax.steps, out.relax.converged});
     if (observer.on_relaxed)
-      observer.on_relaxed({relaxation, params.force_target > 0 ? params.max_calibration + 1 : 1, s, out.apparent.apparent_force,
-                           params.force_target, params.force_tolerance, out.relax.steps, out.relax.converged});
+      observer.on_relaxed({relaxation, params.force_target > 0 && !point ? params.max_calibration + 1 : 1, out.swelling,
+                           out.apparent.apparent_force, point ? 0.0 : params.force_target, params.force_tolerance, out.relax.steps,
+                           out.relax.converged});
   };
 
+  if (point) {  // the force is the input: one relaxation, nothing to calibrate
+    keep(params.force_target, one(params.force_target));
+    return out;
+  }
   keep(params.swelling, one(params.swelling));
   if (params.force_target > 0) calibrate(out, params, [&](double s) { keep(s, one(s)); });
   return out;

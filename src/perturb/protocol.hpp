@@ -36,7 +36,13 @@ const char* relax_method_name(RelaxMethod m);  // "damped", "fire"
 // From relaxation.method's text; anything else is an Error naming the key and what is allowed.
 RelaxMethod parse_relax_method(const std::string& name);
 
+// What perturbs the packing: the paper's swelling of the source cluster (calibrated to a target
+// F_app), or a point force F on the centre particle (perturb/point_force.hpp; F is the input).
+enum class Perturbation { swelling, point_force };
+const char* perturbation_name(Perturbation p);  // "swelling", "point_force"
+
 struct ProtocolParams {
+  Perturbation perturbation = Perturbation::swelling;
   EngineParams engine;
   double density = unit_density;
   double swelling = 0.01;          // s, or the first guess when calibrating
@@ -116,6 +122,7 @@ struct ProtocolResult {
   std::vector<std::int64_t> cluster_ids;
   double cluster_radius = 0;
   double swelling = 0;
+  double point_force = 0;          // perturbation = point_force: the applied force (swelling 0)
   ApparentForce apparent;
   std::vector<CalibrationIterate> calibration;
   bool calibrated = true;          // target reached within tolerance (true when not calibrating)

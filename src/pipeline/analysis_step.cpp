@@ -84,6 +84,19 @@ void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, doubl
   const double kt = number("contact", "kt_over_kn", defaults.contact.kt_over_kn);
   const double a = box_length / cells;
   in.strength_from_swelling = dilatation_strength_from_swelling(swelling, cluster_size, 1.0, a);
+  if (config.is_object() && config.contains("perturbation") && config["perturbation"].is_object() &&
+      config["perturbation"].value("kind", std::string("swelling")) == "point_force") {
+    // the periodic Kelvin solution of the force itself: with lambda = 0 it needs no G, only that the lattice be isotropic
+    in.point_force = number("perturbation", "force", 0);
+    in.reference_note = "perturbation.kind = point_force: the reference is the periodic point-force (Kelvin) solution of the "
+                        "lambda = 0 continuum, parameter-free";
+    if (kt != 1 || (config["contact"].is_object() && config["contact"].value("law", std::string("hooke")) != "hooke")) {
+      in.point_force = 0;
+      in.reference_note = "perturbation.kind = point_force: the lattice is isotropic (lambda = 0) only for the Hooke law with "
+                          "contact.kt_over_kn = 1, so no Kelvin reference";
+    }
+    return;
+  }
   // the law's tangent stiffnesses at the lattice's background overlap (unit diameters: delta_0 =
   // 1 - a/sqrt 2, R_eff = 1/4); the lattice is isotropic (lambda = 0) only where they are equal
   ContactParams law;
@@ -294,6 +307,7 @@ nlohmann::json dilatation_record(const DilatationResult& dref, const AnalysisRes
       {"full_shell_over_apparent_force", number_or_null(dref.mean_radial_force / in.apparent_force)},
       {"r_min", r.r_min},
       {"scan_limit", r.scan_limit}};
+  if (in.point_force > 0) dil["source"] = "point_force";  // the Kelvin reference (a swelling's record is what it was)
   if (dref.available) {
     std::vector<nlohmann::json> l2;
     for (double v : dref.shells.l2) l2.push_back(number_or_null(v));

@@ -232,11 +232,13 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   rec.converged = r.converged();
   rec.steps = r.relax.steps;
   rec.swelling = r.swelling;
+  rec.perturbation = perturbation_name(pp.perturbation);
+  rec.point_force = r.point_force;
   rec.cluster_size = r.cluster_ids.size();
   rec.cluster_radius = r.cluster_radius;
   rec.centre_id = r.c0_id;
   rec.apparent_force = r.apparent.apparent_force;
-  if (pp.force_target > 0) rec.apparent_force_target = pp.force_target;
+  if (pp.force_target > 0 && pp.perturbation == Perturbation::swelling) rec.apparent_force_target = pp.force_target;
   rec.calibrated = r.calibrated;
   rec.calibration_note = r.calibration_note;
   rec.symmetry_note = r.symmetry_note;
@@ -277,8 +279,11 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
 }
 
 void print_result(const RunRecord& rec, const LammpsRunInfo& lammps_info, const std::string& dir) {
-  std::printf("greenpack run: N = %zu, mu = %g, s = %.6g, F_app = %.6g, %lld relaxation steps, %s%s\n", rec.particles, rec.friction,
-              rec.swelling, rec.apparent_force, rec.steps, rec.converged ? "converged" : "NOT CONVERGED (step limit reached)",
+  char amplitude[64];
+  if (rec.perturbation == "point_force") std::snprintf(amplitude, sizeof amplitude, "point force %.6g", rec.point_force);
+  else std::snprintf(amplitude, sizeof amplitude, "s = %.6g", rec.swelling);
+  std::printf("greenpack run: N = %zu, mu = %g, %s, F_app = %.6g, %lld relaxation steps, %s%s\n", rec.particles, rec.friction,
+              amplitude, rec.apparent_force, rec.steps, rec.converged ? "converged" : "NOT CONVERGED (step limit reached)",
               rec.calibrated ? "" : ", F_app NOT CALIBRATED to target");
   if (!rec.calibration_note.empty()) std::printf("  calibration: %s\n", rec.calibration_note.c_str());
   if (!rec.symmetry_note.empty()) std::printf("  symmetry: %s\n", rec.symmetry_note.c_str());

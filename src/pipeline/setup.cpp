@@ -55,7 +55,7 @@ int grid_side(const Config& c) { return make_grid(Box{box_length(c)}, c.cg.spaci
 // Whether a run of C will be symmetry-reduced (packing.symmetry auto or a group, the perfect
 // lattice, greenpack's engine): the estimate's premise; the run itself checks the state.
 bool runs_on_wedge(const Config& c) {
-  return c.packing.symmetry != "full" && c.engine.name == "native" && c.packing.protocol == "lattice" && c.packing.jitter == 0 &&
+  return c.packing.symmetry != "full" && c.perturbation.kind == "swelling" && c.engine.name == "native" && c.packing.protocol == "lattice" && c.packing.jitter == 0 &&
          c.packing.polydispersity == 0 && c.packing.vacancies == 0;
 }
 
@@ -194,7 +194,7 @@ void check_memory(const Config& c, bool field, int copies) {
 RunSettings run_settings(const Config& c) {
   RunSettings s{protocol_params(c), cg_settings(c), analysis_settings(c)};
   // the calibration's first iterate; with no target F_app the swelling is the one given
-  s.swelling_guessed = c.perturbation.force > 0 && c.perturbation.swelling_guess > 0;
+  s.swelling_guessed = c.perturbation.kind == "swelling" && c.perturbation.force > 0 && c.perturbation.swelling_guess > 0;
   if (s.swelling_guessed) s.protocol.swelling = c.perturbation.swelling_guess;
   if (s.protocol.force_target == 0 && s.protocol.swelling == 0)
     throw Error("perturbation.swelling = 0 and perturbation.force = 0: nothing perturbs the packing");
@@ -245,8 +245,23 @@ ProtocolParams protocol_params(const Config& cfg) {
   ProtocolParams pp;
   pp.engine = engine_params(cfg);
   pp.density = cfg.contact.density;
+  pp.perturbation = cfg.perturbation.kind == "point_force" ? Perturbation::point_force : Perturbation::swelling;
   pp.swelling = cfg.perturbation.swelling;
   pp.force_target = cfg.perturbation.force;
+  if (pp.perturbation == Perturbation::point_force) {  // the keys that do not apply, named
+    if (!(cfg.perturbation.force > 0))
+      throw Error("perturbation.kind = point_force: perturbation.force = " + shortest_decimal(cfg.perturbation.force) +
+                  "; the point force needs a magnitude above 0 (in k d)");
+    if (cfg.was_given("perturbation.swelling"))
+      throw Error("perturbation.swelling does not apply to perturbation.kind = point_force (the force perturbation.force is "
+                  "applied as given); remove the key");
+    if (cfg.packing.symmetry == "cubic" || cfg.packing.symmetry == "octant")
+      throw Error("packing.symmetry = " + cfg.packing.symmetry + ": perturbation.kind = point_force breaks the mirror z -> -z "
+                  "(use packing.symmetry = full or auto, which runs it on the full box)");
+    if (cfg.engine.name != "native")
+      throw Error("perturbation.kind = point_force runs in greenpack's own engine only (engine.name = native); LAMMPS runs the "
+                  "swelling");
+  }
   pp.force_tolerance = cfg.perturbation.force_tolerance;
   pp.cluster_fraction = cfg.perturbation.cluster_fraction;
   pp.cluster_radius = cfg.perturbation.cluster_radius;

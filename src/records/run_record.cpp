@@ -115,6 +115,10 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
   }
   x.steps = r.integer("steps");
   x.swelling = r.number("swelling");
+  if (j.contains("perturbation")) {
+    x.perturbation = r.text("perturbation");
+    x.point_force = r.number("point_force");
+  }
   x.cluster_size = r.count("cluster_size");
   x.cluster_radius = r.number("cluster_radius");
   x.centre_id = r.integer("centre_id");
@@ -188,6 +192,10 @@ nlohmann::json RunRecord::to_json() const {
   }
   j["steps"] = steps;
   j["swelling"] = swelling;
+  if (perturbation != "swelling") {
+    j["perturbation"] = perturbation;
+    j["point_force"] = point_force;
+  }
   j["cluster_size"] = cluster_size;
   j["cluster_radius"] = cluster_radius;
   j["centre_id"] = centre_id;

@@ -71,6 +71,10 @@ struct RunRecord {
   // the results of a finished run
   long long steps = 0;
   double swelling = 0, cluster_radius = 0, apparent_force = 0;
+  // the perturbation (perturbation.kind) and its amplitude where it is not the swelling: written
+  // only then, so that a swelling's record is what it was
+  std::string perturbation = "swelling";
+  double point_force = 0;  // perturbation = point_force: the applied force, k d
   std::optional<double> apparent_force_target;  // null for a fixed swelling
   bool calibrated = false;
   std::string calibration_note;  // why the calibration stopped short of its target ("": it did not)
