@@ -27,6 +27,7 @@ using namespace greenpack;
 namespace {
 
 std::string figure_section(const std::string& html, int k);
+std::vector<std::string> set_texts(const std::string& gp, const std::string& what);
 
 // the numeric rows of a report .dat file's text (comment lines left out)
 std::vector<std::vector<double>> dat_rows(const std::string& text) {
@@ -208,6 +209,20 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   const std::size_t f18 = html.find("<h2>Figure 18:");
   ASSERT_NE(f18, std::string::npos);
   EXPECT_EQ(html.substr(f18, html.find("</figure>", f18) - f18).find("Not drawn"), std::string::npos) << html.substr(f18, 600);
+  {  // its R_s lines inside both panels' frames: on the r axis the two share
+    const std::string gp = test::slurp(d + "/report/fig18_mechanism.gp");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(gp, m, std::regex(R"(set xrange \[([0-9.e+-]+):([0-9.e+-]+)\])"))) << gp;
+    const double lo = std::stod(m[1]), hi = std::stod(m[2]);
+    const std::regex mark(R"(set arrow from ([0-9.e+-]+), graph 0 to )");
+    int marks = 0;
+    for (auto it = std::sregex_iterator(gp.begin(), gp.end(), mark); it != std::sregex_iterator(); ++it, ++marks) {
+      EXPECT_GT(std::stod((*it)[1]), lo);
+      EXPECT_LT(std::stod((*it)[1]), hi);
+    }
+    EXPECT_GT(marks, 0);
+    EXPECT_EQ(set_texts(gp, "ylabel").size(), 2u);  // one per panel
+  }
   // the contents link every figure's section, and every section has its link
   const std::regex section(R"re(<figure id="([^"]+)">)re");
   int sections = 0;

@@ -262,8 +262,10 @@ void Report::fig16_slid_fraction() {
                                      for (const auto& [r, q] : frac[&p]) o << r << " " << nan_or(q) << "\n";
                                    });
       files.push_back(name);
-      items += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb 'gray35' notitle, \\\n     ";
-      curve("μ = 0", "gray35", p);
+      // black, as friction_rgb draws mu = 0 elsewhere (a grey is too light on white at print size)
+      const std::string rgb = friction_rgb(0, {});
+      items += gq(name) + " u 1:2 w l dt 4 lw 2 lc rgb '" + rgb + "' notitle, \\\n     ";
+      curve("μ = 0", rgb, p);
     }
     std::vector<double> frictions;  // the friction colours' series
     for (const Point* p : pts) frictions.push_back(p->mu);
@@ -336,7 +338,7 @@ void Report::fig16_slid_fraction() {
                 "), one curve per friction, labelled with it at its right end; large circles mark xi_mu on each curve where it is finite (> 0 and not spanning the domain; "
                 "open: box-limited); triangles along the top: each curve's R_s. " + per + "." +
                 (frictionless.empty() ? std::string("")
-                                      : " mu = 0 is drawn apart (grey dash-dotted): without friction every contact is free to slide, so its "
+                                      : " mu = 0 is drawn apart (black dash-dotted): without friction every contact is free to slide, so its "
                                         "fraction is not a friction's reach and it has no R_s to compare.") +
                 (r_min > 0 ? " Shaded: r < r_min = " + fmt(r_min) + " d, the source and the layers next to it, which the analysis leaves out." : "") +
                 (others.empty() ? "" : " Not drawn at this F_app, no slid fraction in shells.csv (analysed before the sliding record): " +
@@ -396,18 +398,30 @@ void Report::fig18_mechanism() {
     legend.push_back({"lw 2" + series_colour(k), true, label(*s.p) + (std::isfinite(s.p->row.R_s) ? ", R_s = " + fmt(s.p->row.R_s) + " d" : "")});
     right += std::string(k ? ", " : "") + gq(name) + " u 1:3 w lp pt 7 ps 0.4" + series_colour(k) + " notitle";
     if (std::isfinite(s.p->row.R_s))
-      marks += "set arrow from " + fmt(s.p->row.R_s, 6) + ", graph 0 to " + fmt(s.p->row.R_s, 6) + ", graph 1 nohead dt 3" + series_colour(k) + "\n";
+      marks += "set arrow from " + fmt(s.p->row.R_s, 6) + ", graph 0 to " + fmt(s.p->row.R_s, 6) + ", graph 1 nohead dt 3 lw 1.5" + series_colour(k) + "\n";
   }
+  // one r axis for both panels, over the layers and every R_s, so that each R_s line lies inside
+  // both frames (an arrow beyond the axis is drawn outside the frame, between the panels)
+  double lo = 1e300, hi = -1e300;
+  for (const Series& s : all) {
+    for (double r : s.r) lo = std::min(lo, r), hi = std::max(hi, r);
+    if (std::isfinite(s.p->row.R_s)) lo = std::min(lo, s.p->row.R_s), hi = std::max(hi, s.p->row.R_s);
+  }
+  const double pad = 0.04 * (hi > lo ? hi - lo : 1);
+  const std::string xrange = "set xrange [" + fmt(lo - pad, 6) + ":" + fmt(hi + pad, 6) + "]\n";
   const int width = 1100, height = 600;
+  const double em = font_px(width, Print::double_column);
   double below = 0;
-  const std::string key = legend_across_top(legend, width, height, font_px(width, Print::double_column), &below);
-  const std::string body = "set multiplot layout 1,2 margins 0.08,0.98,0.14," + fmt(1 - below / height, 4) + " spacing 0.1\n" + key + marks +
-                           left + "\nunset label\n" + right + "\nunset multiplot\n";
+  const std::string key = legend_across_top(legend, width, height, em, &below);
+  // the left margin and the gap hold each panel's tic labels and y label (6 em; less cut the label off)
+  const std::string body = "set multiplot layout 1,2 margins " + fmt(6 * em / width, 4) + ",0.98,0.14," + fmt(1 - below / height, 4) +
+                           " spacing " + fmt(6 * em / width, 4) + "\n" + key + xrange + marks + left + "\nunset label\n" + right +
+                           "\nunset multiplot\n";
   f.caption = "Per radial layer (binned by the contacts' branch midpoints, as the slid fraction), over the contacts that existed before "
               "the perturbation. Left: their mean tangential-force change |dF_t| times r^3 / F_app, flat where the change falls as r^-3 "
               "(a centre of dilatation; a point force's would fall as r^-2). Right: the largest |dF_t| / |F_n,initial| of the layer in "
               "units of mu; a contact sliding from rest reaches 1 (dashed). Dotted: each point's R_s, the radius holding 90 % of the "
-              "slid contacts. " + std::to_string(all.size()) + " point(s) with the contacts' force changes.";
+              "slid contacts (the r axis reaches every R_s, in both panels). " + std::to_string(all.size()) + " point(s) with the contacts' force changes.";
   render(f, width, height, Print::double_column, body);
   use(f, files);
 }
