@@ -239,7 +239,11 @@ TEST(RunCli, OutputKeysChooseTheFilesARunKeeps) {
   const CsvTable shells = read_csv(lean + "/analysis/shells.csv");
   ASSERT_GT(shells.rows(), 0u);
   for (double v : shells["slid_fraction"]) EXPECT_TRUE(std::isnan(v));
+  for (double v : read_csv(lean + "/analysis/rho_z_map.csv")["slid_contacts"]) EXPECT_TRUE(std::isnan(v));  // (so is the map's)
+  // from the kept contact lists analyze makes the map's contacts again, as the run made them
+  const std::vector<double> slid_by_run = read_csv(keep + "/analysis/rho_z_map.csv")["slid_contacts"];
   EXPECT_EQ(test::run_cli("analyze " + keep).rc, 0);
+  EXPECT_EQ(read_csv(keep + "/analysis/rho_z_map.csv")["slid_contacts"], slid_by_run);
 
   // the estimate follows the keys: 2 x 6N contacts of 89 B, 2 x 130 B per particle
   const Config all = Config::load("", {"packing.cells=6"});

@@ -16,6 +16,7 @@
 #include "cg/symmetric_fill.hpp"
 #include "dem/relaxation.hpp"
 #include "io/checkpoint.hpp"
+#include "io/csv.hpp"
 #include "io/field_file.hpp"
 #include "dem/symmetry.hpp"
 #include "dem/unfold.hpp"
@@ -845,5 +846,88 @@ TEST(Symmetry, SlidingRecordFromTheWedgeRowsEqualsTheUnfoldedLists) {
       EXPECT_NEAR(rows.radial_force[k], full.radial_force[k], 1e-11 * scale) << symmetry << ", R = " << k * SlidingRecord::radial_force_step;
     std::printf("[ SLIDING  ] %s: %zu rows for %zu contacts, %zu slid, %zu opened, %zu closed, R_s %.12f / %.12f\n", symmetry,
                 rows.radius.size(), full.radius.size(), rows.slid, rows.opened, rows.closed, rows.R_s, full.R_s);
+  }
+}
+
+// The (rho, z) bins of rho_z_map.csv's final_contacts and slid_contacts from the wedge's rows,
+// each unfolded over its images under the group (rows of one orbit differ in (rho, z): the group
+// permutes and flips the axes about c0), equal the unfolded lists' exactly, in either half and
+// folded; without the group the rows alone would not.
+TEST(Symmetry, ContactsPerRhoZBinFromTheWedgeRowsEqualTheUnfoldedLists) {
+  for (const char* symmetry : {"cubic", "octant"}) {
+    const FccLattice l = fcc_lattice(8, 0.742);
+    ProtocolParams pp;
+    pp.engine = test::default_engine(0.05);
+    pp.cluster_radius = 1.6;
+    pp.swelling = 0.02;
+    pp.symmetry = symmetry;
+    const ProtocolResult r = run_protocol(l, pp);
+    const Vec3 c0 = l.position(r.c0_id);
+    std::vector<ContactRecord> si, sf;
+    const SlidingRecord full = sliding_record(r.initial.contact_list(si), r.final_state.contact_list(sf), c0, r.box);
+    const SymmetryGroup group = SymmetryGroup::make(parse_symmetry(symmetry));
+    const SlidingRecord rows =
+        sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box, false, &group);
+    ASSERT_EQ(rows.images.size(), group.order());
+    ASSERT_GT(full.slid, 0u);
+    // bins of an odd width (no lattice midpoint on an edge) reaching the box's corners
+    const double w = 0.37;
+    const int n = int(std::ceil(r.box.length / w));
+    for (int half : {-1, 0, 1}) {
+      const RhoZBins bins{w, n, n, half, r.box.length};
+      std::vector<double> fc, fs, rc, rs;
+      contacts_per_rho_z_bin(full, bins, &fc, &fs);
+      contacts_per_rho_z_bin(rows, bins, &rc, &rs);
+      ASSERT_EQ(rc.size(), fc.size());
+      double contacts = 0, slid = 0;
+      for (std::size_t k = 0; k < fc.size(); ++k) {
+        EXPECT_EQ(rc[k], fc[k]) << symmetry << ", half " << half << ", bin " << k;
+        EXPECT_EQ(rs[k], fs[k]) << symmetry << ", half " << half << ", bin " << k;
+        contacts += fc[k], slid += fs[k];
+      }
+      if (half < 0) {  // every contact in one bin
+        EXPECT_EQ(contacts, double(full.contacts_final)) << symmetry;
+        EXPECT_EQ(slid, double(full.slid)) << symmetry;
+      }
+    }
+    // (in one half: the octant's mirrors keep (rho, |z|), they move a contact between the halves)
+    SlidingRecord alone = rows;
+    alone.images.clear();
+    std::vector<double> fc, fs, ac, as;
+    contacts_per_rho_z_bin(full, {w, n, n, 0, r.box.length}, &fc, &fs);
+    contacts_per_rho_z_bin(alone, {w, n, n, 0, r.box.length}, &ac, &as);
+    EXPECT_NE(ac, fc) << symmetry << ": the rows' own midpoints are not the full box's";
+  }
+}
+
+// rho_z_map.csv's slid_contacts of a run on the wedge equal the full box's run, bin by bin, and
+// sum to run.json's slid_contacts (the slid contacts lie within the map's rho < L/2 here), after
+// the columns the table had before them.
+TEST(Symmetry, RhoZMapSlidContactsOnTheWedgeEqualTheFullBoxAndSumToTheRunsCount) {
+  const std::string dir = test::temp_dir("symmetry_slid_map");
+  const std::string common = " --set packing.cells=8 --set contact.friction=0.3 --set perturbation.force=0.05 --set output.vtu=false";
+  CsvTable t[2];
+  nlohmann::json j[2];
+  for (int w = 0; w < 2; ++w) {
+    const std::string out = dir + (w ? "/cubic" : "/full");
+    const auto r = test::run_cli("run" + common + " --set packing.symmetry=" + (w ? "cubic" : "full") + " -o " + out);
+    ASSERT_EQ(r.rc, 0) << r.out;
+    t[w] = read_csv(out + "/analysis/rho_z_map.csv");
+    j[w] = nlohmann::json::parse(test::slurp(out + "/run.json"));
+    ASSERT_EQ(t[w].names, (std::vector<std::string>{"rho", "z", "sigma_zz", "count", "dilatation_reference", "final_contacts", "slid_contacts"}));
+  }
+  EXPECT_EQ(j[1]["symmetry"], "cubic");
+  ASSERT_EQ(t[0].rows(), t[1].rows());
+  for (int w = 0; w < 2; ++w) {
+    double slid = 0, contacts = 0;
+    for (std::size_t i = 0; i < t[w].rows(); ++i) slid += t[w]["slid_contacts"][i], contacts += t[w]["final_contacts"][i];
+    EXPECT_GT(slid, 0);
+    EXPECT_EQ(slid, j[w]["slid_contacts"].get<double>()) << w;
+    EXPECT_LE(contacts, j[w]["sliding"]["contacts_final"].get<double>()) << w;  // (the corners, rho >= L/2, are in no bin)
+    EXPECT_GT(contacts, 0.5 * j[w]["sliding"]["contacts_final"].get<double>()) << w;
+  }
+  for (std::size_t i = 0; i < t[0].rows(); ++i) {
+    EXPECT_EQ(t[1]["final_contacts"][i], t[0]["final_contacts"][i]) << "bin " << i;
+    EXPECT_EQ(t[1]["slid_contacts"][i], t[0]["slid_contacts"][i]) << "bin " << i;
   }
 }

@@ -111,6 +111,7 @@ struct AnalysisResult {
   // (rho, z) map (folded or the chosen half), bins of profile_bin
   std::vector<double> rz_rho, rz_z, rz_mean, rz_count;
   int rz_nrho = 0, rz_nz = 0;
+  double rz_bin = 0;  // its bin width (d)
   // angular scan: shells x angle bins
   std::vector<double> shell_r, angle_centres;
   std::vector<double> scan_mean, scan_stderr, scan_count;  // [shell * angles + bin]

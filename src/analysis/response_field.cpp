@@ -118,6 +118,7 @@ void rho_z_map(const Histograms& H, const Binning& B, AnalysisResult& res) {
   const int nrho = B.nrho, nzb = B.nzb, use_half = B.use_half;
   res.rz_nrho = nrho;
   res.rz_nz = nzb;
+  res.rz_bin = B.bw;
   double dsq = 0, msq = 0;
   for (int ir = 0; ir < nrho; ++ir)
     for (int iz = 0; iz < nzb; ++iz) {

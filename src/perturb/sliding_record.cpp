@@ -102,8 +102,9 @@ SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& 
 }
 
 SlidingRecord sliding_record(const WeightedContactSource& initial, const WeightedContactSource& final_state, Vec3 c0,
-                             const Box& box, bool with_forces) {
+                             const Box& box, bool with_forces, const SymmetryGroup* group) {
   SlidingRecord r;
+  if (group) r.images = group->ops;
   std::vector<PairForce> before;
   if (with_forces) {
     initial([&](const ContactRecord& c, std::uint32_t) { before.push_back(pair_force(c)); });
@@ -121,8 +122,10 @@ SlidingRecord sliding_record(const WeightedContactSource& initial, const Weighte
     add_radial_force(r.radial_force, c, double(w), c0, box);
     // xj is j's image nearest i: the midpoint of the branch, then its image nearest c0
     const Vec3 mid = (c.xi + c.xj) * 0.5;
-    const double d = norm(box.min_image(mid, c0));
+    const Vec3 u = box.min_image(mid, c0);
+    const double d = norm(u);
     r.radius.push_back(d);
+    r.midpoint.push_back(u);
     r.slid_flag.push_back(c.slid ? 1 : 0);
     r.weight.push_back(w);
     if (c.slid) slid.push_back({d, w});
@@ -183,6 +186,39 @@ std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<doub
   return out;
 }
 
+namespace {
+
+// the row of RhoZBins that offset U falls in, if any (the field's binning, response_field.cpp's histogram_pass)
+bool rho_z_bin(Vec3 u, const RhoZBins& b, std::size_t* row) {
+  // (a wedge row's images on that plane have both signs of u_z, the full box's contacts either)
+  const bool lower = u.z < 0 || (b.length > 0 && u.z >= 0.5 * b.length - 1e-9);
+  if (b.half >= 0 && (lower ? 1 : 0) != b.half) return false;
+  const double rho = std::sqrt(u.x * u.x + u.y * u.y), depth = std::fabs(u.z);
+  // (compared as doubles first: a corrupt offset must not become an index)
+  if (!(rho / b.width < b.nrho && depth / b.width + 0.5 < b.nz)) return false;
+  *row = std::size_t(int(rho / b.width)) * std::size_t(b.nz) + std::size_t(int(depth / b.width + 0.5));
+  return true;
+}
+
+}  // namespace
+
+void contacts_per_rho_z_bin(const SlidingRecord& r, const RhoZBins& b, std::vector<double>* contacts, std::vector<double>* slid) {
+  const std::size_t n = std::size_t(std::max(b.nrho, 0)) * std::size_t(std::max(b.nz, 0));
+  // counted in 1/|G| of a contact: integers, so that the counts are exact
+  std::vector<std::uint64_t> all(n, 0), hit(n, 0);
+  const std::vector<SymOp> identity(1);
+  const std::vector<SymOp>& ops = r.images.empty() ? identity : r.images;
+  std::size_t k = 0;
+  for (std::size_t e = 0; e < r.midpoint.size() && b.width > 0; ++e) {
+    const std::uint64_t w = r.weight.empty() ? 1 : r.weight[e];
+    for (const SymOp& g : ops)
+      if (rho_z_bin(g.apply(r.midpoint[e]), b, &k)) all[k] += w, hit[k] += w * r.slid_flag[e];
+  }
+  const double order = double(ops.size());
+  contacts->assign(n, 0.0);
+  slid->assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) (*contacts)[i] = double(all[i]) / order, (*slid)[i] = double(hit[i]) / order;
+}
 
 void tangential_change_per_shell(const SlidingRecord& r, const std::vector<double>& shell_centres, double width,
                                  std::vector<double>* tangential_change, std::vector<double>* over_normal,

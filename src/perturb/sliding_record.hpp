@@ -21,6 +21,7 @@
 
 #include "core/box.hpp"
 #include "dem/contact_forces.hpp"
+#include "dem/symmetry.hpp"
 
 namespace greenpack {
 
@@ -33,6 +34,12 @@ struct SlidingRecord {
   std::vector<double> radius;           // per entry (list order): midpoint distance from c0
   std::vector<std::uint8_t> slid_flag;  // per entry
   std::vector<std::uint32_t> weight;    // per entry; empty: every entry 1
+  // per entry: the branch midpoint's minimum-image offset from c0 (its radius is the norm), for
+  // the (rho, z) bins, which, unlike the radius, differ between a wedge row's images
+  std::vector<Vec3> midpoint;
+  // the group whose images a symmetry-reduced record's entries stand for (the wedge's; empty: each
+  // entry lies at its own midpoint)
+  std::vector<SymOp> images;
   std::vector<double> slid_radius;      // radii of the slid entries, ascending
   std::vector<std::uint32_t> slid_weight;  // their weights, in that order (empty: 1 each)
   // with_forces only, per entry (list order): |F_t,final - F_t,initial|, the change of its
@@ -57,8 +64,9 @@ SlidingRecord sliding_record(const ContactSource& initial, const ContactSource& 
 // The same from weighted contacts (a symmetry-reduced state's rows, WedgeContacts::for_each_weighted:
 // the memory of the wedge, not of the full box). Each full-box contact must be in exactly one
 // record's weight, and a record of the two states the same full-box contacts' (the same pair key).
+// GROUP: the symmetry group the rows are a wedge of (kept as `images`), null for a full box's.
 SlidingRecord sliding_record(const WeightedContactSource& initial, const WeightedContactSource& final_state, Vec3 c0,
-                             const Box& box, bool with_forces = false);
+                             const Box& box, bool with_forces = false, const SymmetryGroup* group = nullptr);
 inline SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, const std::vector<ContactRecord>& final_state,
                                     Vec3 c0, const Box& box, bool with_forces = false) {
   return sliding_record(source_of(initial), source_of(final_state), c0, box, with_forces);
@@ -71,6 +79,23 @@ double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t
 // (the angular scan's layers: centres (i + 1/2) w), slid contacts over the
 // final contacts whose midpoint lies in it; NaN for a shell without contacts.
 std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<double>& shell_centres, double width);
+
+// The (rho, z) bins of rho_z_map.csv, as the analysis bins the field's nodes (response_field.cpp):
+// for an offset u from c0, rho = |(u_x, u_y)| in [i w, (i + 1) w), i < nrho, and |u_z| in the bin
+// centred on j w, j < nz; row i * nz + j. HALF: -1 both halves (folded), 0 u_z >= 0 only, 1 u_z < 0 only;
+// the plane |u_z| = L/2 (within 1e-9 d), which both halves' ends reach, is the lower half's, as the
+// field's nodes there are (L: LENGTH, the box's; 0: no such plane).
+struct RhoZBins {
+  double width = 0;
+  int nrho = 0, nz = 0, half = -1;
+  double length = 0;
+};
+// Per (rho, z) bin, the final contacts (CONTACTS) and the slid ones (SLID) whose branch midpoint lies
+// in it; those beyond the bins (rho >= nrho w: the box's corners) are in none. A wedge record's
+// entry counts at each of its images g u, g in r.images, for weight / |G| contacts each: the rows
+// that stand for one orbit of contacts together give each member exactly one contact, and one slid
+// contact where the rows agree on the flag (as the symmetric dynamics makes them).
+void contacts_per_rho_z_bin(const SlidingRecord& r, const RhoZBins& bins, std::vector<double>* contacts, std::vector<double>* slid);
 
 // Per radial shell as above, over the final contacts that existed initially: the mean of
 // |dF_t| (TANGENTIAL_CHANGE), and the mean and the largest of |dF_t| / |F_n,initial| (OVER_NORMAL,

@@ -145,8 +145,21 @@ nlohmann::json write_layer_tables(AnalysisTables& t, const AnalysisInput& in, co
   return layers;
 }
 
+// The final contacts and the slid ones per bin of the (rho, z) map, in the halves it shows (NaN
+// without the sliding record).
+void contacts_per_map_bin(const AnalysisResult& r, const AnalysisParams& p, double box_length, const SlidingRecord* sliding,
+                          std::vector<double>* contacts, std::vector<double>* slid) {
+  if (!sliding) {
+    contacts->assign(r.rz_rho.size(), NAN), slid->assign(r.rz_rho.size(), NAN);
+    return;
+  }
+  const int half = p.halves == "fold" ? -1 : p.halves == "upper" ? 0 : 1;
+  contacts_per_rho_z_bin(*sliding, {r.rz_bin, r.rz_nrho, r.rz_nz, half, box_length}, contacts, slid);
+}
+
 // the bottom layer against its references, and the (rho, z) map
-void write_reference_tables(AnalysisTables& t, const AnalysisResult& r, const DilatationResult& dref) {
+void write_reference_tables(AnalysisTables& t, const AnalysisInput& in, const AnalysisResult& r, const AnalysisParams& p,
+                            const DilatationResult& dref, const SlidingRecord* sliding) {
   auto csv = [&](const std::string& name, const std::string& what, const std::vector<CsvColumn>& cols) { t.csv(name, what, cols); };
   const LayerResult& bottom = r.bottom_layer();
   {
@@ -161,9 +174,14 @@ void write_reference_tables(AnalysisTables& t, const AnalysisResult& r, const Di
   }
   std::vector<double> rz_ref = dref.rho_z_map;
   rz_ref.resize(r.rz_rho.size(), NAN);  // NaN without the reference
+  std::vector<double> contacts, slid;
+  contacts_per_map_bin(r, p, in.grid.length, sliding, &contacts, &slid);
   csv("rho_z_map.csv", "azimuthal average sigma(rho, z) about the z axis through c0, and the parameter-free periodic dilatation "
-                       "reference's on the same bins (dilatation_reference: zero mean, NaN where it is not available)",
-      {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}, {"dilatation_reference", &rz_ref}});
+                       "reference's on the same bins (dilatation_reference: zero mean, NaN where it is not available); "
+                       "final_contacts and slid_contacts: the contacts of the final state, and the slid ones, whose branch midpoint "
+                       "lies in the bin (NaN without the sliding record)",
+      {{"rho", &r.rz_rho}, {"z", &r.rz_z}, {"sigma_zz", &r.rz_mean}, {"count", &r.rz_count}, {"dilatation_reference", &rz_ref},
+       {"final_contacts", &contacts}, {"slid_contacts", &slid}});
 }
 
 // the angular scan, the per-layer table shells.csv and the mean angular profile
@@ -361,7 +379,7 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
   std::filesystem::remove_all(tables.dir);
   std::filesystem::create_directories(tables.dir);
   const nlohmann::json layers = write_layer_tables(tables, in, r, p);
-  write_reference_tables(tables, r, dref);
+  write_reference_tables(tables, in, r, p, dref, sliding);
   write_scan_tables(tables, r, p, dref, sliding);
   write_hemisphere_table(tables, dref);
   write_radial_force_table(tables, in, r, sliding);

@@ -110,7 +110,8 @@ int analyze_command(const std::string& run_dir, const std::string& config, const
               a.box_limited ? " (box-limited)" : "", a.xi_half, a.xi_cross, a.xi_estimators_disagree ? " (the estimators disagree)" : "",
               std::filesystem::absolute(std::filesystem::path(run_dir) / "analysis").string().c_str());
   if (!std::filesystem::exists(std::filesystem::path(run_dir) / "final.contacts"))
-    std::printf("  the run kept no contact lists (output.contacts = false): shells.csv's slid_fraction is NaN; "
+    std::printf("  the run kept no contact lists (output.contacts = false): shells.csv's slid_fraction is NaN, and so are "
+                "rho_z_map.csv's final_contacts and slid_contacts; "
                 "run.json keeps the run's own sliding record (R_s, slid contacts)\n");
   return 0;
 }

@@ -175,19 +175,19 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, P
   ResponseStages out;
   StressField field;
   const Vec3 c0 = centre_position(r);
-  // the per-contact force changes too when the run keeps its contact lists (their memory is then spent anyway)
-  // (a wedge's from its rows, each weighted by the full-box contacts it stands for: the full box's
-  // pairs of both states would be 32 B a contact)
-  out.sliding = sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box,
-                               cfg.output.contacts);
-  auto release = [&] {
-    r.initial.release_contacts();
-    r.final_state.release_contacts();
-  };
   // the contacts of a symmetry-reduced run have its group about c0 (which the
   // symmetry keeps in place): the field deposits the wedge only
   std::optional<WedgeGeometry> group;
   if (r.symmetry != "full") group.emplace(parse_symmetry(r.symmetry), r.box, c0);
+  // the per-contact force changes too when the run keeps its contact lists (their memory is then spent anyway)
+  // (a wedge's from its rows, each weighted by the full-box contacts it stands for: the full box's
+  // pairs of both states would be 32 B a contact; the group places their images in (rho, z))
+  out.sliding = sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box,
+                               cfg.output.contacts, group ? &group->group : nullptr);
+  auto release = [&] {
+    r.initial.release_contacts();
+    r.final_state.release_contacts();
+  };
   const auto t_field = std::chrono::steady_clock::now();
   if (settings.cg.method != "none") {  // (no field: the contact lists are not unfolded for it)
     CgSettings cg = settings.cg;
