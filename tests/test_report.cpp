@@ -172,6 +172,36 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
     EXPECT_EQ(i, t.rows());
     EXPECT_GT(i, 5u);
   }
+  // Fig. 22: the slid contacts over the (rho, z) map, in blocks of the point's rho_z_map.csv bins: the
+  // blocks' counts are the table's, each circle's area its block's slid fraction; mu = 0 left out
+  {
+    DrawnPoint pt;
+    ASSERT_NO_FATAL_FAILURE(drawn_point(html, d, 22, "fig22_slid_map_0_slid.dat", "rho_z_map.csv", &pt));
+    const CsvTable& t = pt.table;
+    double contacts = 0, slid = 0;
+    for (std::size_t i = 0; i < t.rows(); ++i) contacts += t["final_contacts"][i], slid += t["slid_contacts"][i];
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(pt.dat, m, std::regex(R"(bins \(([0-9.e+-]+) d\))"))) << pt.dat.substr(0, 300);
+    const double block = std::stod(m[1]);
+    double c = 0, s = 0;
+    for (const auto& row : dat_rows(pt.dat)) {
+      ASSERT_EQ(row.size(), 6u);
+      EXPECT_GT(row[4], 0);
+      EXPECT_NEAR(row[3], row[5] / row[4], 1e-6);
+      EXPECT_NEAR(row[2], 0.5 * block * std::sqrt(row[3]), 1e-5 * block);
+      c += row[4], s += row[5];
+    }
+    EXPECT_DOUBLE_EQ(c, contacts);
+    EXPECT_DOUBLE_EQ(s, slid);
+    EXPECT_GT(s, 0);
+    const std::string gp = test::slurp(d + "/report/fig22_slid_map.gp");
+    EXPECT_NE(gp.find("'fig22_slid_map_0_slid.dat' u 1:($6 > 0 ? $2 : 1/0):3 with circles"), std::string::npos) << gp;
+    EXPECT_NE(gp.find("'fig22_slid_map_0.dat' u 1:2:3 with image"), std::string::npos) << gp;
+    const std::string f22 = figure_section(html, 22);
+    EXPECT_NE(f22.find("mu = 0 is not drawn"), std::string::npos) << f22;
+    for (int k = 0; std::filesystem::exists(d + "/report/fig22_slid_map_" + std::to_string(k) + "_slid.dat"); ++k)
+      EXPECT_EQ(test::slurp(d + "/report/fig22_slid_map_" + std::to_string(k) + "_slid.dat").find("; mu = 0, "), std::string::npos) << k;
+  }
   // Fig. 3's middle row is chosen by where its xi_mu ends against the layers, and says so
   {
     const std::size_t a3 = html.find("<h2>Figure 3:");

@@ -180,11 +180,13 @@ void Report::fig03_xy_maps() {
 // the quantity a row of the point's rho_z_map.csv shows (NaN: not drawn), masked inside r_min;
 // every panel on one scale symmetric about zero, the largest |value| of the panels, or with SCALE_BY
 // the largest |SCALE_BY| of the same bins (another quantity's scale, to compare with its figure); dashed over each, the r_min circle and, with ARCS, the xi_mu arc and the
-// +-theta_mu rays where the point has them. Its files are named NAME_K.dat and NAME_K_overlay.dat.
+// +-theta_mu rays where the point has them; and OVERLAY's, where given. Its files are named NAME_K.dat and NAME_K_overlay.dat.
 Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<const Point*>& pick, const RhoZValue& value,
-                                    const std::string& cblabel, const std::string& what, bool arcs, const RhoZValue* scale_by) {
+                                    const std::string& cblabel, const std::string& what, bool arcs, const RhoZValue* scale_by,
+                                    const RhoZOverlay* overlay) {
   RhoZMaps out;
-  const int cols = pick.size() > 3 ? 3 : int(pick.size()), rows = int((pick.size() + 2) / 3);
+  const int most = overlay ? std::max(1, overlay->columns) : 3;
+  const int cols = std::min(int(pick.size()), most), rows = int((int(pick.size()) + most - 1) / most);
   double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
   double amax = 0;      // the largest |value| beyond r_min over all panels
   double bmax = 0;      // ... and of SCALE_BY
@@ -217,8 +219,18 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
   // column only, the x label and tics on the last row only, one colour bar for all at the right.
   const int W = 1400;
   const double line = font_px(W, Print::double_column) * 1.2;  // a line of 9 pt text, px
-  const double left = 4.2 * line, right = 6.0 * line, gap = 0.8 * line, top = 0.3 * line, title_h = 1.5 * line, bottom = 2.8 * line;
+  const double em = font_px(W, Print::double_column);
+  double legend_px = 0;  // the overlay's legend above the panels (its rows do not depend on the height)
+  if (overlay && !overlay->legend.empty()) legend_across_top(overlay->legend, W, 1000, em, &legend_px);
+  const double left = 4.2 * line, right = 6.0 * line, gap = 0.8 * line, title_h = 1.5 * line;
+  double top = 0.3 * line + legend_px, bottom = 2.8 * line;
   const double pw = (W - left - right - (cols - 1) * gap) / cols, ph = pw * aspect;
+  {  // the colour bar's label, centred on the bar (the panels' height), may be longer: room for it above and below
+    const double bar = rows * (title_h + ph) + (rows - 1) * 0.3 * line - title_h, text = 0.55 * em * visible_chars(cblabel);
+    const double over = std::max(0.0, 0.5 * (text - bar)) + 0.3 * line;
+    top += std::max(0.0, over - (top + title_h));
+    bottom = std::max(bottom, over);
+  }
   const int H = int(std::ceil(top + rows * (title_h + ph) + (rows - 1) * 0.3 * line + bottom));
   auto sx = [&](double px) { return fmt(px / W, 6); };
   auto sy = [&](double px) { return fmt(1 - px / H, 6); };  // px from the top
@@ -266,6 +278,17 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
     out.files.push_back(over);
     std::string title = "μ = " + fmt(pick[k]->mu);  // F_app is the caption's
     if (arcs && a.xi_mu > 0) title += ", ξ_μ = " + fmt(a.xi_mu, 3) + " d";
+    std::string ranges, more;  // the overlay's items, in the map's frame (fixed to the map's extent: they must not widen it)
+    if (overlay) {
+      if (overlay->title) title += overlay->title(k);
+      if (overlay->items) more = overlay->items(k);
+      if (!grid.empty() && !grid.begin()->second.empty()) {
+        const auto& row = grid.begin()->second;
+        const double w = 2 * row.begin()->first, x = row.rbegin()->first + 0.5 * w;  // rho bins centred on (i + 1/2) w
+        ranges = "set xrange [" + fmt(-x, 9) + ":" + fmt(x, 9) + "]\nset yrange [" + fmt(grid.rbegin()->first + 0.5 * w, 9) + ":" +
+                 fmt(grid.begin()->first - 0.5 * w, 9) + "]\n";  // (depth downward)
+      }
+    }
     const int r = int(k) / cols, c = int(k) % cols;
     const double x0 = left + c * (pw + gap), y0 = top + r * (title_h + ph + 0.3 * line) + title_h;
     const bool last_row = r == rows - 1 || int(k) + cols >= int(pick.size());
@@ -273,8 +296,10 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
                 "\nset bmargin at screen " + sy(y0 + ph) + "\n" +
                 (c == 0 ? "set ylabel 'z (d)'\nset format y '%g'\n" : "unset ylabel\nset format y ''\n") +
                 (last_row ? "set xlabel 'ρ (d)' offset 0,0.3\nset format x '%g'\n" : "unset xlabel\nset format x ''\n") +
-                (k + 1 == pick.size() ? colour_bar : std::string()) + "set title " + gq(title) + " offset 0,-0.4\nplot " + gq(map) +
-                " u 1:2:3 with image, " + gq(over) + " u 1:2 with lines lc rgb 'black' lw 1 dt 2\n";
+                (k + 1 == pick.size() ? colour_bar : std::string()) + "set title " + gq(title) + " offset 0,-0.4\n";
+    if (k == 0 && legend_px > 0) out.body += legend_across_top(overlay->legend, W, H, em);
+    out.body += ranges + "plot " + gq(map) + " u 1:2:3 with image, " + gq(over) + " u 1:2 with lines lc rgb 'black' lw 1 dt 2" + more + "\n";
+    if (k == 0 && legend_px > 0) out.body += "unset label\nunset arrow\n";  // the legend drawn once
   }
   out.width = W, out.height = H;
   return out;
@@ -353,6 +378,129 @@ void Report::fig20_dilatation_residual() {
               fmt(p0.analysis().r_min) + " d is masked (dashed circle)." + profile_bin_text(p0);
   render(f, m.width, m.height, Print::double_column, m.body);
   use(f, m.files);
+}
+
+}  // namespace greenpack::report_detail
+
+namespace greenpack::report_detail {
+
+namespace {
+
+// whether a point's rho_z_map.csv has the contacts per bin (analysed with its sliding record)
+bool has_slid_contacts(const CsvTable& t) {
+  if (std::find(t.names.begin(), t.names.end(), "slid_contacts") == t.names.end()) return false;
+  const auto& c = t["final_contacts"];
+  return std::any_of(c.begin(), c.end(), [](double v) { return v > 0; });
+}
+
+// The contacts of a (rho, z) map in blocks of K x K of its bins (width BIN): summed, since one bin
+// of the field's grid holds too few contacts for a fraction to mean much. Per block with contacts:
+// the contact-weighted mean of its bins' (rho, z), its final contacts and its slid ones.
+struct SlidBlock {
+  double rho = 0, z = 0, contacts = 0, slid = 0;
+};
+std::vector<SlidBlock> slid_blocks(const CsvTable& t, double bin, int k) {
+  std::map<std::pair<int, int>, SlidBlock> acc;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double c = t["final_contacts"][i], rho = t["rho"][i], z = t["z"][i];
+    if (!(c > 0)) continue;
+    SlidBlock& b = acc[{int(rho / bin) / k, int(std::lround(z / bin)) / k}];  // (rho centred on (i + 1/2) bin, z on j bin)
+    b.rho += c * rho, b.z += c * z, b.contacts += c, b.slid += t["slid_contacts"][i];
+  }
+  std::vector<SlidBlock> out;
+  for (auto& [key, b] : acc) out.push_back({b.rho / b.contacts, b.z / b.contacts, b.contacts, b.slid});
+  return out;
+}
+
+}  // namespace
+
+// Fig. 22: where the contacts slid, over Fig. 6's maps: each panel's right half carries the slid
+// fraction in blocks of the map's bins as circles (area the fraction) and R_s as an arc; its left
+// half is Fig. 6's map alone, to compare with. A figure of its own, so that Fig. 6 stays clear.
+void Report::fig22_slid_map() {
+  const double F = fmax();
+  Figure f{22, "fig22_slid_map", "where the contacts slid, over the (rho, z) map of r^2 sigma_zz / F_app (not in the paper)", "", ""};
+  // Fig. 6's points with friction that have their contacts per bin; mu = 0 apart (every contact slides there)
+  std::vector<const Point*> pick, frictionless;
+  std::map<const Point*, CsvTable> table;
+  for (const Point* p : rho_z_pick()) {
+    CsvTable t = read_csv((p->dir / "analysis" / "rho_z_map.csv").string());
+    if (!has_slid_contacts(t)) continue;
+    (p->mu > 0 ? pick : frictionless).push_back(p);
+    table[p] = std::move(t);
+  }
+  if (pick.empty())
+    return missing(f, frictionless.empty() ? "no point at the largest F_app has its contacts per (rho, z) bin (rho_z_map.csv's slid_contacts: "
+                                             "analysed by an older greenpack, or without the run's contact lists)"
+                                           : "only mu = 0 has its contacts per (rho, z) bin, and there every contact is free to slide");
+  // blocks of k x k bins, about 12 across the map's half-width
+  const CsvTable& t0 = table[pick[0]];
+  const double bin = 2 * t0["rho"][0], reach = *std::max_element(t0["rho"].begin(), t0["rho"].end()) + 0.5 * bin;
+  const int k = std::max(1, int(std::lround(reach / (12 * bin))));
+  const double block = k * bin;
+  const std::string rs_rgb = "#009e73";  // R_s: a colour the diverging map does not have
+  std::vector<std::string> files;
+  std::string per;
+  for (std::size_t i = 0; i < pick.size(); ++i) {
+    const Point& p = *pick[i];
+    const std::vector<SlidBlock> blocks = slid_blocks(table[&p], bin, k);
+    double slid = 0, all = 0;
+    files.push_back(dat(f.name + "_" + std::to_string(i) + "_slid.dat",
+                        "rho z (the block's contact-weighted mean) circle_radius slid_fraction final_contacts slid_contacts per block of " +
+                            std::to_string(k) + " x " + std::to_string(k) + " (rho, z) bins (" + fmt(block, 9) +
+                            " d); circle_radius = block/2 sqrt(slid_fraction); " + plain(p),
+                        [&](std::ostream& o) {
+                          for (const SlidBlock& b : blocks) {
+                            const double q = b.slid / b.contacts;
+                            o << b.rho << " " << b.z << " " << 0.5 * block * std::sqrt(q) << " " << q << " " << b.contacts << " " << b.slid << "\n";
+                            slid += b.slid, all += b.contacts;
+                          }
+                        }));
+    // R_s on the right half, inside the map (an arc beyond it would widen the frame)
+    const double rs = p.run.R_s.value_or(std::nan("")), zmax = table[&p]["z"].empty() ? 0 : *std::max_element(table[&p]["z"].begin(), table[&p]["z"].end());
+    if (std::isfinite(rs))
+      files.push_back(dat(f.name + "_" + std::to_string(i) + "_R_s.dat", "x z: the arc at R_s = " + fmt(rs) + " d inside the map; " + plain(p),
+                          [&](std::ostream& o) {
+                            for (int j = 0; j <= 90; ++j) {
+                              const double phi = pi / 2 * j / 90, x = rs * std::sin(phi), z = rs * std::cos(phi);
+                              if (x <= reach && z <= zmax) o << x << " " << z << "\n";
+                              else o << "\n";
+                            }
+                          }));
+    per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + fmt(slid, 9) + " of the " + fmt(all, 9) + " contacts in the map's bins (rho < L/2) slid (" +
+           fmt(double(p.run.slid_contacts), 9) + " in the box), R_s " + (std::isfinite(rs) ? "= " + fmt(rs) + " d" : std::string("undefined"));
+  }
+  RhoZOverlay overlay;
+  overlay.columns = 2;  // titles with R_s too
+  overlay.legend = {{"pt 6 ps 1.6 lw 1.5 lc rgb 'black'", false, "slid fraction (circle area; fills its block at 1)"},
+                    {"lw 2 lc rgb '" + rs_rgb + "'", true, "R_s"},
+                    {"dt 2 lc rgb 'black'", true, "r_{min}, ξ_μ, ±θ_μ"}};
+  overlay.items = [&](std::size_t i) {
+    const std::string name = f.name + "_" + std::to_string(i);
+    std::string s = ", " + gq(name + "_slid.dat") + " u 1:($6 > 0 ? $2 : 1/0):3 with circles lc rgb 'black' lw 1.5 fs empty notitle";
+    if (pick[i]->run.R_s) s += ", " + gq(name + "_R_s.dat") + " u 1:2 with lines lw 2 lc rgb '" + rs_rgb + "' notitle";
+    return s;
+  };
+  overlay.title = [&](std::size_t i) { return pick[i]->run.R_s ? ", R_s = " + fmt(*pick[i]->run.R_s) + " d" : std::string(", nothing slid"); };
+  const RhoZMaps m = rho_z_maps(f.name, pick, measured_map, "r^2 " + zz_label_ + " / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr, &overlay);
+  std::string zero;
+  for (const Point* p : frictionless)
+    zero += std::string(zero.empty() ? "" : "; ") + plain(*p) + ": " + fmt(double(p->run.slid_contacts), 9) + " slid contacts" +
+            (is_number(p->run.sliding, "slid_fraction") ? ", a fraction " + fmt(p->run.sliding["slid_fraction"].get<double>()) + " of the final contacts"
+                                                          : std::string());
+  f.caption = "Where the contacts slid, against the stress response: Fig. 6's panels with friction (F_app = " + fmt(F) +
+              "), the map r^2 (" + zz_text_ + ") / F_app on one colour scale symmetric about zero (the largest |value| beyond r_min over these panels, " +
+              fmt(m.scale) + "). The left half of each panel (rho mirrored) is the map alone, as in Fig. 6; over the right half, a black circle per "
+              "block of " + std::to_string(k) + " x " + std::to_string(k) + " bins of rho_z_map.csv (" + fmt(block) + " d square, at the block's "
+              "contacts' mean (rho, z)) whose area is the slid fraction there: the slid contacts of the final state over all of them, each placed by its "
+              "branch midpoint (slid_contacts / final_contacts); a circle fills its block where every contact slid, and there is none where none did. "
+              "Green: R_s, the radius about the source holding 90 % of the slid contacts; dashed: the r_min circle (r < r_min masked), the xi_mu arc "
+              "and the +-theta_mu rays where the point has them. A figure of its own rather than panels beside Fig. 6, so that Fig. 6 stays "
+              "unobstructed. " + per + "." +
+              (zero.empty() ? std::string("") : " mu = 0 is not drawn: without friction every contact is free to slide, so the circles would fill the map (" + zero + ").");
+  render(f, m.width, m.height, Print::double_column, m.body);
+  files.insert(files.begin(), m.files.begin(), m.files.end());
+  use(f, files);
 }
 
 }  // namespace greenpack::report_detail

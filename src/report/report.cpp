@@ -300,6 +300,7 @@ ReportResult Report::build() {
   fig19_sensitivity();
   fig20_dilatation_residual();
   fig21_radial_load();
+  fig22_slid_map();
   return write_index();
 }
 

@@ -220,6 +220,7 @@ class Report {
   void fig19_sensitivity();
   void fig20_dilatation_residual();
   void fig21_radial_load();
+  void fig22_slid_map();
   // the (rho, z) maps of Figs. 6 and 20 (fig_maps.cpp)
   struct RhoZMaps {
     int width = 0, height = 0;
@@ -229,8 +230,16 @@ class Report {
     double scale = 0;    // the colour scale's end: LARGEST, or SCALE_BY's largest
   };
   using RhoZValue = std::function<double(const Point&, const CsvTable&, std::size_t)>;
+  // What a figure draws over the maps (Fig. 22): a legend across the top, and per panel K more
+  // plot items (", ...", clipped to the map's frame) and text after its title; COLUMNS at most
+  // (fewer than three: room for a longer title)
+  struct RhoZOverlay {
+    int columns = 3;
+    std::vector<LegendEntry> legend;
+    std::function<std::string(std::size_t k)> items, title;
+  };
   RhoZMaps rho_z_maps(const std::string& name, const std::vector<const Point*>& pick, const RhoZValue& value, const std::string& cblabel,
-                      const std::string& what, bool arcs, const RhoZValue* scale_by);
+                      const std::string& what, bool arcs, const RhoZValue* scale_by, const RhoZOverlay* overlay = nullptr);
   std::vector<const Point*> rho_z_pick() const;
   // the point Figs. 11 and 19 read xi off (fig_scan.cpp), and the caption's words on why it
   const Point* xi_point() const;
