@@ -34,6 +34,8 @@ Tables:
   points SET[@MU,...] ...      the points of several sets side by side (SET@MU1,MU2: those frictions only)
   isotropic SET                per F_app, the isotropic points (xi_mu = 0) against Boussinesq and the
                                dilatation reference
+  compare A B F                per friction, the points of sets A and B at F_app target F side by side
+                               (two perturbations, two engines): response, the three xi, theta_mu, R_s
 """
 import json
 import math
@@ -387,7 +389,20 @@ def t_points(results, *names):
     return table(["set", "F_app", "μ", "F_app measured", "x", "N", "s", "relaxations", "ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "θ_first (°)", "R_s"], rows)
 
 
-TABLES = {"points": t_points, "grid": t_grid, "headline": t_headline, "fits": t_fits, "local": t_local, "collapse": t_collapse, "at-x": t_at_x,
+def t_compare(results, a, b, force):
+    f = float(force)
+    def at(name):
+        return {p["friction"]: p for p in load(results, name)["points"] if abs(p["force_target"] - f) <= 1e-12 * f}
+    pa, pb = at(a), at(b)
+    def cells(p):
+        return ["twin" if p.get("response") == "twin-peak" else "single", g(p["apparent_force"], 4), length(p, "xi_mu"),
+                length(p, "xi_half"), length(p, "xi_cross"), "%.1f" % num(p["theta_mu"]), length(p, "R_s")]
+    rows = [[g(mu)] + cells(pa[mu]) + cells(pb[mu]) for mu in sorted(set(pa) & set(pb))]
+    head = ["response", "F_app measured", "ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "R_s"]
+    return table(["μ"] + [h + " (" + a + ")" for h in head] + [h + " (" + b + ")" for h in head], rows)
+
+
+TABLES = {"compare": t_compare, "points": t_points, "grid": t_grid, "headline": t_headline, "fits": t_fits, "local": t_local, "collapse": t_collapse, "at-x": t_at_x,
           "finite-size": t_finite_size, "box-limit": t_box_limit, "boundary": t_boundary, "isotropic": t_isotropic, "spans": t_spans, "convention": t_convention, "csv": t_csv}
 
 

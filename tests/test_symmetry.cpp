@@ -795,17 +795,22 @@ TEST(Symmetry, ProtocolFromTheLatticeEqualsTheListedPacking) {
   }
 }
 
+// The 8-cell lattice's 1.6 d source swollen 2 % at mu = 0.05 on the wedge SYMMETRY: it slides
+ProtocolResult swollen_on_wedge(const FccLattice& l, const char* symmetry) {
+  ProtocolParams pp;
+  pp.engine = test::default_engine(0.05);
+  pp.cluster_radius = 1.6;
+  pp.swelling = 0.02;
+  pp.symmetry = symmetry;
+  return run_protocol(l, pp);
+}
+
 // The sliding record from a wedge state's weighted rows equals the one from its unfolded lists:
 // every count exactly, R_s, the slid fraction and the tangential changes per shell to round-off.
 TEST(Symmetry, SlidingRecordFromTheWedgeRowsEqualsTheUnfoldedLists) {
   for (const char* symmetry : {"cubic", "octant"}) {
     const FccLattice l = fcc_lattice(8, 0.742);
-    ProtocolParams pp;
-    pp.engine = test::default_engine(0.05);
-    pp.cluster_radius = 1.6;
-    pp.swelling = 0.02;
-    pp.symmetry = symmetry;
-    const ProtocolResult r = run_protocol(l, pp);
+    const ProtocolResult r = swollen_on_wedge(l, symmetry);
     ASSERT_EQ(r.symmetry, symmetry);
     const Vec3 c0 = l.position(r.c0_id);
     std::vector<ContactRecord> si, sf;
@@ -856,12 +861,7 @@ TEST(Symmetry, SlidingRecordFromTheWedgeRowsEqualsTheUnfoldedLists) {
 TEST(Symmetry, ContactsPerRhoZBinFromTheWedgeRowsEqualTheUnfoldedLists) {
   for (const char* symmetry : {"cubic", "octant"}) {
     const FccLattice l = fcc_lattice(8, 0.742);
-    ProtocolParams pp;
-    pp.engine = test::default_engine(0.05);
-    pp.cluster_radius = 1.6;
-    pp.swelling = 0.02;
-    pp.symmetry = symmetry;
-    const ProtocolResult r = run_protocol(l, pp);
+    const ProtocolResult r = swollen_on_wedge(l, symmetry);
     const Vec3 c0 = l.position(r.c0_id);
     std::vector<ContactRecord> si, sf;
     const SlidingRecord full = sliding_record(r.initial.contact_list(si), r.final_state.contact_list(sf), c0, r.box);

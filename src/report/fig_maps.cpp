@@ -334,7 +334,7 @@ void Report::fig06_rho_z_maps() {
   const std::vector<const Point*> pick = rho_z_pick();
   if (pick.empty()) return missing(f, "no point at the largest F_app");
   const RhoZMaps m = rho_z_maps(
-      f.name, pick, measured_map, "r^2 " + zz_label_ + " / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr);
+      f.name, pick, measured_map, "r^2 (" + zz_label_ + ") / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr);
   const Point& p0 = *pick[0];
   f.caption = "Azimuthal average of " + zz_text_ + " about the z axis through the source, times r^2 / F_app (rho mirrored, depth "
               "downward, +z and -z folded), F_app = " + fmt(F) + ". A point force's field falls as F/r^2, so this keeps one colour out "
@@ -482,7 +482,7 @@ void Report::fig22_slid_map() {
     return s;
   };
   overlay.title = [&](std::size_t i) { return pick[i]->run.R_s ? ", R_s = " + fmt(*pick[i]->run.R_s) + " d" : std::string(", nothing slid"); };
-  const RhoZMaps m = rho_z_maps(f.name, pick, measured_map, "r^2 " + zz_label_ + " / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr, &overlay);
+  const RhoZMaps m = rho_z_maps(f.name, pick, measured_map, "r^2 (" + zz_label_ + ") / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr, &overlay);
   std::string zero;
   for (const Point* p : frictionless)
     zero += std::string(zero.empty() ? "" : "; ") + plain(*p) + ": " + fmt(double(p->run.slid_contacts), 9) + " slid contacts" +
