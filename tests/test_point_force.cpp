@@ -157,4 +157,12 @@ TEST(PointForce, InputsThatDoNotApplyAreRefusedNamingTheKey) {
     EXPECT_NE(r.out.find(c.words), std::string::npos) << c.extra << ": " << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(d + "/bad/run.json"));
+  // the commands that would swell instead: refused, not silently swollen
+  for (const std::string& cmd : {std::string("simulate --set simulate.steps=10"), std::string("export lammps")}) {
+    const test::Cli r = test::run_cli(cmd + " -o " + d + "/other" + point + " --set packing.cells=6 --set perturbation.force=0.001");
+    EXPECT_EQ(r.rc, 2) << cmd << ": " << r.out;
+    EXPECT_NE(r.out.find("perturbation.kind = point_force"), std::string::npos) << cmd << ": " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(d + "/other/final.ckpt"));
+  EXPECT_FALSE(std::filesystem::exists(d + "/other/relax.in"));
 }

@@ -20,6 +20,9 @@ int export_command(const std::string& format, const std::string& config_path, co
   namespace fs = std::filesystem;
   if (format != "lammps") throw Error("greenpack export: unknown format '" + format + "'; allowed: lammps");
   const Config cfg = Config::load(config_path, overrides);
+  if (cfg.perturbation.kind != "swelling")
+    throw Error("perturbation.kind = " + cfg.perturbation.kind + ": an exported deck runs the swelling; the point force runs in "
+                "greenpack's own engine (greenpack run)");
   if (cfg.perturbation.force > 0)
     throw Error("perturbation.force = " + std::to_string(cfg.perturbation.force) +
                 ": an exported deck runs one fixed swelling (perturbation.swelling); calibrating F_app needs repeated "

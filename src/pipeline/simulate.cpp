@@ -105,6 +105,9 @@ nlohmann::json ran_config(const Config& cfg, const EngineParams& e, const std::s
 // perturbation.swelling is set); what it was made from goes into REPORT.
 System make_system(const Config& cfg, nlohmann::json& report) {
   const int threads = int(cfg.integration.threads);
+  if (cfg.perturbation.kind != "swelling")
+    throw Error("perturbation.kind = " + cfg.perturbation.kind + ": greenpack simulate swells the source (perturbation.swelling); "
+                "the point force is greenpack run's (its relaxation, field and analysis)");
     if (!cfg.simulate.restart.empty()) {
       report["restart"] = cfg.simulate.restart;
       Checkpoint ck = read_checkpoint(cfg.simulate.restart);
