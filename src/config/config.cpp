@@ -289,10 +289,13 @@ nlohmann::json Config::result_keys_of(nlohmann::json j) {
                       j["engine"]["name"] == "native";
   if (native) j.erase("engine");
   else j["engine"] = {{"name", j["engine"]["name"]}};
-  // the linear law named only when another is chosen, likewise (contact.law came later)
-  if (j.contains("contact") && j["contact"].is_object() && j["contact"].value("law", "hooke") == "hooke") j["contact"].erase("law");
-  if (j.contains("perturbation") && j["perturbation"].is_object() && j["perturbation"].value("kind", "swelling") == "swelling")
-    j["perturbation"].erase("kind");
+  // the law and the perturbation named only when they are not the ones every earlier point had,
+  // likewise (contact.law and perturbation.kind came later)
+  auto drop_default = [&](const char* sec, const char* key, const char* value) {
+    if (j.contains(sec) && j[sec].is_object() && j[sec].value(key, std::string(value)) == value) j[sec].erase(key);
+  };
+  drop_default("contact", "law", "hooke");
+  drop_default("perturbation", "kind", "swelling");
   // which files a run keeps, not what they hold: the same point
   j.erase("output");
   // the calibration's starting iterate: the calibrated s and F_app it leads to agree with those

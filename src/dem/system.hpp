@@ -96,7 +96,6 @@ class System {
   // From the next force evaluation on (a full-box run only: a wedge's owned particles stand for
   // several, and the force breaks the group); nullopt: none. Not in checkpoints.
   void set_external_force(std::optional<ExternalForce> f);
-  const std::optional<ExternalForce>& external_force() const { return external_; }
   // Forget which contacts have slid (the record of a new relaxation starts here).
   void clear_slid() { list_.clear_slid(); }
   // contacts whose slid flag is set

@@ -257,8 +257,6 @@ void block_forces(const Law& law, const Box& box, const ContactList& L, std::siz
 void System::compute_forces(bool shear_update) {
   const ContactList& L = list_;
   const std::size_t nb = L.blocks_.size();
-  std::size_t touching = 0, sliding = 0;
-  double t_law = 0, t_acc = 0;
   const bool profile = params_.profile;
   double* shear = list_.shear_.data();
   std::uint8_t* slid = list_.slid_.data();
@@ -267,21 +265,20 @@ void System::compute_forces(bool shear_update) {
   with_contact_law(params_.contact, [&](const auto law) {
     using Law = decltype(law);
     auto* fn = shear_update ? &block_forces<Law, true> : &block_forces<Law, false>;
-    std::size_t n_touching = 0, n_sliding = 0;  // locals: OpenMP reduces variables, not a lambda's captures
-    double dt_law = 0, dt_acc = 0;
+    std::size_t touching = 0, sliding = 0;  // locals: OpenMP reduces variables, not a lambda's captures
+    double t_law = 0, t_acc = 0;
     const int threads = nthreads();
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : n_touching, n_sliding, dt_law, dt_acc) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching, sliding, t_law, t_acc) num_threads(threads)
     for (std::size_t bi = 0; bi < nb; ++bi) {
       const ForceBlock& b = L.blocks_[bi];
       fn(law, box_, L, bi, b, p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.radius.data(), shear,
-         slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, n_touching, n_sliding, params_.simd, profile, dt_law, dt_acc);
+         slid, p_.force.data(), p_.torque.data(), halo + 6 * b.halo_at, touching, sliding, params_.simd, profile, t_law, t_acc);
     }
-    touching = n_touching, sliding = n_sliding, t_law = dt_law, t_acc = dt_acc;
+    times_.law += t_law;
+    times_.accumulate += t_acc;
+    touching_ = touching;
+    sliding_ = sliding;
   });
-  times_.law += t_law;
-  times_.accumulate += t_acc;
-  touching_ = touching;
-  sliding_ = sliding;
   if (external_) {  // after the pair sums, before the halos: the same order for any thread count
     const ExternalForce& e = *external_;
     for (std::size_t i = 0; i < p_.size(); ++i) {

@@ -385,10 +385,11 @@ void calibrate(ProtocolResult& out, const ProtocolParams& params, const std::fun
 
 // The protocol from START (BOX its box). The full box relaxes from START.full.
 static ProtocolResult run_protocol_from(Start& start, const Box& box, const ProtocolParams& params, const ProtocolObserver& observer) {
-  if (params.perturbation == Perturbation::point_force && (start.wedge || params.external))
+  const bool point = params.perturbation == Perturbation::point_force;
+  if (point && (start.wedge || params.external))
     throw Error("perturbation.kind = point_force runs in greenpack's own engine on the full box (packing.symmetry = full or auto, "
                 "engine.name = native)");
-  if (params.perturbation == Perturbation::point_force && !(params.force_target > 0))
+  if (point && !(params.force_target > 0))
     throw Error("perturbation.kind = point_force needs the force: perturbation.force > 0 (in k d)");
   ProtocolResult out;
   out.box = box;
@@ -432,7 +433,6 @@ static ProtocolResult run_protocol_from(Start& start, const Box& box, const Prot
     if (start.wedge) return relax_on_wedge(*start.wedge, cluster, s, params, box, relaxation, observer, drop_kept);
     System sys = *base;
     sys.clear_slid();  // the slid record covers this relaxation only
-    const bool point = params.perturbation == Perturbation::point_force;
     if (point) sys.set_external_force(point_force_load(s, out.c0_id, sys.particles().size()));
     else swell(sys.particles_mut(), cluster, s, params.density);
     sys.invalidate();
@@ -441,7 +441,6 @@ static ProtocolResult run_protocol_from(Start& start, const Box& box, const Prot
     return {std::move(rec), snapshot(sys)};
   };
   // a relaxation's result kept, with its F_app (from the contacts that reach the window)
-  const bool point = params.perturbation == Perturbation::point_force;
   auto keep = [&](double s, Relaxed&& r) {
     out.swelling = point ? 0.0 : s;
     out.point_force = point ? s : 0.0;

@@ -78,30 +78,21 @@ void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, doubl
       return config[sec][key].get<double>();
     return fallback;
   };
+  auto text = [&](const char* sec, const char* key, const char* fallback) {
+    if (config.is_object() && config.contains(sec) && config[sec].is_object()) return config[sec].value(key, std::string(fallback));
+    return std::string(fallback);
+  };
   const Config defaults;
   const double cells = number("packing", "cells", double(defaults.packing.cells));
   const double kn = number("contact", "kn", defaults.contact.kn);
   const double kt = number("contact", "kt_over_kn", defaults.contact.kt_over_kn);
   const double a = box_length / cells;
   in.strength_from_swelling = dilatation_strength_from_swelling(swelling, cluster_size, 1.0, a);
-  if (config.is_object() && config.contains("perturbation") && config["perturbation"].is_object() &&
-      config["perturbation"].value("kind", std::string("swelling")) == "point_force") {
-    // the periodic Kelvin solution of the force itself: with lambda = 0 it needs no G, only that the lattice be isotropic
-    in.point_force = number("perturbation", "force", 0);
-    in.reference_note = "perturbation.kind = point_force: the reference is the periodic point-force (Kelvin) solution of the "
-                        "lambda = 0 continuum, parameter-free";
-    if (kt != 1 || (config["contact"].is_object() && config["contact"].value("law", std::string("hooke")) != "hooke")) {
-      in.point_force = 0;
-      in.reference_note = "perturbation.kind = point_force: the lattice is isotropic (lambda = 0) only for the Hooke law with "
-                          "contact.kt_over_kn = 1, so no Kelvin reference";
-    }
-    return;
-  }
   // the law's tangent stiffnesses at the lattice's background overlap (unit diameters: delta_0 =
-  // 1 - a/sqrt 2, R_eff = 1/4); the lattice is isotropic (lambda = 0) only where they are equal
+  // 1 - a/sqrt 2, R_eff = 1/4); the lattice is isotropic (lambda = 0) only where they are equal,
+  // and either reference (dilatation or point force) is the isotropic continuum's
   ContactParams law;
-  const std::string law_name = config.is_object() && config.contains("contact") && config["contact"].is_object()
-                                   ? config["contact"].value("law", std::string("hooke")) : std::string("hooke");
+  const std::string law_name = text("contact", "law", "hooke");
   if (!contact_law_from_name(law_name, &law.law)) law.law = ContactLaw::hooke;
   law.kn = kn;
   law.kt = kt * kn;
@@ -117,6 +108,13 @@ void set_reference_inputs(AnalysisInput& in, const nlohmann::json& config, doubl
                             : std::string("contact.law = ") + law_name + ": the tangent stiffnesses at the background overlap differ (kt/kn = " +
                                   std::to_string(kt_tangent / kn_tangent) + "; Hertz needs contact.kt_over_kn = 1.5 for 1), so the FCC lattice is "
                                   "elastically cubic, not isotropic: no lambda = 0 reference";
+    return;
+  }
+  if (text("perturbation", "kind", "swelling") == "point_force") {
+    // the periodic Kelvin solution of the force itself: with lambda = 0 it needs no G
+    in.point_force = number("perturbation", "force", 0);
+    in.reference_note = "perturbation.kind = point_force: the reference is the periodic point-force (Kelvin) solution of the "
+                        "lambda = 0 continuum, parameter-free";
     return;
   }
   in.shear_modulus = fcc_shear_modulus(kn_tangent, a);
