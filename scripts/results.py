@@ -45,9 +45,12 @@ import sys
 
 ESTIMATORS = ["xi_mu", "xi_half", "xi_cross"]
 BOX_FLAG = {"xi_mu": "box_limited", "xi_half": "xi_half_box_limited", "xi_cross": "xi_cross_box_limited",
-            "theta_mu": "theta_box_limited", "theta_first": "theta_box_limited"}
+            "theta_mu": "theta_box_limited", "theta_first": "theta_box_limited", "R_s": "R_s_box_limited"}
 MARK = re.compile(r"<!-- results: ([^\n]+?) -->\n.*?<!-- /results -->", re.S)
 CHANGE_LIMIT = 0.01  # the larger box may move a value by this much (relative) below the box limit
+# R_s is compared at equal x: the two boxes' calibrated F_app differ by up to 1.4 %, and R_s ~ x^-A_R
+# follows that (A_R, the exponent of the large boxes' R_s over 0.1 <= x <= 1, results/large05)
+A_R = 0.5
 
 
 def load(results, name):
@@ -255,7 +258,16 @@ def pairs(results, small, large):
 
 def change(p, q, key):
     x, y = num(p.get(key)), num(q.get(key))
-    return y / x - 1 if x > 0 and y > 0 else float("nan")
+    if not (x > 0 and y > 0):
+        return float("nan")
+    if key == "R_s":  # at equal x = mu / F_app (A_R)
+        return y / x * (num(q["apparent_force"]) / num(p["apparent_force"])) ** -A_R - 1
+    return y / x - 1
+
+
+def fraction_of(p, key):
+    """where KEY's value sits for its box limit: its own value, but the angles' is their xi_mu's"""
+    return fraction(p, "xi_mu" if key in ("theta_mu", "theta_first") else key)
 
 
 def fraction(p, key):
@@ -271,7 +283,7 @@ def t_finite_size(results, small, large):
         row = [g(p["force_target"]), g(p["friction"])]
         for key in ESTIMATORS + ["theta_mu", "R_s"]:
             c = change(p, q, key)
-            frac = fraction(p, "xi_mu" if key in ("theta_mu", "R_s") else key)
+            frac = fraction_of(p, key)
             row += [length(p, key) if key != "theta_mu" else "%.2f" % num(p[key]), length(q, key) if key != "theta_mu" else "%.2f" % num(q[key]),
                     "%.2f" % frac if not math.isnan(frac) else "–", "–" if math.isnan(c) else "%+.1f %%" % (100 * c)]
         rows.append(row)
@@ -279,8 +291,8 @@ def t_finite_size(results, small, large):
     head = ["F_app", "μ"]
     for key in ["ξ_μ", "ξ_half", "ξ_cross", "θ_μ (°)", "R_s"]:
         head += ["%s (N = %d)" % (key, n1), "(N = %d)" % n2, "f", "change"]
-    return ("f: the small box's value (for θ_μ and R_s, its ξ_μ) over its scan limit L/2; * box-limited as recorded; "
-            "change: large/small − 1.\n\n" + table(head, rows))
+    return ("f: the small box's value (for θ_μ, its ξ_μ) over its scan limit L/2; * box-limited as recorded; "
+            "change: large/small − 1 (for R_s at equal x: times (F_app,large/F_app,small)^−%g).\n\n" % A_R + table(head, rows))
 
 
 def box_limits(results, specs):
@@ -292,9 +304,9 @@ def box_limits(results, specs):
     for spec in specs:
         small, large = spec.split(":")
         for p, q in pairs(results, small, large):
-            for key in ESTIMATORS + ["theta_mu"]:
+            for key in ESTIMATORS + ["theta_mu", "R_s"]:
                 c = change(p, q, key)
-                f = fraction(p, "xi_mu" if key == "theta_mu" else key)
+                f = fraction_of(p, key)
                 if math.isnan(c) or math.isnan(f) or num(p.get("xi_mu")) <= 0:
                     continue
                 found.setdefault(key, []).append((f, abs(c), "μ = %g, F_app = %g" % (p["friction"], p["force_target"])))

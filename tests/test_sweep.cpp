@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -378,6 +379,38 @@ TEST(Summary, AnglesGoByTheirOwnBoxFlag) {
   for (const auto& p : s["points"])
     if (p["friction"] != 0.005) EXPECT_EQ(p["theta_box_limited"], p["box_limited"]) << p.dump();
   EXPECT_NE(test::slurp(root + "/summary.csv").find("theta_box_limited"), std::string::npos);
+}
+
+// R_s has its own box flag: recorded by the analysis, or, for a run.json from before it, R_s
+// against the default fraction (0.86) of the scan limit; the collapse's R_s fit leaves flagged
+// points out, and summary.csv carries the column.
+TEST(Summary, SlidingRadiusGoesByItsOwnBoxFlag) {
+  const std::string root = test::temp_dir("summary_rs_flag") + "/s";
+  std::filesystem::remove_all(root);
+  const std::vector<double> mus = {0.005, 0.01, 0.02, 0.05, 0.1, 0.2};
+  for (double m : mus) fake_point(root, m, 0.05, 3 * std::pow(m, -0.5), false, 20);
+  auto edit = [&](double m, const std::function<void(nlohmann::json&)>& f) {
+    char name[64];
+    std::snprintf(name, sizeof name, "mu_%g_F_0.05", m);
+    const std::string file = root + "/points/" + name + "/run.json";
+    auto j = nlohmann::json::parse(test::slurp(file));
+    f(j);
+    std::ofstream(file) << j.dump();
+  };
+  // scan limit 14.13 d: 0.86 of it is 12.15 d
+  for (double m : mus) edit(m, [&](nlohmann::json& j) { j["R_s"] = 2 * std::pow(m / 0.05, -0.5); j["analysis"]["scan_limit"] = 14.13; });
+  edit(0.005, [](nlohmann::json& j) { j["analysis"]["R_s_box_limited"] = true; });   // recorded: 6.3 d, flagged anyway
+  edit(0.01, [](nlohmann::json& j) { j["R_s"] = 12.2; });                            // no flag recorded: derived, past 0.86
+  edit(0.02, [](nlohmann::json& j) { j["R_s"] = 12.1; });                            // derived, below it
+  const nlohmann::json s = summarize_sweep(root).to_json();
+  std::map<double, nlohmann::json> flag;
+  for (const auto& p : s["points"]) flag[p["friction"].get<double>()] = p["R_s_box_limited"];
+  EXPECT_EQ(flag[0.005], true);
+  EXPECT_EQ(flag[0.01], true);
+  EXPECT_EQ(flag[0.02], false);
+  EXPECT_EQ(flag[0.1], false);
+  EXPECT_EQ(s["fits"]["collapse"]["fits"]["R_s"]["points"], 4);
+  EXPECT_NE(test::slurp(root + "/summary.csv").find("R_s_box_limited"), std::string::npos);
 }
 
 TEST(Summary, CarriesTheSlidingRecordOfEachPoint) {

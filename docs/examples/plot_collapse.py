@@ -22,7 +22,7 @@ def main(sweep_dir, out):
     s = greenpack.open_sweep(sweep_dir)
     t = s.summary
     panels = [("xi_cross", "xi_cross_box_limited", r"$\xi_{cross}$ (d)"), ("xi_half", "xi_half_box_limited", r"$\xi_{half}$ (d)"),
-              ("theta_mu", "theta_box_limited", r"$\theta_\mu$ (degrees)"), ("R_s", None, r"$R_s$ (d)")]
+              ("theta_mu", "theta_box_limited", r"$\theta_\mu$ (degrees)"), ("R_s", "R_s_box_limited", r"$R_s$ (d)")]
     forces = sorted(set(np.asarray(t["force_target"])))
     colours = plt.cm.viridis(np.linspace(0, 0.9, len(forces)))
     fig, axes = plt.subplots(1, len(panels), figsize=(7, 2.2), constrained_layout=True)
@@ -30,7 +30,8 @@ def main(sweep_dir, out):
         for F, c in zip(forces, colours):
             sel = (np.asarray(t["force_target"]) == F) & (np.asarray(t["x"]) > 0) & (np.asarray(t[key]) > 0)
             x, y = np.asarray(t["x"])[sel], np.asarray(t[key])[sel]
-            boxed = np.asarray(t[flag])[sel] == 1 if flag else np.zeros(len(x), bool)
+            # a summary from before R_s had its flag lacks the column
+            boxed = np.asarray(t[flag])[sel] == 1 if flag in t else np.zeros(len(x), bool)
             ax.plot(x[~boxed], y[~boxed], "o", ms=3, color=c, label="%g" % F)
             ax.plot(x[boxed], y[boxed], "o", ms=3, mfc="none", color=c)
         fit = s.fits["collapse"]["fits"].get(key)

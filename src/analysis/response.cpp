@@ -27,7 +27,8 @@ void validate(const AnalysisParams& p) {
   if (!(p.profile_bin >= 0)) throw Error("analysis.profile_bin must be >= 0");
   if (!(p.tolerance_errors >= 0) || !(p.tolerance_fraction >= 0))
     throw Error("analysis.tolerance_errors and analysis.tolerance_fraction must be >= 0");
-  for (double f : {p.box_limited_fraction, p.xi_half_box_limited_fraction, p.xi_cross_box_limited_fraction, p.theta_box_limited_fraction})
+  for (double f : {p.box_limited_fraction, p.xi_half_box_limited_fraction, p.xi_cross_box_limited_fraction, p.theta_box_limited_fraction,
+                   p.R_s_box_limited_fraction})
     if (!(f > 0 && f <= 1)) throw Error("the box_limited fractions must be in (0, 1]");
   if (!(p.estimator_agreement >= 0)) throw Error("the estimator agreement must be >= 0 d");
 }
@@ -71,6 +72,7 @@ AnalysisResult analyze_response(const AnalysisInput& in, const AnalysisParams& p
   B.sub = p.subtract_background ? res.background : 0.0;
   const Histograms H = histogram_pass(in, p, B);
   res.scan_limit = B.limit;
+  if (std::isfinite(in.sliding_radius)) res.R_s_box_limited = in.sliding_radius >= p.R_s_box_limited_fraction * B.limit;
   rho_z_map(H, B, res);
   for (std::size_t l = 0; l < p.layer_depths.size(); ++l) res.layers.push_back(layer(in, p, B, l, res.delta_b_over_z));
   bottom_references(in, res);

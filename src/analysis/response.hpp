@@ -11,6 +11,7 @@
 // signed by d_x (the 2D projection with a left and a right peak).
 // Units: lengths in d, stresses in k/d, forces in k d, angles in degrees.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ struct AnalysisParams {
   double xi_half_box_limited_fraction = 0.74;  // xi_half
   double xi_cross_box_limited_fraction = 0.49; // xi_cross
   double theta_box_limited_fraction = 0.95;    // the angles: xi_mu (their zone's end) at this fraction
+  double R_s_box_limited_fraction = 0.86;      // the sliding radius R_s (compared at equal mu / F_app)
   double estimator_agreement = 1;     // xi_half, xi_cross disagree with xi_mu beyond this, d
   int threads = 0;
 };
@@ -57,6 +59,7 @@ struct AnalysisInput {
   std::vector<double> hemisphere_radius{}, hemisphere_force{};  // F_hemi(R) over the F_app window
   std::vector<double> radial_force{}; // F_rad(R) at the same R (empty: not recorded)
   double unperturbed_stress = 0;      // sigma_zz of the unperturbed packing: the response's round-off scale (0: unknown)
+  double sliding_radius = std::numeric_limits<double>::quiet_NaN();  // R_s of the run's sliding record (NaN: none)
 };
 
 struct Profile {                      // a binned 1D profile
@@ -131,6 +134,7 @@ struct AnalysisResult {
   bool xi_half_spans = false, xi_cross_spans = false;  // the estimator reached the scan limit
   bool xi_half_box_limited = false, xi_cross_box_limited = false;
   bool theta_box_limited = false;     // xi_mu >= theta_box_limited_fraction * scan_limit: theta_mu, theta_first
+  std::optional<bool> R_s_box_limited;  // R_s >= R_s_box_limited_fraction * scan_limit; none without an R_s
   bool xi_half_disagrees = false, xi_cross_disagrees = false;  // by more than estimator_agreement
   double theta_mu = 0, theta_mu_left = 0, theta_mu_right = 0;
   double theta_first = 0, theta_first_r = 0;  // theta_max at the first anisotropic layer, and its r

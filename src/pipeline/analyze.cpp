@@ -180,6 +180,7 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::stri
   }
   AnalysisInput in{grid, FieldView(grid, sigma_zz), {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
   in.unperturbed_stress = j.background_stress;
+  in.sliding_radius = j.R_s.value_or(std::nan(""));  // the run's, as run.json and the summary keep it
   set_reference_inputs(in, j.config, grid.length, j.swelling, j.cluster_size, cg.contains("width") && cg["width"].is_number() ? cg["width"].get<double>() : 0.0,
                        j.hemisphere_force.radius, j.hemisphere_force.force, j.hemisphere_force.full_shell_radial_force);
   j.analysis = analysis_step(in, p, write_dir, sliding ? &*sliding : nullptr);

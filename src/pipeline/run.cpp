@@ -213,6 +213,7 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, P
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field.view(StressComponent::zz), c0, r.cluster_radius, r.apparent.apparent_force};
     ain.unperturbed_stress = r.background_stress_zz();
+    ain.sliding_radius = out.sliding.R_s;
     set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
                          r.apparent.hemisphere_force, r.apparent.full_shell_radial_force);
     out.analysis = analysis_step(ain, settings.analysis, dir.string(), &out.sliding);

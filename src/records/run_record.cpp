@@ -49,6 +49,7 @@ AnalysisRecord AnalysisRecord::from_json(const nlohmann::json& j, const std::str
   a.xi_half_box_limited = r.flag("xi_half_box_limited");
   a.xi_cross_box_limited = r.flag("xi_cross_box_limited");
   if (j.contains("theta_box_limited")) a.theta_box_limited = r.flag("theta_box_limited");
+  if (j.contains("R_s_box_limited") && !j["R_s_box_limited"].is_null()) a.R_s_box_limited = r.flag("R_s_box_limited");
   a.xi_estimators_disagree = r.flag("xi_estimators_disagree");
   a.fwhm_ratio = r.number_or_null("fwhm_ratio");
   a.dilatation_l2 = r.object("dilatation_reference").number_or_null("l2_error");
@@ -79,6 +80,7 @@ nlohmann::json AnalysisRecord::to_json() const {
   j["xi_half_box_limited"] = xi_half_box_limited;
   j["xi_cross_box_limited"] = xi_cross_box_limited;
   if (theta_box_limited) j["theta_box_limited"] = *theta_box_limited;
+  if (R_s_box_limited) j["R_s_box_limited"] = *R_s_box_limited;
   j["xi_estimators_disagree"] = xi_estimators_disagree;
   j["fwhm_ratio"] = optional_number(fwhm_ratio);
   j["dilatation_reference"]["l2_error"] = optional_number(dilatation_l2);

@@ -41,6 +41,7 @@ struct AnalysisRecord {
   bool isotropic = false, spans_domain = false, box_limited = false;
   bool xi_half_box_limited = false, xi_cross_box_limited = false, xi_estimators_disagree = false;
   std::optional<bool> theta_box_limited;  // absent in run.json from before the angles had their own flag
+  std::optional<bool> R_s_box_limited;    // null when nothing slid; absent from before R_s had a flag
   std::optional<double> fwhm_ratio;     // null for a twin peak
   std::optional<double> dilatation_l2;  // dilatation_reference.l2_error; null without a reference
   std::vector<Layer> layers;

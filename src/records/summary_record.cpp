@@ -41,6 +41,7 @@ constexpr FlagField flag_fields[] = {{"spans_domain", &SummaryPoint::spans_domai
                                      {"xi_half_box_limited", &SummaryPoint::xi_half_box_limited},
                                      {"xi_cross_box_limited", &SummaryPoint::xi_cross_box_limited},
                                      {"theta_box_limited", &SummaryPoint::theta_box_limited, true},
+                                     {"R_s_box_limited", &SummaryPoint::R_s_box_limited, true},
                                      {"xi_estimators_disagree", &SummaryPoint::xi_estimators_disagree},
                                      {"in_collapse_window", &SummaryPoint::in_collapse_window, true}};
 
@@ -137,7 +138,7 @@ const std::vector<std::string>& SweepSummary::csv_names() {
       "friction", "force_target", "apparent_force", "mu_over_force", "in_collapse_window", "swelling", "converged", "calibrated", "twin_peak", "xi_mu", "xi_mu_over_L",
       "spans_domain", "box_limited", "xi_half", "xi_half_box_limited", "xi_cross", "xi_cross_box_limited",
       "xi_estimators_disagree", "theta_mu", "theta_first", "theta_box_limited", "ell_mu", "fwhm_ratio", "slid_contacts", "opened_contacts",
-      "closed_contacts", "R_s", "R_s50", "dilatation_l2", "full_shell_radial_force", "particles", "box_length", "relaxations", "wall_s"};
+      "closed_contacts", "R_s", "R_s50", "R_s_box_limited", "dilatation_l2", "full_shell_radial_force", "particles", "box_length", "relaxations", "wall_s"};
   return names;
 }
 

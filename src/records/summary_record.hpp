@@ -39,6 +39,7 @@ struct SummaryPoint {
   double xi_mu = 0, xi_mu_over_L = 0, xi_half = 0, xi_cross = 0, theta_mu = 0, theta_first = 0, ell_mu = 0, fwhm_ratio = 0;
   std::optional<bool> spans_domain, box_limited, xi_half_box_limited, xi_cross_box_limited, xi_estimators_disagree;
   std::optional<bool> theta_box_limited;  // the angles' flag (a point from before it: xi_mu's box_limited)
+  std::optional<bool> R_s_box_limited;    // R_s's flag; none when nothing slid
   double slid_contacts = 0, opened_contacts = 0, closed_contacts = 0, R_s = 0, R_s50 = 0, dilatation_l2 = 0;
   double full_shell_radial_force = 0, particles = 0, relaxations = 0, wall_s = 0;
   double box_length = 0;  // L, d (the scan limit is L/2 unless analysis.scan_limit sets it)

@@ -16,13 +16,13 @@ void Report::fig17_collapse() {
   if (single_run_) return missing(f, "needs a sweep: the collapse compares points of several frictions and forces (greenpack sweep)");
   const auto& c = summary_.collapse;
   struct Panel {
-    std::string key, ylabel, greek, box;  // box: the row's box-limited flag ("" for R_s)
+    std::string key, ylabel, greek, box;  // box: the row's box-limited flag
   };
   const std::vector<Panel> panels = {{"xi_mu", "ξ_μ (d)", "α", "box_limited"},
                                      {"xi_half", "ξ_{half} (d)", "α", "xi_half_box_limited"},
                                      {"xi_cross", "ξ_{cross} (d)", "α", "xi_cross_box_limited"},
                                      {"theta_mu", "θ_μ (degrees)", "β", "theta_box_limited"},
-                                     {"R_s", "R_s (d)", "a_R", ""}};
+                                     {"R_s", "R_s (d)", "a_R", "R_s_box_limited"}};
   auto x_of = [](const Point& p) { return p.row.mu_over_force; };
   bool any = false;
   for (const auto& p : points_)

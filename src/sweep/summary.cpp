@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "analysis/response.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
@@ -82,6 +83,8 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
   v.closed_contacts = double(j.closed_contacts);
   v.R_s = j.R_s.value_or(nan);
   v.R_s50 = j.R_s50.value_or(nan);
+  if (a) v.R_s_box_limited = a->R_s_box_limited;
+  if (a && !a->detail.contains("R_s_box_limited")) set_R_s_box_limited(v, a->scan_limit);  // a run.json from before the flag
   v.full_shell_radial_force = j.full_shell_radial_force;
   v.particles = double(j.particles);
   v.box_length = j.box_length;
@@ -149,7 +152,7 @@ std::vector<SummaryPoint> collect_points(const std::string& sweep_dir) {
 
 // An estimator a power law is fitted to: its summary value and the box-limited flag that admits
 // it (each xi estimator by its own, the angles by theta_box_limited: their zone ends at the box;
-// none for R_s).
+// R_s by its own).
 struct Estimator {
   std::string name, symbol;
   double SummaryPoint::*value;
@@ -316,7 +319,7 @@ std::string fit_estimators(SweepSummary& sum, const FitRules& rules) {
 std::string fit_collapse_estimators(SweepSummary& sum, const FitRules& rules, const CollapseRules& crules) {
   auto& rows = sum.points;
   std::vector<Estimator> estimators = mu_estimators();
-  estimators.push_back({"R_s", "a_R", &SummaryPoint::R_s, nullptr, false});
+  estimators.push_back({"R_s", "a_R", &SummaryPoint::R_s, &SummaryPoint::R_s_box_limited, false});
   // by the F_app a point was calibrated to (a point of target 0.05 that landed on 0.0504, within the
   // calibration's tolerance, is in); by the measured one for a point at a fixed swelling
   for (auto& p : rows) {
@@ -413,6 +416,10 @@ std::string summary_input_name(const std::string& dir) {
   return p.filename().empty() ? p.parent_path().filename().string() : p.filename().string();
 }
 
+void set_R_s_box_limited(SummaryPoint& p, double scan_limit) {
+  if (std::isfinite(p.R_s) && scan_limit > 0) p.R_s_box_limited = p.R_s >= AnalysisParams{}.R_s_box_limited_fraction * scan_limit;
+}
+
 SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const std::string& out_dir) {
   // per (mu, F_app target): the point of the largest box; the first input listed wins a tie
   std::map<std::pair<double, double>, SummaryPoint> best;
@@ -420,6 +427,7 @@ SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const st
     for (SummaryPoint p : in.summary.points) {
       p.dir = in.name + "/" + p.dir;
       p.in_fit.clear();  // the combined fits set their own
+      if (!p.R_s_box_limited) set_R_s_box_limited(p, 0.5 * p.box_length);  // a summary from before R_s's flag (scan limit L/2)
       const auto key = std::make_pair(p.friction, p.force_target);
       const auto it = best.find(key);
       if (it == best.end() || p.particles > it->second.particles) best[key] = std::move(p);
@@ -445,7 +453,7 @@ SweepSummary summarize_points(std::vector<SummaryPoint> points, const std::strin
   sum.notes = "power laws by least squares in log-log, one per estimator, with bootstrap standard errors "
               "beside the least-squares ones; a fit uses the points with mu > 0 that converged, whose value "
               "is finite and > 0 and that are not box_limited (xi_half and xi_cross by their own flags, "
-              "the angles by theta_box_limited), and is valid only with at least " +
+              "the angles by theta_box_limited, R_s by R_s_box_limited), and is valid only with at least " +
               std::to_string(rules.min_points) + " such points spanning a friction ratio of at least " +
               fmt_number(rules.min_mu_ratio) + "; mu_lo, mu_hi give the window each fit used";
   const std::vector<std::vector<double>> values = sum.csv_values();

@@ -33,5 +33,8 @@ std::string summary_input_name(const std::string& dir);
 
 // a point's summary row from its run record (NaN where it has none); DIR names its directory
 SummaryPoint summary_point(const RunRecord& run, const std::string& dir);
+// R_s_box_limited of a point recorded before R_s had a flag: R_s against the analysis' default
+// fraction of SCAN_LIMIT (left unset when nothing slid)
+void set_R_s_box_limited(SummaryPoint& p, double scan_limit);
 
 }  // namespace greenpack
