@@ -278,6 +278,32 @@ TEST(HostileTable, FieldsThatHoldNoResponseAreSaidToAndImpossibleKernelsAreRefus
   EXPECT_NE(an.out.find("zero everywhere"), std::string::npos) << an.out;
   EXPECT_EQ(tree(z), before);
 
+  // a swelling that changes no diameter (1 + s = 1) is refused up front; a point force of
+  // 1e-300 relaxes to the round-off of the unperturbed stress (the relaxation "converges" at a
+  // loose tolerance) and is said to hold no response, not classified
+  const test::Cli s0 = test::run_cli("run -o " + d + "/s0" + small + " --set perturbation.swelling=1e-300 --set relaxation.tolerance=0.5");
+  EXPECT_EQ(s0.rc, 2) << s0.out;
+  EXPECT_NE(s0.out.find("perturbation.swelling = 1e-300"), std::string::npos) << s0.out;
+  EXPECT_FALSE(fs::exists(d + "/s0"));
+  const test::Cli f0 = test::run_cli("run -o " + d + "/f0" + small +
+                                     " --set perturbation.kind=point_force --set perturbation.force=1e-300 --set relaxation.tolerance=0.5");
+  EXPECT_EQ(f0.rc, 7) << f0.out;
+  EXPECT_NE(f0.out.find("round-off of the unperturbed stress"), std::string::npos) << f0.out;
+  EXPECT_EQ(json_of(d + "/f0/run.json")["error"]["kind"], "no_response");
+
+  // an angle bin too fine for the grid leaves no layer to scan: said so (exit 7), not "isotropic"
+  const std::string nb = copy_of_run("no_layer");
+  const auto nb_before = tree(nb);
+  const test::Cli fine = test::run_cli("analyze " + nb + " --set analysis.angle_bin=2");
+  EXPECT_EQ(fine.rc, 7) << fine.out;
+  EXPECT_NE(fine.out.find("no layer scanned"), std::string::npos) << fine.out;
+  EXPECT_NE(fine.out.find("analysis.angle_bin = 2"), std::string::npos) << fine.out;
+  EXPECT_EQ(tree(nb), nb_before);
+  const test::Cli rn = test::run_cli("run -o " + d + "/nolayer" + small + " --set analysis.angle_bin=2");
+  EXPECT_EQ(rn.rc, 7) << rn.out;
+  EXPECT_EQ(json_of(d + "/nolayer/run.json")["error"]["kind"], "no_layer_scanned");
+  EXPECT_EQ(json_of(pristine_run() + "/run.json")["analysis"]["layers_without_nodes"], 0);
+
   for (const auto& [w, expect] : {std::pair{"1e-6", "below cg.spacing"}, {"100", "above a quarter of the box length"}}) {
     const test::Cli r = test::run_cli("run -o " + d + "/w" + small + " --set cg.width=" + w);
     EXPECT_EQ(r.rc, 2) << r.out;
@@ -291,13 +317,14 @@ TEST(HostileTable, FieldsThatHoldNoResponseAreSaidToAndImpossibleKernelsAreRefus
 
 // Case 7: a full disk during analyze replaced 8 of 13 tables and said "nothing was replaced".
 // Here a file may not pass 245 kB (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail as on a full disk):
-// the layer tables of the new settings fit, the angular scan at 0.25 deg does not (the binary
-// before the fix replaced 7 files this way); the run directory is left exactly as it was.
+// the layer tables of the new settings fit, the (rho, z) map at 0.02 d bins does not (the binary
+// before the fix replaced 7 files this way, with a 0.25 deg angular scan, which now reads no layer
+// of this grid); the run directory is left exactly as it was.
 TEST(HostileTable, AFullDiskDuringAnalyzeLeavesTheRunDirectoryAsItWas) {
   const std::string r = copy_of_run("full_disk");
   const auto before = tree(r);
   const test::Cli x = test::run_shell("sh -c \"trap '' XFSZ; ulimit -f 490; exec " + test::cli_path() + " analyze " + r +
-                                      " --set analysis.angle_bin=0.25 --set analysis.halves=upper\" 2>&1");
+                                      " --set analysis.profile_bin=0.02 --set analysis.halves=upper\" 2>&1");
   EXPECT_NE(x.rc, 0) << x.out;
   EXPECT_NE(x.out.find("write failed"), std::string::npos) << x.out;
   EXPECT_EQ(tree(r), before);
@@ -490,10 +517,10 @@ TEST(HostileTable, ReviewFindingsOnTheFixes) {
     const std::string r = copy_of_run("linked");
     fs::remove(d + "/link");
     fs::create_directory_symlink(r, d + "/link");
-    const test::Cli an = test::run_cli("analyze " + d + "/link --set analysis.angle_bin=2");
+    const test::Cli an = test::run_cli("analyze " + d + "/link --set analysis.angle_bin=6");
     EXPECT_EQ(an.rc, 0) << an.out;
     EXPECT_TRUE(fs::is_symlink(d + "/link"));
-    EXPECT_EQ(json_of(r + "/run.json")["analysis"]["settings"]["angle_bin"], 2.0);
+    EXPECT_EQ(json_of(r + "/run.json")["analysis"]["settings"]["angle_bin"], 6.0);
   }
   {  // --overwrite refuses files of the user's inside the run's own folders
     const std::string r = copy_of_run("inner_files");

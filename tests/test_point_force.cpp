@@ -141,6 +141,25 @@ TEST(PointForce, NoSlipLatticeResponseIsTheKelvinSolution) {
               "fitted scale %.4f\n",
               ref["l2_error"].get<double>(), *std::min_element(l2.begin(), l2.end()), *std::max_element(l2.begin(), l2.end()),
               shell_r.front(), ref["diagnostic_fitted_scale"].get<double>());
+
+  // The response is odd in z: analysed in the +z half the force points into (not folded, which
+  // would cancel it), and the -z half mirrors it with the opposite sign
+  EXPECT_EQ(j["config"]["analysis"]["halves"], "upper");
+  EXPECT_EQ(j["analysis"]["settings"]["halves"], "upper");
+  std::vector<double> upper;
+  for (const auto& l : j["analysis"]["layers"]) upper.push_back(l["axis_value"].get<double>());
+  const test::Cli lower = test::run_cli("analyze " + d + " --quiet --set analysis.halves=lower");
+  ASSERT_EQ(lower.rc, 0) << lower.out;
+  const nlohmann::json jl = run_json(d);
+  ASSERT_EQ(jl["analysis"]["layers"].size(), upper.size());
+  for (std::size_t k = 0; k < upper.size(); ++k) {
+    const double lo = jl["analysis"]["layers"][k]["axis_value"].get<double>();
+    EXPECT_GT(std::fabs(upper[k]), 1e-6) << "layer " << k;
+    EXPECT_NEAR(lo / upper[k], -1.0, 0.1) << "layer " << k << ": " << upper[k] << " against " << lo;
+  }
+  const test::Cli fold = test::run_cli("analyze " + d + " --quiet --set analysis.halves=fold");
+  EXPECT_EQ(fold.rc, 2) << fold.out;
+  EXPECT_NE(fold.out.find("analysis.halves = fold"), std::string::npos) << fold.out;
 }
 
 // What the point force refuses, each naming the key; and its hash apart from the swelling's
@@ -148,6 +167,7 @@ TEST(PointForce, InputsThatDoNotApplyAreRefusedNamingTheKey) {
   const std::string d = test::temp_dir("point_force");
   struct Case { std::string extra, words; };
   for (const Case& c : {Case{" --set perturbation.force=0", "perturbation.force"},
+                        Case{" --set perturbation.force=1e300", "at least contact.kn"},
                         Case{" --set perturbation.force=0.001 --set packing.symmetry=cubic", "packing.symmetry"},
                         Case{" --set perturbation.force=0.001 --set perturbation.swelling=0.01", "perturbation.swelling"},
                         Case{" --set perturbation.force=0.001 --set engine.name=lammps", "engine.name"},

@@ -476,7 +476,7 @@ TEST(Symmetry, ProtocolRefusesOrFallsBackOnABrokenSymmetry) {
 TEST(Symmetry, RunRecordsTheSymmetryAndRefusesABrokenOne) {
   const std::string dir = test::temp_dir("symmetry_cli");
   const std::string common = " --set packing.cells=6 --set perturbation.cluster_radius=1 --set perturbation.swelling=0.01"
-                             " --set cg.spacing=0.5 --set cg.save_field=none";
+                             " --set cg.spacing=0.25 --set cg.save_field=none";  // fine enough for the scan to read a layer
   auto cubic = test::run_cli("run" + common + " --set packing.symmetry=cubic -o " + dir + "/cubic");
   ASSERT_EQ(cubic.rc, 0) << cubic.out;
   auto j = nlohmann::json::parse(test::slurp(dir + "/cubic/run.json"));

@@ -77,6 +77,7 @@ AnalysisResult analyze_response(const AnalysisInput& in, const AnalysisParams& p
   for (std::size_t l = 0; l < p.layer_depths.size(); ++l) res.layers.push_back(layer(in, p, B, l, res.delta_b_over_z));
   bottom_references(in, res);
   const std::vector<ShellResult*> scan = angular_scan(in, p, B, H, res);
+  refuse_empty_scan(scan, p, B, res);
   const Zone zone = anisotropic_zone(scan, p, B, res);
   theta_mu_stage(scan, zone, p, B, res);
   crossover_estimators(scan, zone, p, B, res);

@@ -121,6 +121,8 @@ struct AnalysisResult {
   std::vector<double> scan_mean, scan_stderr, scan_count;  // [shell * angles + bin]
   std::vector<ShellResult> shells;
   double r_min = 0, scan_limit = 0;
+  double scan_start = 0;              // the first layer read (> r_min when layers had an angle bin without nodes)
+  int layers_without_nodes = 0;       // layers from r_min to scan_start left out for that
   // xi_mu: the outer end of the anisotropic zone, the run of consecutive anisotropic
   // layers that holds the most anisotropic one (largest D / tolerance)
   double xi_mu = 0;

@@ -2,8 +2,10 @@
 // anisotropic zone and xi_mu, theta_mu, and the other two crossover lengths.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "analysis/response_stages.hpp"
+#include "core/error.hpp"
 
 namespace greenpack::response_stages {
 
@@ -93,6 +95,26 @@ std::vector<ShellResult*> angular_scan(const AnalysisInput& in, const AnalysisPa
   for (auto& s : res.shells)
     if (s.valid) scan.push_back(&s);
   return scan;
+}
+
+// A scan with no layer has nothing to classify: "no anisotropic layer" would read as an isotropic
+// response. Layers are read only where every angle bin holds a node, so a fine angle bin on a
+// coarse grid can leave none; the first layer read (scan_start) says how many were left out.
+void refuse_empty_scan(const std::vector<ShellResult*>& scan, const AnalysisParams& p, const Binning& B, AnalysisResult& res) {
+  if (!scan.empty()) {
+    res.scan_start = scan.front()->r;
+    for (const ShellResult& s : res.shells)
+      res.layers_without_nodes += s.r >= res.r_min && s.r + 0.5 * p.shell_width <= B.limit && !s.valid && s.r < res.scan_start;
+    return;
+  }
+  char b[640];
+  std::snprintf(b, sizeof b,
+                "no layer scanned: every layer of the angular scan from r_min = %.4g d to the scan limit %.4g d has an "
+                "angle bin holding no grid node (analysis.angle_bin = %g degrees, analysis.shell_width = %g d, grid "
+                "spacing %.4g d), so nothing can be classified; use a wider analysis.angle_bin or analysis.shell_width, "
+                "or a finer cg.spacing",
+                res.r_min, B.limit, p.angle_bin, p.shell_width, B.h);
+  throw NoResponseError(b, "no_layer_scanned");
 }
 
 // The anisotropic zone: the run of consecutive anisotropic layers around the most

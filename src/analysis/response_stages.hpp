@@ -63,6 +63,8 @@ void bottom_references(const AnalysisInput& in, AnalysisResult& res);
 // scan stages (response_scan.cpp)
 std::vector<ShellResult*> angular_scan(const AnalysisInput& in, const AnalysisParams& p, const Binning& B,
                                        const Histograms& H, AnalysisResult& res);
+// throws NoResponseError (no_layer_scanned) when SCAN is empty; sets scan_start otherwise
+void refuse_empty_scan(const std::vector<ShellResult*>& scan, const AnalysisParams& p, const Binning& B, AnalysisResult& res);
 Zone anisotropic_zone(const std::vector<ShellResult*>& scan, const AnalysisParams& p, const Binning& B, AnalysisResult& res);
 void theta_mu_stage(const std::vector<ShellResult*>& scan, Zone z, const AnalysisParams& p, const Binning& B,
                     AnalysisResult& res);

@@ -195,6 +195,7 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
     walk(c, t, "", path + ": ");
   }
   for (const auto& o : overrides) c.set(o);
+  if (c.perturbation.kind == "point_force") c.resolve_point_force_halves(c.was_given("analysis.halves"));
   // the sweep's lists are checked whatever the command, so that a wrong one is an error at once
   parse_number_list(c.sweep.friction, "sweep.friction", false);
   parse_number_list(c.sweep.force, "sweep.force", true);
@@ -308,6 +309,18 @@ nlohmann::json Config::result_keys_of(nlohmann::json j) {
 nlohmann::json Config::result_keys() const { return result_keys_of(to_json()); }
 
 std::string Config::result_hash() const { return hash_hex(result_keys().dump()); }
+
+// A point force's response is odd in z about c0 (Kelvin's, to linear order): folding the two
+// halves would average it away and analyse only the nonlinear remainder. It is analysed in the
+// half the force points into (+z, where F_app is measured), or in the other one if asked.
+void Config::resolve_point_force_halves(bool halves_given) {
+  if (analysis.halves != "fold") return;
+  if (halves_given)
+    throw Error("analysis.halves = fold with perturbation.kind = point_force: a point force's response is odd in z, so "
+                "folding the +z and -z halves cancels it; allowed: upper (the +z half the force points into, the "
+                "default for a point force) or lower");
+  analysis.halves = "upper";
+}
 
 bool Config::was_given(const std::string& key) const {
   for (const auto& g : given)

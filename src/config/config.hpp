@@ -116,6 +116,9 @@ struct Config {
   static nlohmann::json result_keys_of(nlohmann::json echo);
   std::string result_hash() const;
   bool was_given(const std::string& key) const;
+  // For a point force: analysis.halves = fold becomes upper, or is refused when HALVES_GIVEN
+  // (Config::load applies it when perturbation.kind = point_force).
+  void resolve_point_force_halves(bool halves_given);
   // Every known key with its allowed range, for --help and error messages.
   static std::string describe_keys();
   // Only these sections' keys and these single keys (e.g. {"cg", "integration.threads"}).

@@ -47,7 +47,7 @@ std::vector<Key> schema(Config& c) {
       {"cg.precision", &c.cg.precision, 0, 0, false, false, {"float32", "float64"}, "precision of the field files"},
       {"analysis.layers", &c.analysis.layers, 0, 0, false, false, {}, "depths of the xy planes below c0, fractions of L/2"},
       {"analysis.layer_names", &c.analysis.layer_names, 0, 0, false, false, {}, "their names, one per depth"},
-      {"analysis.halves", &c.analysis.halves, 0, 0, false, false, {"fold", "upper", "lower"}, "fold the +z and -z halves together, or use one"},
+      {"analysis.halves", &c.analysis.halves, 0, 0, false, false, {"fold", "upper", "lower"}, "fold the +z and -z halves together, or use one; a point force (perturbation.kind = point_force) uses upper, the +z half it points into, unless lower is given (fold would cancel its response, which is odd in z)"},
       {"analysis.background", &c.analysis.background, 0, 0, false, false, {"subtract", "keep"}, "profiles, fits and classification use sigma - <sigma> (subtract) or sigma"},
       {"analysis.profile_bin", &c.analysis.profile_bin, 0, 100, false, false, {}, "bin width of circular profiles and (rho, z) maps, d (0: grid spacing)"},
       {"analysis.angle_bin", &c.analysis.angle_bin, 0, 15, true, false, {}, "angular bin of the scan, degrees (bins centred on k * angle_bin, one on the axis; at most 15, so that at least five lie on each side of the axis, between which a peak is found)"},

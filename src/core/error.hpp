@@ -3,6 +3,7 @@
 // offending key, value or file and what is allowed.
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace greenpack {
 
@@ -21,7 +22,9 @@ struct DivergenceError : Error {
 // difference of. There is nothing to classify, and any theta_mu or xi_mu from it would be noise
 // said as a result. Exit status 7 on the command line.
 struct NoResponseError : Error {
-  using Error::Error;
+  explicit NoResponseError(const std::string& message, std::string why = "no_response")
+      : Error(message), kind(std::move(why)) {}
+  std::string kind;  // run.json's error.kind: no_response, or no_layer_scanned (nothing the scan can read)
 };
 
 }  // namespace greenpack

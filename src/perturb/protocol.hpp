@@ -132,6 +132,8 @@ struct ProtocolResult {
   int symmetry_order = 1;          // its order (48: cubic, 8: octant, 1: full)
   std::size_t owned_particles = 0; // particles simulated (the wedge's representatives; N when full)
   double background_stress_zz() const { return (final_state.virial_zz - initial.virial_zz) / box.volume(); }
+  // sigma_zz of the unperturbed packing: the scale of the round-off in sigma_f - sigma_i
+  double unperturbed_stress_zz() const { return initial.virial_zz / box.volume(); }
   bool converged() const { return initial_relax.converged && relax.converged; }
 };
 

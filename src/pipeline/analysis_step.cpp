@@ -368,7 +368,7 @@ void check_response_present(const AnalysisInput& in) {
   if (dev < 1e-150)
     throw NoResponseError(std::string("no response: the response field is below the range where its analysis holds (") + what +
                           ", under 1e-150, where its squares underflow): check contact.kn and the perturbation");
-  if (in.unperturbed_stress != 0 && dev <= 1e-12 * std::fabs(in.unperturbed_stress)) {
+  if (in.unperturbed_stress != 0 && dev <= 1e-10 * std::fabs(in.unperturbed_stress)) {
     char bg[96];
     std::snprintf(bg, sizeof bg, "%.3g k/d", in.unperturbed_stress);
     throw NoResponseError(std::string("no response: the response field is at the round-off of the unperturbed stress (") + what +
@@ -431,6 +431,8 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
           {"ell_mu", r.xi_mu / L * std::sin(r.theta_mu * pi / 180)},
           {"r_min", r.r_min},
           {"scan_limit", r.scan_limit},
+          {"scan_start", r.scan_start},
+          {"layers_without_nodes", r.layers_without_nodes},
           {"settings", {{"angle_bin", p.angle_bin}, {"shell_width", p.shell_width}, {"r_min_offset", p.r_min_offset},
                         {"scan_limit", p.scan_limit}, {"tolerance_errors", p.tolerance_errors},
                         {"tolerance_fraction", p.tolerance_fraction}, {"box_limited_fraction", p.box_limited_fraction},

@@ -38,7 +38,11 @@ Config analysis_config(const RunRecord& run, const std::string& run_dir, const s
   if (!run.analysis_config.is_null()) recorded = &run.analysis_config;
   else if (run.config.contains("analysis")) recorded = &run.config["analysis"];
   if (recorded) base.set_from_json({{"analysis", *recorded}}, run_dir + "/run.json");
-  return Config::load(config, overrides, base);
+  Config c = Config::load(config, overrides, base);
+  // a point-force run recorded as folded (before its halves were resolved) is read in its +z
+  // half unless this command gives analysis.halves itself
+  if (run.perturbation == "point_force") c.resolve_point_force_halves(Config::load(config, overrides).was_given("analysis.halves"));
+  return c;
 }
 
 bool same_number(double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(std::fabs(a), std::fabs(b)); }
@@ -179,7 +183,7 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::stri
     if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box, true);
   }
   AnalysisInput in{grid, FieldView(grid, sigma_zz), {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
-  in.unperturbed_stress = j.background_stress;
+  in.unperturbed_stress = j.unperturbed_stress.value_or(0.0);  // 0: a record from before it (no round-off test)
   in.sliding_radius = j.R_s.value_or(std::nan(""));  // the run's, as run.json and the summary keep it
   set_reference_inputs(in, j.config, grid.length, j.swelling, j.cluster_size, cg.contains("width") && cg["width"].is_number() ? cg["width"].get<double>() : 0.0,
                        j.hemisphere_force.radius, j.hemisphere_force.force, j.hemisphere_force.full_shell_radial_force);

@@ -212,7 +212,7 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, P
   out.cg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_field).count();
   if (std::find(field.components.begin(), field.components.end(), StressComponent::zz) != field.components.end()) {
     AnalysisInput ain{field.grid, field.view(StressComponent::zz), c0, r.cluster_radius, r.apparent.apparent_force};
-    ain.unperturbed_stress = r.background_stress_zz();
+    ain.unperturbed_stress = r.unperturbed_stress_zz();
     ain.sliding_radius = out.sliding.R_s;
     set_reference_inputs(ain, cfg.to_json(), r.box.length, r.swelling, r.cluster_ids.size(), field.width, r.apparent.radius,
                          r.apparent.hemisphere_force, r.apparent.full_shell_radial_force);
@@ -248,6 +248,7 @@ RunRecord finished_record(const Config& cfg, const RunSettings& settings, const 
   rec.hemisphere_force = {r.apparent.radius, r.apparent.hemisphere_force, r.apparent.full_shell_radial_force};
   rec.friction = cfg.contact.friction;
   rec.background_stress = r.background_stress_zz();
+  rec.unperturbed_stress = r.unperturbed_stress_zz();
   rec.particles = r.initial.particle_count();
   rec.symmetry = r.symmetry;
   rec.symmetry_order = r.symmetry_order;
@@ -367,7 +368,7 @@ int run_command(const std::string& config_path, const std::vector<std::string>& 
   try {
     st = response_stages(cfg, settings, r, dir);
   } catch (const NoResponseError& e) {
-    record_failure("no_response", e.what());  // the states and the field are kept for a look
+    record_failure(e.kind.c_str(), e.what());  // the states and the field are kept for a look
     throw;
   }
   const double cg_s = st.cg_s;

@@ -252,6 +252,13 @@ ProtocolParams protocol_params(const Config& cfg) {
     if (!(cfg.perturbation.force > 0))
       throw Error("perturbation.kind = point_force: perturbation.force = " + shortest_decimal(cfg.perturbation.force) +
                   "; the point force needs a magnitude above 0 (in k d)");
+    // at kn d the load alone would close a contact by a whole diameter (and its square, the
+    // relaxation's residual scale, overflows long before 1e300)
+    if (!(cfg.perturbation.force < cfg.contact.kn))
+      throw Error("perturbation.kind = point_force: perturbation.force = " + shortest_decimal(cfg.perturbation.force) +
+                  " k d is at least contact.kn = " + shortest_decimal(cfg.contact.kn) +
+                  ", a force that would push the centre particle through a whole diameter of overlap; allowed: "
+                  "0 < perturbation.force < contact.kn (the paper's forces are 0.0005 to 0.25 k d)");
     if (cfg.was_given("perturbation.swelling"))
       throw Error("perturbation.swelling does not apply to perturbation.kind = point_force (the force perturbation.force is "
                   "applied as given); remove the key");
@@ -262,6 +269,10 @@ ProtocolParams protocol_params(const Config& cfg) {
       throw Error("perturbation.kind = point_force runs in greenpack's own engine only (engine.name = native); LAMMPS runs the "
                   "swelling");
   }
+  if (pp.perturbation == Perturbation::swelling && cfg.perturbation.swelling > 0 && 1.0 + cfg.perturbation.swelling == 1.0)
+    throw Error("perturbation.swelling = " + shortest_decimal(cfg.perturbation.swelling) +
+                ": 1 + s rounds to 1 in double precision, so no diameter would change; allowed: s above about 1e-15 "
+                "(the paper's are about 1e-4 to 1e-2)");
   pp.force_tolerance = cfg.perturbation.force_tolerance;
   pp.cluster_fraction = cfg.perturbation.cluster_fraction;
   pp.cluster_radius = cfg.perturbation.cluster_radius;

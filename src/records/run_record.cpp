@@ -138,6 +138,7 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
   }
   x.friction = r.number("friction");
   x.background_stress = r.number("background_stress");
+  if (j.contains("unperturbed_stress")) x.unperturbed_stress = r.number("unperturbed_stress");
   x.particles = r.count("particles");
   x.symmetry = r.text("symmetry");
   x.symmetry_order = int(r.integer("symmetry_order"));
@@ -213,6 +214,7 @@ nlohmann::json RunRecord::to_json() const {
                            {"full_shell_radial_force", nan_as_null(hemisphere_force.full_shell_radial_force)}};
   j["friction"] = friction;
   j["background_stress"] = background_stress;
+  if (unperturbed_stress) j["unperturbed_stress"] = *unperturbed_stress;
   j["particles"] = particles;
   j["symmetry"] = symmetry;
   j["symmetry_order"] = symmetry_order;

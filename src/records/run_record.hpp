@@ -83,6 +83,7 @@ struct RunRecord {
   std::size_t cluster_size = 0, particles = 0, simulated_particles = 0, contacts_initial = 0, contacts_final = 0;
   std::int64_t centre_id = 0;
   double radial_force_per_contact = 0, full_shell_radial_force = 0, friction = 0, background_stress = 0, box_length = 0;
+  std::optional<double> unperturbed_stress;  // virial_zz / V before the perturbation; absent from older records
   struct HemisphereForce {
     std::vector<double> radius, force, full_shell_radial_force;  // NaN where the file has null
   } hemisphere_force;
