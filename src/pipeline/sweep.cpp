@@ -378,6 +378,10 @@ int report_command(const std::string& dir) {
     const WorkLock lock((root / sweep_lock_name).string(), "the sweep directory " + dir);  // not while a sweep writes it
     summarize_sweep(dir);  // the summary of whatever is finished now
     r = write_report(dir);
+  } else if (fs::exists(root / "combined.json")) {
+    // greenpack combine's output: its summary as combine wrote it (there are no points here to remake
+    // it from); the points' run directories are looked for in the inputs combined.json names
+    r = write_report(dir);
   } else if (fs::exists(root / "run.json")) {
     const WorkLock lock(StagedDirectory::lock_path(dir), "the run directory " + dir);  // not while cg or analyze swap it
     const RunRecord run = read_run_record(dir);
@@ -387,7 +391,7 @@ int report_command(const std::string& dir) {
     one.points.push_back(summary_point(run, "."));
     r = write_run_report(dir, one);
   } else {
-    throw Error("report: " + dir + " is neither a sweep directory (sweep.json or points/, from greenpack sweep) nor a run directory (run.json, from greenpack run)");
+    throw Error("report: " + dir + " is neither a sweep directory (sweep.json or points/, from greenpack sweep), a combined summary (combined.json, from greenpack combine) nor a run directory (run.json, from greenpack run)");
   }
   std::printf("greenpack report: %d figures, %d not drawn for want of points\n  report: %s\n", r.figures, r.missing, r.index.c_str());
   if (fs::exists(root / "fits.txt")) print_fits(root);
@@ -421,12 +425,16 @@ int combine_command(const std::vector<std::string>& inputs, const std::string& o
   }
   fs::create_directories(out);
   const SweepSummary sum = combine_summaries(read, out_dir);
+  write_all_points(read, sum, out_dir);
   nlohmann::json rec = {{"version", version}, {"commit", build_commit()}, {"inputs", nlohmann::json::array()},
-                        {"rule", "per (friction, force_target) the point of the largest N; the first input listed wins a tie"}};
+                        {"rule", "per (friction, force_target) the point of the largest N; the first input listed wins a tie"},
+                        {"all_points", std::string(all_points_file) + ": every input's points, the smaller boxes' too"}};
   for (const NamedSummary& in : read) {
     std::size_t kept = 0;
     for (const auto& p : sum.points) kept += p.dir.rfind(in.name + "/", 0) == 0;
-    rec["inputs"].push_back({{"dir", in.dir}, {"name", in.name}, {"points", in.summary.points.size()}, {"points_kept", kept}});
+    // path: where the report looks for the points' run directories (PATH/points/...)
+    rec["inputs"].push_back({{"dir", in.dir}, {"path", fs::absolute(in.dir).lexically_normal().string()}, {"name", in.name},
+                             {"points", in.summary.points.size()}, {"points_kept", kept}});
   }
   write_json_file((out / "combined.json").string(), rec);
   std::printf("greenpack combine: %zu points from %zu inputs\n  summary: %s\n", sum.points.size(), inputs.size(),

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -431,6 +432,28 @@ SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const st
   std::vector<SummaryPoint> points;
   for (auto& [k, p] : best) points.push_back(std::move(p));
   return summarize_points(std::move(points), out_dir);
+}
+
+void write_all_points(const std::vector<NamedSummary>& inputs, const SweepSummary& combined, const std::string& out_dir) {
+  std::set<std::string> kept;
+  for (const auto& p : combined.points) kept.insert(p.dir);
+  const std::vector<std::string>& names = SweepSummary::csv_names();
+  std::vector<std::vector<double>> values(names.size() + 2);
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+    for (const SummaryPoint& p : inputs[k].summary.points) {  // (each input's points by F_app, then friction)
+      for (std::size_t c = 0; c < names.size(); ++c) values[c].push_back(p.column(names[c]));
+      values[names.size()].push_back(double(k));
+      values[names.size() + 1].push_back(kept.count(inputs[k].name + "/" + p.dir) ? 1 : 0);
+    }
+  std::vector<CsvColumn> columns;
+  for (std::size_t c = 0; c < names.size(); ++c) columns.push_back({names[c], &values[c]});
+  columns.push_back({"input", &values[names.size()]});
+  columns.push_back({"kept", &values[names.size() + 1]});
+  write_csv((fs::path(out_dir) / all_points_file).string(),
+            "greenpack combine: every point of every input, the smaller boxes' included (summary.csv keeps, per (friction, force_target), "
+            "the point of the largest N); summary.csv's columns, then input: the input's index in combined.json's inputs (0 first), "
+            "kept: 1 for the point summary.csv holds",
+            columns);
 }
 
 SweepSummary summarize_points(std::vector<SummaryPoint> points, const std::string& out_dir) {

@@ -28,6 +28,12 @@ struct NamedSummary {
 // the first input winning a tie; each point's dir becomes NAME/its dir. Written by
 // summarize_points into OUT_DIR.
 SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const std::string& out_dir);
+// combine's second table, OUT_DIR/all_points.csv: every point of every input, the smaller boxes'
+// too (summary.csv keeps one per (mu, F_app)), with summary.csv's columns and two more: input
+// (the input's index, 0 first, as combined.json lists them) and kept (1 for the point summary.csv
+// holds). The report's box-size figure reads it (the same (mu, F_app) at two or more N).
+void write_all_points(const std::vector<NamedSummary>& inputs, const SweepSummary& combined, const std::string& out_dir);
+inline constexpr const char* all_points_file = "all_points.csv";
 // the name an input of combine_summaries gives its points (its directory's own name)
 std::string summary_input_name(const std::string& dir);
 
