@@ -51,6 +51,7 @@ add_library(greenpack
   report/fig_phase.cpp
   report/fig_sliding.cpp
   report/fig_collapse.cpp
+  report/fig_box_size.cpp
   report/escape.cpp
   perturb/swelling.cpp
   config/config.cpp

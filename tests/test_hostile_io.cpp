@@ -343,7 +343,8 @@ TEST(HostileIo, HostileSweepPathAndLayerNamesReachNoShellAndAreEscapedInTheRepor
   fs::create_directories(base + "/cwd");
   const std::string dir = base + "/sw'; touch PWNED; echo '`touch PWNED_b` <script>&\"x";
   const std::vector<std::string> layers{"<script>", "a&b\"c'd", "`touch${IFS}PWNED_layer`@x"};
-  tiny_sweep(dir, {"--set", "analysis.layer_names=" + layers[0] + " " + layers[1] + " " + layers[2]});
+  // (the planes beyond r_min, so that Fig. 3 draws every layer and its script quotes every name)
+  tiny_sweep(dir, {"--set", "analysis.layer_names=" + layers[0] + " " + layers[1] + " " + layers[2], "--set", "analysis.layers=0.85 0.9 0.95"});
   // the report again, by `greenpack report`, from a working directory of its own
   const test::Cli r = run_greenpack({"report", dir}, base + "/report.log", base + "/cwd");
   ASSERT_EQ(r.rc, 0) << r.out;

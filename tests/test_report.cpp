@@ -1,6 +1,7 @@
 // The sweep report: a tiny real sweep renders every figure it has points
 // for, says which it cannot draw, references only files that exist, and
 // loads in headless Chromium (Debian chromium) with every image decoded.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iterator>
@@ -76,7 +77,7 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
   EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
   const std::string html = test::slurp(d + "/report/index.html");
   // every figure 2..16 is there, drawn or explained
-  for (int k = 2; k <= 16; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
+  for (int k = 2; k <= 23; ++k) EXPECT_NE(html.find("<h2>Figure " + std::to_string(k) + ":"), std::string::npos) << k;
   EXPECT_NE(html.find("Not drawn: no power-law fit qualifies"), std::string::npos);  // Fig. 12 on 2 mu > 0
   // Fig. 5: the profiles over their F_app, at a friction the caption names and argues for
   {
@@ -106,6 +107,43 @@ TEST(Report, TinySweepRendersEveryFigureAndLoadsInChromium) {
     EXPECT_GT(rows, 10u);
     EXPECT_NE(html.find("shaded by r^2 |u| / &lt;|u|&gt;"), std::string::npos);
   }
+  // Fig. 3: every plane drawn at r_min or deeper (a shallower configured layer left out, and said so)
+  {
+    const std::string gp = test::slurp(d + "/report/fig03_xy_maps.gp"), f3 = figure_section(html, 3);
+    ASSERT_FALSE(f3.empty());
+    std::size_t planes = 0;
+    for (const auto& e : std::filesystem::directory_iterator(d + "/report")) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("fig03_xy_maps_", 0) != 0 || n.size() < 4 || n.substr(n.size() - 4) != ".dat") continue;
+      EXPECT_NE(gp.find(n), std::string::npos) << n;
+      std::smatch m;
+      const std::string head = test::slurp(e.path().string()).substr(0, 400);
+      ASSERT_TRUE(std::regex_search(head, m, std::regex(R"(layer \(depth ([0-9.e+-]+) d\); mu = ([0-9.e-]+), F_app = ([0-9.e-]+))"))) << head;
+      const auto run = nlohmann::json::parse(test::slurp(d + "/points/mu_" + m[2].str() + "_F_" + m[3].str() + "/run.json"));
+      const double rmin = run["analysis"]["r_min"].get<double>();
+      if (f3.find("Every layer lies inside r_min") == std::string::npos) EXPECT_GE(std::stod(m[1]) + 1e-6, rmin) << n;
+      ++planes;
+    }
+    EXPECT_GT(planes, 0u);
+  }
+  // Fig. 6 in this small box: tics at least 1.8 lines of text apart (z), not gnuplot's default half-d steps
+  {
+    const std::string gp = test::slurp(d + "/report/fig06_rho_z_maps.gp");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(gp, m, std::regex(R"(set ytics ([0-9.e+-]+)\n)"))) << gp.substr(0, 2000);
+    const double step = std::stod(m[1]);
+    double zmax = 0;
+    for (const auto& row : dat_rows(test::slurp(d + "/report/fig06_rho_z_maps_0.dat")))
+      if (row.size() >= 2) zmax = std::max(zmax, row[1]);
+    ASSERT_GT(zmax, 0);
+    EXPECT_LE(zmax / step, 4.0) << "ytics " << step << " over a depth of " << zmax;
+    EXPECT_GE(step, 1.0);
+  }
+  // the SVGs hold every axis label the PNGs do (the svg terminal once laid them out beyond the canvas)
+  EXPECT_NE(test::slurp(d + "/report/fig04_profiles_mu.svg").find("ρ (d)"), std::string::npos);
+  EXPECT_NE(test::slurp(d + "/report/fig06_rho_z_maps.svg").find("ρ (d)"), std::string::npos);
+  // Fig. 23 (box size): one N in a sweep, said so
+  EXPECT_NE(figure_section(html, 23).find("every point of a sweep has one N"), std::string::npos) << figure_section(html, 23);
   // Fig. 19: xi at Fig. 11's point read with the tolerance and r_min changed, the point's own xi_sensitivity.csv
   {
     DrawnPoint pt;
@@ -782,16 +820,26 @@ TEST(Report, EveryTextPrintsAtLeastSevenPointsAtTheWidthTheFigureIsLaidOutFor) {
         << name;
     const double W = std::stod(m[1]), base = std::stod(m[3]), S = std::stod(m[4]);
     EXPECT_NEAR(S, W / (96 * inches), 1e-4) << name;
+    // the svg: its fonts set at font_scale (their layout size) and drawn at fontscale times that,
+    // which is the png's size in the svg's px (4/3 of the png's fontscale)
     std::smatch sv;
-    ASSERT_TRUE(std::regex_search(gp, sv, std::regex(R"re(set terminal svg size ([0-9]+),([0-9]+) enhanced font "Sans,([0-9.]+)" fontscale ([0-9.]+))re")))
+    ASSERT_TRUE(std::regex_search(
+        gp, sv,
+        std::regex(R"re(font_scale = ([0-9.]+); set terminal svg size ([0-9]+),([0-9]+) enhanced font sprintf\("Sans,%g", 9 \* font_scale\) fontscale ([0-9.]+))re")))
         << name;
-    EXPECT_EQ(sv[1].str(), m[1].str()) << name;
-    EXPECT_NEAR(std::stod(sv[4]), S * 4 / 3, 1e-3) << name;
-    // the smallest font of the script: the terminal's and every `font ',N'` / `font "Face,N"`
+    EXPECT_EQ(sv[2].str(), m[1].str()) << name;
+    EXPECT_NEAR(std::stod(sv[1]) * std::stod(sv[4]), S * 4 / 3, 1e-3) << name;
+    EXPECT_NEAR(std::stod(sv[1]), S * 4 / 3 * report_detail::Report::svg_metric_for_tests(), 1e-3) << name;
+    // the smallest font of the script: the terminal's, every `font ',N'` / `font "Face,N"` and
+    // every size variable font_N = sprintf(",%g", N * font_scale) the body's fonts use
     double smallest = base;
     const std::regex font(R"re(font ['"][^'",]*,([0-9.]+)['"])re");
     for (auto it = std::sregex_iterator(gp.begin(), gp.end(), font); it != std::sregex_iterator(); ++it)
       smallest = std::min(smallest, std::stod((*it)[1]));
+    const std::regex sized(R"re(font_[0-9_]+ = sprintf\(",%g", ([0-9.]+) \* font_scale\))re");
+    for (auto it = std::sregex_iterator(gp.begin(), gp.end(), sized); it != std::sregex_iterator(); ++it)
+      smallest = std::min(smallest, std::stod((*it)[1]));
+    EXPECT_EQ(gp.find("font ',"), std::string::npos) << name << ": a font size the svg would lay out unscaled";
     EXPECT_EQ(gp.find("{/="), std::string::npos) << name << ": an enhanced-text size change the check does not read";
     EXPECT_EQ(gp.find("{/*"), std::string::npos) << name << ": an enhanced-text size change the check does not read";
     EXPECT_GE(96 * smallest * S * inches / W, 7.0 - 1e-4) << name << ": a font of " << smallest << " pt";
@@ -844,7 +892,7 @@ TEST(Report, SeriesFiguresLabelEachCurveWithItsValueInItsColourAndNoTwoLabelsOve
   };
   const std::vector<Labelled> figures = {{"fig04_profiles_mu.gp", true},     {"fig16_slid_fraction.gp", true}, {"fig21_radial_load.gp", true},
                                          {"fig05_profiles_force.gp", false}, {"fig07_boussinesq.gp", false},   {"fig08_fwhm.gp", false}};
-  const std::regex label_re(R"re(set label ([0-9]+) '([^']*)' at screen ([-0-9.e]+), graph ([-0-9.e]+) left font ',([0-9.]+)' tc rgb '([^']*)')re");
+  const std::regex label_re(R"re(set label ([0-9]+) '([^']*)' at screen ([-0-9.e]+), graph ([-0-9.e]+) left font font_([0-9_]+) tc rgb '([^']*)')re");  // font_N: N pt (N_M: N.M)
   int checked = 0;
   for (const auto& fig : figures) {
     if (!scripts.count(fig.script)) continue;  // not drawn in this sweep (the page says why)
@@ -871,8 +919,10 @@ TEST(Report, SeriesFiguresLabelEachCurveWithItsValueInItsColourAndNoTwoLabelsOve
     std::vector<Label> labels;
     for (auto it = std::sregex_iterator(gp.begin(), gp.end(), label_re); it != std::sregex_iterator(); ++it) {
       const auto& l = *it;
-      labels.push_back({l[2], l[6], std::stod(l[3]), std::stod(l[4]), std::stod(l[5]) * 96 / 72 * S});
-      EXPECT_GE(std::stod(l[5]), 7.0) << name;
+      std::string pt = l[5];
+      std::replace(pt.begin(), pt.end(), '_', '.');
+      labels.push_back({l[2], l[6], std::stod(l[3]), std::stod(l[4]), std::stod(pt) * 96 / 72 * S});
+      EXPECT_GE(std::stod(pt), 7.0) << name;
     }
     // each curve: the first plot item of a point's .dat file (the simulation's curve; Fig. 8: of a
     // block of its one file), its colour, and the value its label must show
@@ -926,4 +976,60 @@ TEST(Report, SeriesFiguresLabelEachCurveWithItsValueInItsColourAndNoTwoLabelsOve
       for (const auto& it : items) EXPECT_NE(it.find(" notitle"), std::string::npos) << name << ": " << it;
   }
   EXPECT_GE(checked, 4) << "too few of the series figures drawn to check";
+}
+
+// greenpack combine of two sweeps at two box sizes: the report of the combined directory finds
+// the points under the inputs, draws Fig. 23 from all_points.csv (the smaller box's point that
+// summary.csv drops), its data the two boxes' values, and links it; without the inputs' points
+// it still draws the figures of the summary alone.
+TEST(Report, CombinedDirectoryDrawsTheBoxSizeFigureFromEveryInputsPoints) {
+  const std::string base = test::temp_dir("report_combined");
+  std::filesystem::remove_all(base);
+  const std::string small = base + "/small", large = base + "/large", out = base + "/both";
+  for (const auto& [dir, cells] : {std::pair{small, 6}, std::pair{large, 8}}) {
+    const test::Cli r = test::run_cli("sweep --quiet -o " + dir + " --jobs 2 --set packing.cells=" + std::to_string(cells) +
+                                      " --set perturbation.cluster_radius=1.2 --set sweep.friction=0.1 --set sweep.force=0.05");
+    ASSERT_EQ(r.rc, 0) << r.out;
+  }
+  const test::Cli c = test::run_cli("combine " + small + " " + large + " -o " + out);
+  ASSERT_EQ(c.rc, 0) << c.out;
+  const CsvTable all = read_csv(out + "/all_points.csv");
+  ASSERT_EQ(all.rows(), 2u);
+  EXPECT_EQ(all["input"][0], 0);
+  EXPECT_EQ(all["kept"][0], 0);  // the smaller box: not in summary.csv
+  EXPECT_EQ(all["kept"][1], 1);
+  EXPECT_EQ(read_csv(out + "/summary.csv").rows(), 1u);
+  const test::Cli rep = test::run_cli("report " + out);
+  ASSERT_EQ(rep.rc, 0) << rep.out;
+  const std::string html = test::slurp(out + "/report/index.html");
+  EXPECT_NE(html.find("1 of its 1 points were found with their run directories"), std::string::npos);
+  const std::string f23 = figure_section(html, 23);
+  ASSERT_FALSE(f23.empty());
+  EXPECT_EQ(f23.find("Not drawn"), std::string::npos) << f23;
+  EXPECT_NE(html.find("href=\"#fig23_box_size\""), std::string::npos);
+  EXPECT_NE(f23.find("href=\"fig23_box_size.dat\""), std::string::npos) << f23;
+  EXPECT_NE(f23.find("mu = 0.1, F_app = 0.05 at N = " + g3(all["particles"][0]).substr(0, 0)), std::string::npos);
+  const auto rows = dat_rows(test::slurp(out + "/report/fig23_box_size.dat"));
+  ASSERT_EQ(rows.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_EQ(rows[i].size(), 12u);
+    EXPECT_NEAR(rows[i][0], all["box_length"][i], 1e-6 * all["box_length"][i]);
+    EXPECT_EQ(rows[i][1], all["particles"][i]);
+    if (all["xi_mu"][i] > 0) EXPECT_NEAR(rows[i][2], all["xi_mu"][i], 1e-6 * all["xi_mu"][i]);
+    EXPECT_EQ(rows[i][3], all["box_limited"][i]);
+    EXPECT_NEAR(rows[i][8], all["theta_mu"][i], 1e-6 * (1 + all["theta_mu"][i]));
+  }
+  EXPECT_LT(rows[0][0], rows[1][0]);
+  EXPECT_TRUE(std::filesystem::exists(out + "/report/fig23_box_size.png"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/report/fig23_box_size.svg"));
+  EXPECT_NE(figure_section(html, 6).find("<img"), std::string::npos);  // the point's own figures, from the input's points/
+  // the inputs' points gone (a results/ directory keeps only summaries): the summary's figures and Fig. 23 still drawn
+  std::filesystem::remove_all(small + "/points");
+  std::filesystem::remove_all(large + "/points");
+  const test::Cli rep2 = test::run_cli("report " + out);
+  ASSERT_EQ(rep2.rc, 0) << rep2.out;
+  const std::string html2 = test::slurp(out + "/report/index.html");
+  EXPECT_NE(html2.find("0 of its 1 points were found"), std::string::npos);
+  EXPECT_EQ(figure_section(html2, 23).find("Not drawn"), std::string::npos);
+  EXPECT_NE(figure_section(html2, 6).find("Not drawn"), std::string::npos);
 }

@@ -113,12 +113,20 @@ void Report::fig03_xy_maps() {
     missing(f, "no point at the largest F_app");
   } else {
     std::vector<std::string> files;
-    const auto& layers = rows[0]->analysis().layers;
+    // the layers at r_min or deeper: a plane inside r_min cuts through the source and its first
+    // shells, which set the scale and hide the response (the "top layer at r_min or beyond")
+    std::vector<AnalysisRecord::Layer> layers, inside;
+    const double rmin = rows[0]->analysis().r_min;
+    for (const auto& l : rows[0]->analysis().layers) (l.depth >= rmin ? layers : inside).push_back(l);
+    if (layers.empty()) layers = rows[0]->analysis().layers, inside.clear();  // every plane inside: draw them, the caption says so
     // the panels with room on the right of each for its colour bar, whose values are in a power of
     // ten of k/d (short tic labels); x and y tics every 20 d in a box as large as the paper's
     const double half = rows[0]->run.box_length / 2;
-    std::string body = "set multiplot layout " + std::to_string(rows.size()) + "," + std::to_string(layers.size()) +
-                       " margins 0.05,0.9,0.05,0.94 spacing 0.11,0.13\nset size ratio -1\n" + diverging_palette +
+    // margins in px of the 450 px a column gets: the y label's room on the left, each colour bar's
+    // tics and label right of its panel
+    const double W = 450.0 * double(layers.size());
+    std::string body = "set multiplot layout " + std::to_string(rows.size()) + "," + std::to_string(layers.size()) + " margins " + fmt(80 / W, 4) +
+                       "," + fmt(1 - 120 / W, 4) + ",0.05,0.94 spacing " + fmt(200 / W, 4) + ",0.13\nset size ratio -1\n" + diverging_palette +
                        "unset key\nset tics font ',8'\nset autoscale fix\nset xlabel 'x (d)' font ',8' offset 0,0.5\n"
                        "set ylabel 'y (d)' font ',8' offset 1,0\n" + (half > 25 ? "set xtics 20\nset ytics 20\n" : half > 12 ? "set xtics 10\nset ytics 10\n" : "");
     for (std::size_t r = 0; r < rows.size(); ++r)
@@ -155,9 +163,16 @@ void Report::fig03_xy_maps() {
           if (std::isfinite(S[i])) amax = std::max(amax, std::fabs(S[i]));
         const DecadeScale cs = decade_scale(amax);
         body += "set title " + gq(label(*rows[r]) + ", " + gnuplot_plain_text(lname)) + " font ',9'\nset cblabel " +
-                gq(zz_label_ + " (" + cs.text + "k/d)") + " font ',8' offset -0.5,0\n" + symmetric_cbrange(amax / cs.factor) + "plot " +
+                gq(zz_label_ + " (" + cs.text + "k/d)") + " font ',8' offset 1.5,0\n" + symmetric_cbrange(amax / cs.factor) + "plot " +
                 gq(name) + " u 1:2:($3 / " + fmt(cs.factor, 9) + ") with image\n";
       }
+    std::string left_out;
+    for (const auto& l : inside) left_out += (left_out.empty() ? "" : ", ") + l.name + " (" + fmt(l.depth) + " d)";
+    if (!left_out.empty())
+      left_out = " Left out, inside r_min = " + fmt(rmin) + " d (the source and its first shells): the layer(s) " + left_out +
+                 "; analysis.layers sets the depths (fractions of L/2 = " + fmt(rows[0]->run.box_length / 2) + " d).";
+    else if (!layers.empty() && layers.front().depth < rmin)
+      left_out = " Every layer lies inside r_min = " + fmt(rmin) + " d: analysis.layers deeper would show the response beyond the source.";
     std::string planes;  // the layers' own names (analysis.layer_names) and depths, left to right
     for (std::size_t li = 0; li < layers.size(); ++li)
       planes += (li ? ", " : "") + layers[li].name + " (" + fmt(layers[li].depth) + " d)";
@@ -170,7 +185,7 @@ void Report::fig03_xy_maps() {
                 (middle ? "between them the point whose xi_mu = " + fmt(middle->analysis().xi_mu) + " d lies between the two deepest layers (" +
                               fmt(middle_lo) + " and " + fmt(middle_hi) + " d): the anisotropy ends between those panels)"
                         : "between them the friction nearest 0.05: no point's xi_mu lies between the two deepest layers)") +
-                "; each panel has its own colour scale, symmetric about zero (white), in the power of ten of k/d its bar names: red above the box mean, blue below (stress positive in compression).";
+                "; each panel has its own colour scale, symmetric about zero (white), in the power of ten of k/d its bar names: red above the box mean, blue below (stress positive in compression)." + left_out;
     render(f, 450 * int(layers.size()), 380 * int(rows.size()), Print::double_column, body);
     use(f, files);
   }
@@ -190,7 +205,7 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
   double aspect = 0.5;  // depth over mirrored width of the maps, for a canvas without blank bands
   double amax = 0;      // the largest |value| beyond r_min over all panels
   double bmax = 0;      // ... and of SCALE_BY
-  double reach = 0;     // the maps' largest rho or depth, for the tic spacing
+  double zreach = 0, rreach = 0;  // the maps' depth and largest rho, for the tic spacing
   std::vector<std::map<double, std::map<double, double>>> grids;
   for (std::size_t k = 0; k < pick.size(); ++k) {
     const CsvTable t = read_csv((pick[k]->dir / "analysis" / "rho_z_map.csv").string());
@@ -208,7 +223,7 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
     if (k == 0 && !grid.empty() && grid.begin()->second.size() > 1) {
       const double zspan = grid.rbegin()->first - grid.begin()->first, rspan = 2 * grid.begin()->second.rbegin()->first;
       if (zspan > 0 && rspan > 0) aspect = std::clamp(zspan / rspan, 0.2, 2.0);
-      reach = std::max(zspan, 0.5 * rspan);
+      zreach = zspan, rreach = 0.5 * rspan;
     }
     grids.push_back(std::move(grid));
   }
@@ -235,7 +250,11 @@ Report::RhoZMaps Report::rho_z_maps(const std::string& name, const std::vector<c
   auto sx = [&](double px) { return fmt(px / W, 6); };
   auto sy = [&](double px) { return fmt(1 - px / H, 6); };  // px from the top
   out.body = "set multiplot\nset size ratio -1\n" + std::string(diverging_palette) + "unset key\nset autoscale fix\nset yrange [*:*] reverse\n" +
-             (reach > 25 ? "set xtics 20\nset ytics 10\n" : reach > 12 ? "set xtics 10\nset ytics 5\n" : "") + "set cblabel " + gq(cblabel) +
+             // tics far enough apart to read at print size whatever the box: on z at least 1.8 lines
+             // apart, on rho (labels of up to four characters) 3 ems apart
+             "set xtics " + fmt(tic_step(2 * rreach, pw / (3.0 * em)), 6) + "\nset ytics " + fmt(tic_step(zreach, ph / (1.8 * line)), 6) +
+             "\nset cbtics " + fmt(tic_step(2 * (used > 0 ? used : 1), (H - bottom - top - title_h) / (1.8 * line)), 6) +
+             "\nset cblabel " + gq(cblabel) +
              "\n" + symmetric_cbrange(used > 0 ? used : 1) + "unset colorbox\n";
   const std::string colour_bar = "set colorbox user origin screen " + sx(W - right + 0.9 * line) + ", screen " + sy(H - bottom) + " size screen " +
                                  sx(0.9 * line) + ", screen " + fmt((H - bottom - top - title_h) / H, 6) + "\n";

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -17,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/process.hpp"
 #include "io/atomic_file.hpp"
+#include "io/json_file.hpp"
 #include "report/escape.hpp"
 #include "report/report_figures.hpp"
 #include "greenpack_version.hpp"
@@ -29,22 +31,64 @@ Report::Report(const fs::path& root) : Report(root, read_sweep_summary(root.stri
 
 Report::Report(const fs::path& root, SweepSummary summary, bool single_run)
     : root_(root), out_(root / "report"), summary_(std::move(summary)), single_run_(single_run) {
+  // greenpack combine's output: each point's dir is INPUT/its dir, its run directory INPUT's
+  // points/ as combined.json records the input (path, absolute; dir, as it was named)
+  std::map<std::string, std::vector<fs::path>> input_roots;
+  if (!single_run && fs::exists(root / "combined.json")) {
+    combined_ = true;
+    try {
+      const json c = read_json_file((root / "combined.json").string(), "combined.json");
+      if (c.contains("inputs") && c["inputs"].is_array())
+        for (const json& in : c["inputs"]) {
+          if (!in.is_object() || !in.contains("name") || !in["name"].is_string()) continue;
+          auto& roots = input_roots[in["name"].get<std::string>()];
+          for (const char* k : {"path", "dir"})
+            if (in.contains(k) && in[k].is_string() && !in[k].get<std::string>().empty()) roots.push_back(in[k].get<std::string>());
+          combined_inputs_.push_back(in["name"].get<std::string>());
+        }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "greenpack: warning: %s; the points' run directories are not looked for\n", e.what());
+    }
+  }
+  auto plain_name = [](const std::string& d) { return !d.empty() && d.find('/') == std::string::npos && d.rfind('.', 0) != 0; };
   for (const SummaryPoint& r : summary_.points) {
-    if (!single_run && (r.dir.empty() || r.dir.find('/') != std::string::npos || r.dir.rfind('.', 0) == 0))
-      throw Error((root / "summary.json").string() + ": a point whose dir is not a plain directory name");
     Point p;
     p.mu = r.friction;
     p.force = r.force_target;
-    p.dir = single_run ? root : root / "points" / r.dir;
     p.row = r;
+    if (combined_) {
+      const std::size_t slash = r.dir.find('/');
+      if (slash == std::string::npos || !plain_name(r.dir.substr(0, slash)) || !plain_name(r.dir.substr(slash + 1)))
+        throw Error((root / "summary.json").string() + ": a point whose dir is not INPUT/a plain directory name");
+      ++combined_points_;
+      const auto it = input_roots.find(r.dir.substr(0, slash));
+      if (it == input_roots.end()) continue;
+      for (const fs::path& in : it->second)
+        if (fs::exists(in / "points" / r.dir.substr(slash + 1) / "run.json")) {
+          p.dir = in / "points" / r.dir.substr(slash + 1);
+          break;
+        }
+      if (p.dir.empty()) {
+        summary_points_.push_back(std::move(p));  // drawn by the figures of the summary alone
+        continue;
+      }
+    } else {
+      if (!single_run && !plain_name(r.dir)) throw Error((root / "summary.json").string() + ": a point whose dir is not a plain directory name");
+      p.dir = single_run ? root : root / "points" / r.dir;
+    }
     if (!fs::exists(p.dir / "run.json")) continue;
     try {
       p.run = read_run_record(p.dir.string());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "greenpack: warning: %s; the point is left out of the report\n", e.what());
+      if (combined_) summary_points_.push_back(Point{p.mu, p.force, {}, p.row, {}});
       continue;
     }
-    if (!p.run.analysis) continue;  // not analysed
+    if (!p.run.analysis) {  // not analysed
+      if (combined_) summary_points_.push_back(Point{p.mu, p.force, {}, p.row, {}});
+      continue;
+    }
+    if (combined_) summary_points_.push_back(p);
     points_.push_back(std::move(p));
   }
   fs::create_directories(out_);
@@ -60,6 +104,11 @@ Report::Report(const fs::path& root, SweepSummary summary, bool single_run)
     zz_label_ = "σ_{zz} (- <σ_{zz}> where subtracted)";
     zz_text_ = "sigma_zz (less its box mean <sigma_zz> at the points analysed with analysis.background = subtract)";
   }
+  set_forces();
+}
+
+void Report::set_forces() {
+  forces_.clear();
   for (const auto& p : points_) forces_.push_back(p.force);
   std::sort(forces_.begin(), forces_.end());
   forces_.erase(std::unique(forces_.begin(), forces_.end()), forces_.end());
@@ -94,15 +143,40 @@ void Report::render(Figure& f, int width, int height, Print print, const std::st
     << " column): at that width a font of F pt in this script prints at F pt.\n"
     << "# Made from the .dat files beside this script; edit and run `gnuplot " << gp << "` to restyle.\n"
     << "do for [fmt in \"png svg\"] {\n";
+  // The svg terminal's fontscale scales the text it writes but not the sizes gnuplot lays the
+  // figure out by (the margins, the offsets of sub- and superscripts), and its line height is
+  // 1.5 times the font size where cairo's is 1.164 times: so there the fonts are set at
+  // svg_metric = 1.164 / 1.5 of their size, which lays the figure out as the png is, and fontscale
+  // 1 / svg_metric draws their text at its size. Every `font ',N'` of the body goes through
+  // font_scale (1 for the png, whose fontscale scales both).
   std::snprintf(term, sizeof term,
-                "  if (fmt eq \"png\") { set terminal pngcairo size %d,%d enhanced font \"Sans,9\" fontscale %.6f linewidth %.4f pointscale %.4f } ",
+                "  if (fmt eq \"png\") { font_scale = 1; set terminal pngcairo size %d,%d enhanced font \"Sans,9\" fontscale %.6f linewidth %.4f pointscale %.4f } ",
                 width, height, png_scale, png_scale * 2.0 / 3.0, png_scale * 0.6);
   o << term;
   std::snprintf(term, sizeof term,
-                "else { set terminal svg size %d,%d enhanced font \"Sans,9\" fontscale %.6f linewidth %.4f background rgb \"white\" }\n",
-                width, height, svg_scale, png_scale * 2.0 / 3.0);
-  o << term << "  set output sprintf(\"" << f.name << ".%s\", fmt)\n"
-    << "  reset\n" << body << "\n  unset multiplot\n  unset output\n}\n";
+                "else { font_scale = %.6f; set terminal svg size %d,%d enhanced font sprintf(\"Sans,%%g\", 9 * font_scale) fontscale %.6f linewidth %.4f background rgb \"white\" }\n",
+                svg_scale * svg_metric, width, height, 1 / svg_metric, png_scale * 2.0 / 3.0);
+  // (a string variable per size: `set tics font` takes a variable, not an expression)
+  static const std::regex font_size(R"(font ',([0-9]+)(\.[0-9]+)?')");
+  std::set<std::string> sizes;
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), font_size); it != std::sregex_iterator(); ++it)
+    sizes.insert((*it)[1].str() + (*it)[2].str());
+  o << term;
+  for (const std::string& n : sizes) {
+    std::string var = "font_" + n;
+    std::replace(var.begin(), var.end(), '.', '_');
+    o << "  " << var << " = sprintf(\",%g\", " << n << " * font_scale)\n";
+  }
+  std::string scaled = body;
+  for (const std::string& n : sizes) {
+    std::string var = "font_" + n;
+    std::replace(var.begin(), var.end(), '.', '_');
+    const std::string from = "font '," + n + "'";
+    for (std::size_t at = scaled.find(from); at != std::string::npos; at = scaled.find(from, at + var.size()))
+      scaled.replace(at, from.size(), "font " + var);
+  }
+  o << "  set output sprintf(\"" << f.name << ".%s\", fmt)\n"
+    << "  reset\n" << scaled << "\n  unset multiplot\n  unset output\n}\n";
   write_file_atomically((out_ / gp).string(), [&](std::ostream& out) { out << o.str(); });
   // no shell: gnuplot runs with this argument vector in the report directory
   const int rc = run_program({"gnuplot", gp}, (out_ / (f.name + ".log")).string(), out_.string());
@@ -150,6 +224,16 @@ void Report::write_header(std::ostream& h) const {
        ".dat files and the .gp script linked under it. "
     << (single_run_ ? "The run's record: <a href=\"../run.json\">run.json</a>; the figures that need several points (a sweep) say so.</p>\n"
                     : "Summary table: <a href=\"../summary.csv\">summary.csv</a>, <a href=\"../summary.json\">summary.json</a>.</p>\n");
+  if (combined_) {
+    std::string inputs;
+    for (const auto& n : combined_inputs_) inputs += (inputs.empty() ? "" : ", ") + n;
+    h << "<p>A combined summary (<code>greenpack combine</code>, <a href=\"../combined.json\">combined.json</a>) of " << html_escape(inputs)
+      << ": per (mu, F_app) the point of the largest box. " << points_.size() << " of its " << combined_points_
+      << " points were found with their run directories (under the inputs' <code>points/</code>); the figures drawn from a point's fields "
+         "show those only, the others say what they lack."
+      << (fs::exists(root_ / "all_points.csv") ? " Every input's points, the smaller boxes' too: <a href=\"../all_points.csv\">all_points.csv</a> (Figure 23)." : "")
+      << "</p>\n";
+  }
   // the configuration: the sweep's (sweep.json), else the first point's
   json cfg;
   std::ifstream in(root_ / "sweep.json");
@@ -164,6 +248,9 @@ void Report::write_header(std::ostream& h) const {
   if (single_run_)
     h << "<p>The point comes from <code>greenpack run -o " << html_escape(sweep_name()) << "</code> with this configuration:</p>\n"
                                                                                           "<table><caption>Configuration</caption>\n";
+  else if (combined_)
+    h << "<p>The configuration of the first point found (the inputs' may differ in their packing, grid and sweep):</p>\n"
+         "<table><caption>Configuration</caption>\n";
   else
     h << "<p>The points come from <code>greenpack sweep CONFIG.toml -o " << html_escape(sweep_name())
       << "</code> with this configuration (each point's friction and F_app from sweep.friction and sweep.force):</p>\n"
@@ -285,22 +372,33 @@ ReportResult Report::build() {
   fig09_angular_scan();
   fig10_theta_profile();
   fig11_xi();
-  fig12_power_laws();
-  if (points_.size() >= 2) find_phase_boundary();  // the phase diagrams need two points; one run has none
-  fig13_14_phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "ξ_μ/L (dimensionless)",
-                 "xi_mu / L", true);
-  fig13_14_phase({13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""}, "theta_mu", "θ_μ (degrees)",
-                 "theta_mu (degrees)", false);
-  fig13_14_phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu",
-                 "ℓ_μ (dimensionless)", "ell_mu = (xi_mu / L) sin theta_mu", true);
+  // the figures drawn from the summary's rows alone: in a combined directory, every point of its
+  // summary (points_ holds those found with their run directories), the rest from points_
+  const bool rows_only = combined_ && summary_points_.size() > points_.size();
+  auto from_summary = [&](const std::function<void()>& draw) {
+    if (rows_only) std::swap(points_, summary_points_), set_forces();
+    draw();
+    if (rows_only) std::swap(points_, summary_points_), set_forces();
+  };
+  from_summary([&] {
+    fig12_power_laws();
+    if (points_.size() >= 2) find_phase_boundary();  // the phase diagrams need two points; one run has none
+    fig13_14_phase({13, "fig13_phase_xi", "phase diagram: xi_mu / L", "", ""}, "xi_mu_over_L", "ξ_μ/L (dimensionless)",
+                   "xi_mu / L", true);
+    fig13_14_phase({13, "fig13_phase_theta", "phase diagram: theta_mu", "", ""}, "theta_mu", "θ_μ (degrees)",
+                   "theta_mu (degrees)", false);
+    fig13_14_phase({14, "fig14_phase_ell", "phase diagram: ell_mu = (xi_mu / L) sin theta_mu", "", ""}, "ell_mu",
+                   "ℓ_μ (dimensionless)", "ell_mu = (xi_mu / L) sin theta_mu", true);
+  });
   fig15_xi_vs_sliding_radius();
   fig16_slid_fraction();
-  fig17_collapse();
+  from_summary([&] { fig17_collapse(); });
   fig18_mechanism();
   fig19_sensitivity();
   fig20_dilatation_residual();
   fig21_radial_load();
   fig22_slid_map();
+  fig23_box_size();
   return write_index();
 }
 

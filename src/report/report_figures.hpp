@@ -35,7 +35,7 @@ struct Point {
   double mu = 0, force = 0;
   fs::path dir;
   SummaryPoint row;  // the summary row
-  RunRecord run;     // run.json (the report keeps only analysed points)
+  RunRecord run;     // run.json (the report keeps only analysed points; a combined summary's Figs. 12-14, 17 and 23 draw rows alone)
   const AnalysisRecord& analysis() const { return *run.analysis; }
 };
 
@@ -175,6 +175,10 @@ std::vector<double> spread_apart(const std::vector<double>& y, double gap, doubl
 // leave room; a panel's plot is followed by `unset label`.
 std::string fit_labels(const std::vector<std::pair<std::string, std::string>>& fits);
 
+// A tic step for an axis spanning SPAN that leaves at most MAX_INTERVALS steps across it (at least
+// one): the smallest of 1, 2, 2.5, 5 times a power of ten that does
+double tic_step(double span, double max_intervals);
+
 // A power of ten to divide a quantity by, so that its tick labels stay short at print size: 10^k,
 // k the decade of MAX_ABS, where that is outside 0.1 .. 999 (else 1); TEXT goes before the unit in
 // the axis label ("10^{-7} k/d").
@@ -221,6 +225,15 @@ class Report {
   void fig20_dilatation_residual();
   void fig21_radial_load();
   void fig22_slid_map();
+  void fig23_box_size();
+  // The rows Fig. 23 compares across boxes (fig_box_size.cpp): a combined directory's
+  // all_points.csv (every input's points), else the summary's points; SOURCE says which
+  struct BoxRow {
+    double mu = 0, force = 0;
+    int input = 0;                    // the input's index in combined.json (0 outside a combine)
+    std::map<std::string, double> v;  // summary.csv's columns by name
+  };
+  std::vector<BoxRow> box_rows(std::string* source) const;
   // the (rho, z) maps of Figs. 6 and 20 (fig_maps.cpp)
   struct RhoZMaps {
     int width = 0, height = 0;
@@ -332,12 +345,23 @@ class Report {
   // the px of the terminal's 9 pt font in such a figure
   static double font_px(int width, Print p) { return 9 * 96.0 / 72 * png_scale(width, p); }
 
+  // the svg terminal's fonts are set at this fraction of their size, and drawn at their size by its
+  // fontscale (render): its line height over cairo's, so that the svg is laid out as the png
+  static constexpr double svg_metric = 1.164 / 1.5;
+ public:
+  static constexpr double svg_metric_for_tests() { return svg_metric; }
+ private:
   // writes NAME.gp (png and svg from the same commands) and runs gnuplot
   void render(Figure& f, int width, int height, Print print, const std::string& body);
 
   fs::path root_, out_;
   SweepSummary summary_;
   bool single_run_ = false;  // root_ is one run's directory (report RUN_DIR), not a sweep's
+  bool combined_ = false;    // root_ is greenpack combine's output (combined.json): points under its inputs' points/
+  std::vector<std::string> combined_inputs_;  // their names, as combined.json lists them
+  std::size_t combined_points_ = 0;           // the summary's points (those found with their run.json are points_)
+  std::vector<Point> summary_points_;         // a combine's every point, found or not (no run record where not found)
+  void set_forces();                          // forces_ from points_
   std::vector<Point> points_;
   std::vector<double> forces_;
   std::vector<Figure> figures_;

@@ -35,7 +35,7 @@ std::map<std::int64_t, Vec3> positions(const std::string& path, Box* box) {
 
 double setting(const Point& p, const char* k) {
   // the settings the analysis recorded, then those of the last greenpack analyze, then the run's configuration
-  const json& settings = p.analysis().detail.contains("settings") ? p.analysis().detail["settings"] : json();
+  const json& settings = p.run.analysis && p.analysis().detail.contains("settings") ? p.analysis().detail["settings"] : json();
   const json& analysis = p.run.config.contains("analysis") ? p.run.config["analysis"] : json();
   for (const json* o : {&settings, &p.run.analysis_config, &analysis})
     if (o->is_object() && o->contains(k) && (*o)[k].is_number()) return (*o)[k].get<double>();
@@ -234,6 +234,15 @@ std::string legend_across_top(const std::vector<LegendEntry>& entries, int width
   }
   if (below) *below = (0.35 + 1.25 * double(rows.size()) + 0.3) * em;
   return s;
+}
+
+double tic_step(double span, double max_intervals) {
+  if (!(span > 0)) return 1;
+  const double want = span / std::max(1.0, std::floor(max_intervals));
+  const double decade = std::pow(10.0, std::floor(std::log10(want)));
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (m * decade >= want * (1 - 1e-9)) return m * decade;
+  return 10 * decade;
 }
 
 DecadeScale decade_scale(double max_abs) {
