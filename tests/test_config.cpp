@@ -75,6 +75,31 @@ TEST(Config, BadInputNamesTheKeyAndWhatIsAllowed) {
   EXPECT_NE(e.find(path + ":1"), std::string::npos) << e;
 }
 
+TEST(Config, AKeyGivenTwiceInTheOverridesIsRefusedLikeARepeatedTomlKey) {
+  std::string e = error_of("", {"packing.cells=6", "contact.friction=1", "packing.cells = 8"});
+  EXPECT_NE(e.find("--set packing.cells is given twice (packing.cells=6 and packing.cells=8)"), std::string::npos) << e;
+  e = error_of("", {"sweep.force=0.1", "sweep.force=0.1"});  // the same value twice too
+  EXPECT_NE(e.find("--set sweep.force is given twice"), std::string::npos) << e;
+  // a --set over the file's key is what --set is for
+  const std::string path = test::temp_dir("cfg_twice") + "/c.toml";
+  std::ofstream(path) << "[packing]\ncells = 6\n";
+  EXPECT_EQ(Config::load(path, {"packing.cells=8"}).packing.cells, 8);
+  // as a repeated key of a file is refused
+  std::ofstream(path) << "[packing]\ncells = 6\ncells = 8\n";
+  EXPECT_NE(error_of(path, {}).find(path), std::string::npos);
+}
+
+TEST(Cli, ASetKeyGivenTwiceIsAnError) {
+  const std::string d = test::temp_dir("cli_twice");
+  const test::Cli r = test::run_cli("run --dry-run -o " + d + "/r --set packing.cells=6 --set packing.cells=8");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("--set packing.cells is given twice (packing.cells=6 and packing.cells=8)"), std::string::npos) << r.out;
+  const test::Cli s = test::run_cli("sweep --dry-run -o " + d + "/s --set sweep.friction=1 --set packing.cells=6 --set sweep.friction=2");
+  EXPECT_EQ(s.rc, 2) << s.out;
+  EXPECT_NE(s.out.find("--set sweep.friction is given twice"), std::string::npos) << s.out;
+  EXPECT_FALSE(std::filesystem::exists(d + "/r"));
+}
+
 TEST(Cli, ErrorsExitNonZeroAndNameTheKey) {
   test::Cli r = test::run_cli("simulate --set packing.phi=2 -o " + test::temp_dir("cli_bad"));
   EXPECT_EQ(r.rc, 2);

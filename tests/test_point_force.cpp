@@ -152,7 +152,9 @@ TEST(PointForce, InputsThatDoNotApplyAreRefusedNamingTheKey) {
                         Case{" --set perturbation.force=0.001 --set perturbation.swelling=0.01", "perturbation.swelling"},
                         Case{" --set perturbation.force=0.001 --set engine.name=lammps", "engine.name"},
                         Case{" --set perturbation.kind=pointforce", "\"swelling\" \"point_force\""}}) {
-    const test::Cli r = test::run_cli("run -o " + d + "/bad" + point + " --set packing.cells=6" + c.extra);
+    // (a misspelt kind in place of point's, not after it: one --set per key)
+    const std::string base = c.extra.find("perturbation.kind") == std::string::npos ? point : " --quiet --set perturbation.cluster_radius=1.2";
+    const test::Cli r = test::run_cli("run -o " + d + "/bad" + base + " --set packing.cells=6" + c.extra);
     EXPECT_EQ(r.rc, 2) << c.extra << ": " << r.out;
     EXPECT_NE(r.out.find(c.words), std::string::npos) << c.extra << ": " << r.out;
   }

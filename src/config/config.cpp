@@ -175,7 +175,20 @@ void walk(Config& c, const toml::table& t, const std::string& prefix, const std:
   }
 }
 
+// "KEY=VALUE" (spaces around either trimmed) as {KEY, VALUE}; no '=': {"", ""}
+std::pair<std::string, std::string> override_parts(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) return {};
+  auto trim = [](std::string x) {
+    const auto a = x.find_first_not_of(" \t"), b = x.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : x.substr(a, b - a + 1);
+  };
+  return {trim(kv.substr(0, eq)), trim(kv.substr(eq + 1))};
+}
+
 }  // namespace
+
+std::string override_key(const std::string& kv) { return override_parts(kv).first; }
 
 Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
   return load(path, overrides, Config());
@@ -194,6 +207,17 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
     }
     walk(c, t, "", path + ": ");
   }
+  // each key once in the overrides, as in a TOML file: a --set overrides the file, not another --set
+  std::vector<std::pair<std::string, std::string>> seen;
+  for (const auto& o : overrides) {
+    const auto [key, value] = override_parts(o);
+    if (key.empty()) continue;  // malformed: set() says so
+    for (const auto& [k, v] : seen)
+      if (k == key)
+        throw Error("--set " + key + " is given twice (" + key + "=" + v + " and " + key + "=" + value +
+                    "): give each key once (a --set overrides the configuration file's value, not another --set)");
+    seen.emplace_back(key, value);
+  }
   for (const auto& o : overrides) c.set(o);
   // the sweep's lists are checked whatever the command, so that a wrong one is an error at once
   parse_number_list(c.sweep.friction, "sweep.friction", false);
@@ -206,11 +230,7 @@ void Config::set(const std::string& kv) {
   if (eq == std::string::npos || eq == 0)
     throw Error("--set " + kv + ": expected KEY=VALUE, e.g. --set contact.friction=0.1");
   // "packing.cells = 10" is read as "packing.cells=10"
-  auto trim = [](std::string x) {
-    const auto a = x.find_first_not_of(" \t"), b = x.find_last_not_of(" \t");
-    return a == std::string::npos ? std::string() : x.substr(a, b - a + 1);
-  };
-  const std::string key = trim(kv.substr(0, eq)), value = trim(kv.substr(eq + 1));
+  const auto [key, value] = override_parts(kv);
   if (key.empty()) throw Error("--set " + kv + ": expected KEY=VALUE, e.g. --set contact.friction=0.1");
   toml::table t;
   try {

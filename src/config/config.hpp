@@ -21,6 +21,9 @@ std::vector<double> parse_numbers(const std::string& s, const std::string& key, 
 // listed twice, at least one; errors name the key.
 std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive);
 
+// The key of a --set's "KEY=VALUE", spaces trimmed as Config::set reads it ("" when there is no '=').
+std::string override_key(const std::string& kv);
+
 struct Config {
   struct {
     std::int64_t cells = 20;
@@ -94,7 +97,8 @@ struct Config {
   // The keys given explicitly (in the file or with --set), in order of first mention.
   std::vector<std::string> given;
 
-  // Loads a TOML file (empty path: built-in defaults), then applies KEY=VALUE overrides.
+  // Loads a TOML file (empty path: built-in defaults), then applies KEY=VALUE overrides (each key
+  // at most once among them, as in a TOML file: a key given twice is an error naming both values).
   static Config load(const std::string& path, const std::vector<std::string>& overrides);
   // The same with BASE's values (and its given keys) as the starting point.
   static Config load(const std::string& path, const std::vector<std::string>& overrides, Config base);

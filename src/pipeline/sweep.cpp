@@ -135,7 +135,15 @@ void print_dry_run(const Config& cfg, const SweepPlan& plan, std::size_t frictio
   if (jobs > 1) std::printf("  peak memory of %d points side by side: about %.3g GB\n", jobs, double(jobs) * double(estimated_peak_memory(cfg, true)) / 1e9);
 }
 
-// The child command of each point: `greenpack run` with the sweep's configuration and the point's keys.
+// The keys the sweep sets in each point's command (perturbation.swelling_guess too, when it has a guess)
+const std::vector<std::string> point_keys = {"contact.friction", "perturbation.force", "integration.threads"};
+
+bool is_point_key(const std::string& kv) {
+  return std::find(point_keys.begin(), point_keys.end(), override_key(kv)) != point_keys.end();
+}
+
+// The child command of each point: `greenpack run` with the sweep's configuration and the point's keys
+// (each key once: the user's --set of a key the sweep sets per point is left out, as the point's own value replaces it).
 std::vector<ChildTask> child_tasks(const std::vector<SweepPoint>& todo, const std::string& config, const std::vector<std::string>& overrides,
                                    int threads, const fs::path& root) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
@@ -144,7 +152,8 @@ std::vector<ChildTask> child_tasks(const std::vector<SweepPoint>& todo, const st
     const fs::path dir = root / "points" / p.name;
     std::vector<std::string> args{self, "run"};
     if (!config.empty()) args.push_back(config);
-    for (const auto& o : overrides) args.insert(args.end(), {"--set", o});
+    for (const auto& o : overrides)
+      if (!is_point_key(o)) args.insert(args.end(), {"--set", o});
     // --overwrite: what is there is a failed record (finished points are never rerun)
     args.insert(args.end(), {"--set", "contact.friction=" + shortest_decimal(p.friction), "--set",
                              "perturbation.force=" + shortest_decimal(p.force), "--set",
@@ -229,7 +238,14 @@ std::size_t run_points(const std::vector<SweepPoint>& todo, const std::vector<Ch
   };
   auto prepare = [&](std::size_t i, ChildTask& task) {
     const double g = first_swelling_guess(todo[i], all, usable_for_guess, root);
-    if (g > 0) task.argv.insert(task.argv.end(), {"--set", "perturbation.swelling_guess=" + shortest_decimal(g)});
+    if (g <= 0) return;
+    // the guess replaces a perturbation.swelling_guess given to the sweep (one --set per key)
+    for (std::size_t k = 0; k + 1 < task.argv.size(); ++k)
+      if (task.argv[k] == "--set" && override_key(task.argv[k + 1]) == "perturbation.swelling_guess") {
+        task.argv.erase(task.argv.begin() + std::ptrdiff_t(k), task.argv.begin() + std::ptrdiff_t(k) + 2);
+        break;
+      }
+    task.argv.insert(task.argv.end(), {"--set", "perturbation.swelling_guess=" + shortest_decimal(g)});
   };
   std::size_t done = 0, failed = 0;
   Progress progress("greenpack sweep", 0);
@@ -359,6 +375,11 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
                ranks.size > 1 ? (" rank " + std::to_string(ranks.rank) + "/" + std::to_string(ranks.size)).c_str() : "",
                all.size(), plan.finished_before, todo.size(), jobs, threads, double(todo.size()) * double(estimated_disk(cfg)) / 1e9);
   warn_if_lammps_oversubscribes(cfg, jobs, ranks.local_size, cores);
+  for (const auto& o : overrides)
+    if (ranks.rank == 0 && is_point_key(o))
+      std::fprintf(stderr, "greenpack sweep: warning: --set %s is not passed to the points: the sweep sets each point's %s "
+                   "(contact.friction from sweep.friction, perturbation.force from sweep.force, integration.threads from the cores per point)\n",
+                   o.c_str(), override_key(o).c_str());
   // within one friction, points in order of F_app, so each can start from those below it
   std::stable_sort(todo.begin(), todo.end(), [](const SweepPoint& a, const SweepPoint& b) {
     return a.force != b.force ? a.force < b.force : a.friction < b.friction;
