@@ -599,6 +599,66 @@ TEST(Sweep, BadListsAreClearErrors) {
   EXPECT_NE(j.out.find("--jobs must be >= 1"), std::string::npos) << j.out;
 }
 
+TEST(Sweep, APointWhoseRunJsonCannotBeReadIsSetAsideAndRunAgain) {
+  // a point's run.json cut short (or not a run record): the sweep moves the directory to stale/,
+  // says which file and why, and runs the point again -- with or without --fresh; nothing is deleted
+  namespace fs = std::filesystem;
+  const std::string base = test::temp_dir("sweep_damaged");
+  const std::string d = fresh(base, "s");
+  // keys the sweep sets per point, given to it too: each point still gets every key once
+  const std::string args = " --quiet -o " + d + " --set packing.cells=6 --set perturbation.cluster_radius=1.2 --set sweep.friction=0.1"
+                           " --set sweep.force=0.01,0.05 --set contact.friction=0.3 --set integration.threads=1"
+                           " --set perturbation.swelling_guess=0.02";
+  const test::Cli first = test::run_cli("sweep" + args);
+  ASSERT_EQ(first.rc, 0) << first.out;
+  EXPECT_NE(first.out.find("--set contact.friction=0.3 is not passed to the points"), std::string::npos) << first.out;
+  const std::string lo = d + "/points/mu_0.1_F_0.01", hi = d + "/points/mu_0.1_F_0.05";
+  const auto lo_json = nlohmann::json::parse(test::slurp(lo + "/run.json")), hi_json = nlohmann::json::parse(test::slurp(hi + "/run.json"));
+  EXPECT_EQ(lo_json["config"]["contact"]["friction"].get<double>(), 0.1);
+  EXPECT_EQ(lo_json["config"]["perturbation"]["swelling_guess"].get<double>(), 0.02);  // no finished point below: the user's
+  EXPECT_NE(hi_json["config"]["perturbation"]["swelling_guess"].get<double>(), 0.02);  // the sweep's guess from the point below
+  const std::string lo_npy = test::slurp(lo + "/response.npy"), hi_npy = test::slurp(hi + "/response.npy");
+  ASSERT_TRUE(fs::is_directory(hi + "/analysis"));
+
+  // cut short: set aside and run again
+  const std::string cut = test::slurp(hi + "/run.json").substr(0, 100);
+  std::ofstream(hi + "/run.json", std::ios::binary | std::ios::trunc) << cut;
+  const test::Cli again = test::run_cli("sweep" + args);
+  ASSERT_EQ(again.rc, 0) << again.out;
+  EXPECT_NE(again.out.find("warning: " + hi + "/run.json: cannot be read: not valid JSON"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("set aside the point's directory in " + d + "/stale/mu_0.1_F_0.05."), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("2 points, 1 finished, 1 to run"), std::string::npos) << again.out;
+  ASSERT_TRUE(fs::is_directory(d + "/stale"));
+  std::vector<std::string> aside;
+  for (const auto& e : fs::directory_iterator(d + "/stale")) aside.push_back(e.path().string());
+  ASSERT_EQ(aside.size(), 1u);
+  EXPECT_EQ(test::slurp(aside[0] + "/run.json"), cut);  // kept as it was
+  EXPECT_EQ(test::slurp(aside[0] + "/response.npy"), hi_npy);
+  EXPECT_TRUE(fs::is_directory(aside[0] + "/analysis"));
+  EXPECT_EQ(test::slurp(hi + "/response.npy"), hi_npy);  // the rerun is the same point
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(hi + "/run.json"))["point_hash"], hi_json["point_hash"]);
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(d + "/summary.json"))["points"].size(), 2u);
+  // run --overwrite on the damaged directory says why it cannot tell the run's files, and leaves it
+  const test::Cli over = test::run_cli("run -o " + aside[0] + " --overwrite --quiet --set packing.cells=6");
+  EXPECT_EQ(over.rc, 2) << over.out;
+  EXPECT_NE(over.out.find("holds a run.json that cannot be read"), std::string::npos) << over.out;
+  EXPECT_EQ(test::slurp(aside[0] + "/run.json"), cut);
+
+  // valid JSON that is no run record (of this schema, without its keys), rerun with --fresh: the same
+  std::ofstream(lo + "/run.json", std::ios::binary | std::ios::trunc) << "{\"schema\": 1, \"converged\": true}";
+  const test::Cli fresh_run = test::run_cli("sweep" + args + " --fresh");
+  ASSERT_EQ(fresh_run.rc, 0) << fresh_run.out;
+  EXPECT_NE(fresh_run.out.find("warning: " + lo + "/run.json"), std::string::npos) << fresh_run.out;
+  EXPECT_NE(fresh_run.out.find("set aside the point's directory in " + d + "/stale/mu_0.1_F_0.01."), std::string::npos) << fresh_run.out;
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(d + "/stale")) n += test::slurp(e.path().string() + "/run.json") == "{\"schema\": 1, \"converged\": true}";
+  EXPECT_EQ(n, 1u);
+  EXPECT_EQ(test::slurp(lo + "/response.npy"), lo_npy);
+  const test::Cli done = test::run_cli("sweep" + args);
+  EXPECT_EQ(done.rc, 0) << done.out;
+  EXPECT_NE(done.out.find("2 points, 2 finished, 0 to run"), std::string::npos) << done.out;
+}
+
 TEST(Sweep, MpirunRanksShareThePointsWithTheSameResults) {
   // OpenMPI (Debian openmpi-bin): two ranks, each runs the points of every other friction (3
   // frictions: 4 and 2 points, so each point's first guess is that of the plain sweep); rank 0 summarises

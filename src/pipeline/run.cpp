@@ -64,13 +64,15 @@ void check_run_directory(const std::string& out_dir, bool overwrite) {
                                   "initial.contacts", "final.contacts", "initial.vtu", "final.vtu", "states.pvd", "displacement_slab.csv",
                                   "response.vti", "response.npy", "response.npy.json"};
   std::vector<std::string> own_files;  // run.json's "files", by path
+  std::string unreadable;              // why run.json cannot be read, when it cannot
   try {
     const nlohmann::json j = read_json_file((d / "run.json").string(), "");
     if (j.is_object() && j.contains("files") && j["files"].is_array())
       for (const auto& f : j["files"])
         if (f.is_string()) own_files.push_back(f.get<std::string>()), own.push_back(fs::path(f.get<std::string>()).begin()->string());
-  } catch (const Error&) {
+  } catch (const Error& e) {
     // an unreadable record: only the fixed names count as the run's
+    unreadable = e.what();
   }
   std::string foreign;
   auto add = [&](const fs::path& rel, bool dir) { foreign += (foreign.empty() ? "" : ", ") + rel.string() + (dir ? "/" : ""); };
@@ -106,6 +108,9 @@ void check_run_directory(const std::string& out_dir, bool overwrite) {
     return !dir && std::distance(rel.begin(), rel.end()) == 1 &&
            (rel == "index.html" || rel == "phase_boundary.dat" || ((x == ".gp" || x == ".dat" || x == ".png" || x == ".svg") && rel.string().rfind("fig", 0) == 0));
   });
+  if (!foreign.empty() && !unreadable.empty())
+    throw Error("run directory " + out_dir + " holds a run.json that cannot be read (" + unreadable + "), so which of " + foreign +
+                " the run wrote is not known; --overwrite replaces only a run's own files: move the directory aside, or give another directory");
   if (!foreign.empty())
     throw Error("run directory " + out_dir + " also holds " + foreign + ", which greenpack run did not write" +
                 (fs::exists(d / "sweep.json") || fs::is_directory(d / "points") ? " (a sweep's files)" : "") +

@@ -100,6 +100,7 @@ struct SweepPlan {
   std::vector<SweepPoint> all;
   std::vector<PointState> state;
   std::vector<std::string> stale;  // finished points of another configuration: refused, or set aside with --fresh
+  std::map<std::string, std::string> unreadable;  // point name -> why its run.json cannot be read: set aside and run again
   std::size_t finished_before = 0;
 };
 
@@ -118,6 +119,11 @@ SweepPlan plan_sweep(const Config& cfg, const std::vector<double>& mus, const st
     plan.state[i] = point_state((root / "points" / p.name).string(), p.hash, &old, &why);
     if (plan.state[i] == PointState::stale)
       plan.stale.push_back(p.name + " (" + (old.point_hash.empty() ? why : config_difference(old.config, pc.to_json())) + ")");
+    if (plan.state[i] == PointState::unreadable) {
+      // the record reader's messages name the file already
+      const std::string file = (root / "points" / p.name / "run.json").string();
+      plan.unreadable[p.name] = why.rfind(file, 0) == 0 ? why : file + ": cannot be read: " + why;
+    }
   }
   plan.finished_before = std::size_t(std::count(plan.state.begin(), plan.state.end(), PointState::finished));
   return plan;
@@ -132,6 +138,11 @@ void print_dry_run(const Config& cfg, const SweepPlan& plan, std::size_t frictio
               plan.all.size(), frictions, forces, plan.finished_before, plan.stale.size(),
               plan.stale.empty() ? "none" : fresh ? "set aside and rerun with --fresh" : "refused without --fresh", to_run, jobs,
               point_plan(cfg, true).c_str(), double(to_run) * double(estimated_disk(cfg)) / 1e9, out_dir.c_str());
+  if (!plan.unreadable.empty()) {
+    std::printf("  %zu point(s) whose run.json cannot be read, to be set aside in %s and run again:\n", plan.unreadable.size(),
+                (fs::path(out_dir) / "stale").string().c_str());
+    for (const auto& [name, why] : plan.unreadable) std::printf("    %s\n", why.c_str());
+  }
   if (jobs > 1) std::printf("  peak memory of %d points side by side: about %.3g GB\n", jobs, double(jobs) * double(estimated_peak_memory(cfg, true)) / 1e9);
 }
 
@@ -176,12 +187,15 @@ int point_owner(const Ranks& ranks, const std::vector<double>& mus, const std::v
   return int(i % std::size_t(ranks.size));
 }
 
-// --fresh: a stale point's directory moved to SWEEP_DIR/stale/ (by the rank that will run it)
-void set_aside(const SweepPoint& p, const fs::path& root) {
-  const fs::path aside = root / "stale" / (p.name + "." + hash_hex(std::to_string(::time(nullptr)) + p.name));
+// A point's directory moved to SWEEP_DIR/stale/ (by the rank that will run it), never deleted: with
+// --fresh a point of another configuration, always one whose run.json cannot be read; returns where
+fs::path set_aside(const SweepPoint& p, const fs::path& root) {
+  fs::path aside = root / "stale" / (p.name + "." + hash_hex(std::to_string(::time(nullptr)) + p.name));
+  for (int k = 1; fs::exists(aside); ++k)  // set aside twice in one second: the earlier one is kept too
+    aside = root / "stale" / (p.name + "." + hash_hex(std::to_string(::time(nullptr)) + p.name) + "." + std::to_string(k));
   fs::create_directories(aside.parent_path());
   fs::rename(root / "points" / p.name, aside);
-  std::fprintf(stderr, "greenpack sweep: set aside %s (another configuration) in %s\n", p.name.c_str(), aside.string().c_str());
+  return aside;
 }
 
 // sweep.json: the configuration and the grid, each point with its hash (what the summary reads back)
@@ -356,7 +370,15 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
   auto owner = [&](std::size_t i) { return point_owner(ranks, mus, all, i); };
   for (std::size_t i = 0; i < all.size(); ++i)  // each rank sets aside the points it will run
     if (owner(i) == ranks.rank && state[i] == PointState::stale) {
-      set_aside(all[i], root);
+      const fs::path aside = set_aside(all[i], root);
+      std::fprintf(stderr, "greenpack sweep: set aside %s (another configuration) in %s\n", all[i].name.c_str(), aside.string().c_str());
+      state[i] = PointState::missing;
+    } else if (owner(i) == ranks.rank && state[i] == PointState::unreadable) {
+      // not a result (run.json is written whole, last): kept for a look, out of the way of the rerun
+      // (run --overwrite cannot tell a damaged run's own files from others)
+      const fs::path aside = set_aside(all[i], root);
+      std::fprintf(stderr, "greenpack sweep: warning: %s; set aside the point's directory in %s and running the point again\n",
+                   plan.unreadable[all[i].name].c_str(), aside.string().c_str());
       state[i] = PointState::missing;
     }
   if (ranks.rank == 0) write_sweep_grid(cfg, all, root);

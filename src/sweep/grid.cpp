@@ -33,7 +33,7 @@ PointState point_state(const std::string& dir_name, const std::string& hash, Run
     in >> j;
   } catch (const std::exception& e) {
     if (why) *why = std::string("not valid JSON (") + e.what() + ")";
-    return PointState::failed;  // not written by a finished run (run.json is written whole)
+    return PointState::unreadable;  // not as a run wrote it (run.json is written whole): damaged since
   }
   RunRecord r;
   try {
@@ -43,7 +43,7 @@ PointState point_state(const std::string& dir_name, const std::string& hash, Run
     return PointState::stale;
   } catch (const Error& e) {
     if (why) *why = e.what();
-    return PointState::failed;
+    return PointState::unreadable;
   }
   if (r.error) {
     if (why) *why = "a failed run (" + r.error->kind + ")";

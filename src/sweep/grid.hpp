@@ -27,12 +27,14 @@ std::vector<SweepPoint> sweep_grid(const std::vector<double>& frictions, const s
 enum class PointState {
   missing,   // no run.json (never run, or killed: a run writes its directory whole at the end)
   failed,    // run.json records an error (e.g. a diverged simulation): run it again
+  unreadable,  // run.json is there but is no run record (not valid JSON, e.g. cut short, or a key missing or mistyped):
+               // not a result; a sweep sets the directory aside in stale/ and runs the point again
   stale,     // finished with another configuration (point_hash differs), or by an older greenpack (another run-record schema)
   finished,  // finished with this configuration
 };
 // `hash` empty: any finished run counts as finished. RUN receives the record of a finished or
-// stale point (for a stale one of an older schema: nothing); WHY, for a stale point, says what
-// makes it stale or failed.
+// stale point (for a stale one of an older schema: nothing); WHY, for a stale, failed or
+// unreadable point, says what makes it so.
 PointState point_state(const std::string& dir, const std::string& hash, RunRecord* run = nullptr, std::string* why = nullptr);
 
 // The points of the sweep in SWEEP_DIR as its sweep.json lists them (with

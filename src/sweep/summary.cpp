@@ -126,7 +126,7 @@ std::vector<SummaryPoint> collect_points(const std::string& sweep_dir) {
     std::string why;
     const PointState state = point_state((root / "points" / p.name).string(), p.hash, &j, &why);
     if (state == PointState::missing) continue;
-    if (state == PointState::failed) {
+    if (state == PointState::failed || state == PointState::unreadable) {
       // the reader's messages name the file already
       const bool named = why.rfind(file.string(), 0) == 0;
       std::fprintf(stderr, "greenpack: warning: %s%s%s; the point is left out of the summary\n", named ? "" : file.string().c_str(),
