@@ -89,6 +89,20 @@ TEST(Config, AKeyGivenTwiceInTheOverridesIsRefusedLikeARepeatedTomlKey) {
   EXPECT_NE(error_of(path, {}).find(path), std::string::npos);
 }
 
+TEST(Config, SweepListEntriesFollowTheRangesOfThePointKeys) {
+  std::string e = error_of("", {"sweep.friction=0 0.05 20000"});
+  EXPECT_NE(e.find("sweep.friction: the entry '20000' is out of range: each entry is one point's contact.friction, which allows a number in [0, 10000]"),
+            std::string::npos) << e;
+  Config c = Config::load("", {"sweep.friction=1e-320, 0", "sweep.force=5e-324"});
+  EXPECT_EQ(sweep_frictions(c), (std::vector<double>{1e-320, 0}));
+  EXPECT_EQ(sweep_forces(c), (std::vector<double>{5e-324}));
+  EXPECT_EQ(Config::load("", {"contact.friction=1e-320"}).contact.friction, 1e-320);  // the point's own key takes it
+  e = error_of("", {"sweep.force=2e-324"});
+  EXPECT_NE(e.find("sweep.force: '2e-324' is below the smallest positive double"), std::string::npos) << e;
+  e = error_of("", {"sweep.force=1e400"});
+  EXPECT_NE(e.find("sweep.force: '1e400' is not a positive finite number"), std::string::npos) << e;
+}
+
 TEST(Cli, ASetKeyGivenTwiceIsAnError) {
   const std::string d = test::temp_dir("cli_twice");
   const test::Cli r = test::run_cli("run --dry-run -o " + d + "/r --set packing.cells=6 --set packing.cells=8");

@@ -599,6 +599,35 @@ TEST(Sweep, BadListsAreClearErrors) {
   EXPECT_NE(j.out.find("--jobs must be >= 1"), std::string::npos) << j.out;
 }
 
+TEST(Sweep, ListEntriesAreCheckedAsThePointKeysTheyBecome) {
+  // an entry is named with its list, against the range of the key it becomes in its point
+  const std::string d = test::temp_dir("sweep_lists");
+  const std::string args = " --dry-run -o " + d + "/s --set packing.cells=6 --set sweep.force=0.001";
+  for (const char* list : {"20000", "0.05,20000"}) {
+    const test::Cli r = test::run_cli("sweep" + args + " --set sweep.friction=" + list);
+    EXPECT_EQ(r.rc, 2) << list << ": " << r.out;
+    EXPECT_NE(r.out.find("sweep.friction: the entry '20000' is out of range: each entry is one point's contact.friction, "
+                         "which allows a number in [0, 10000]"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("--set contact.friction"), std::string::npos) << r.out;  // a key the user never gave
+  }
+  // a subnormal number is a number in range, as it is for contact.friction itself; one below every double is refused, saying so
+  const test::Cli sub = test::run_cli("sweep" + args + " --set sweep.friction=1e-320,0.05");
+  EXPECT_EQ(sub.rc, 0) << sub.out;
+  EXPECT_NE(sub.out.find("2 points (2 frictions x 1 forces)"), std::string::npos) << sub.out;
+  EXPECT_EQ(test::run_cli("run --dry-run -o " + d + "/r --set packing.cells=6 --set contact.friction=1e-320").rc, 0);
+  const test::Cli tiny = test::run_cli("sweep" + args + " --set sweep.friction=1e-400");
+  EXPECT_EQ(tiny.rc, 2) << tiny.out;
+  EXPECT_NE(tiny.out.find("sweep.friction: '1e-400' is below the smallest positive double"), std::string::npos) << tiny.out;
+  // sweep.force likewise: a subnormal F_app is a positive number; 0 is refused, saying why
+  const test::Cli fsub = test::run_cli("sweep --dry-run -o " + d + "/s --set packing.cells=6 --set sweep.friction=0.05 --set sweep.force=1e-320");
+  EXPECT_EQ(fsub.rc, 0) << fsub.out;
+  const test::Cli f0 = test::run_cli("sweep --dry-run -o " + d + "/s --set packing.cells=6 --set sweep.friction=0.05 --set sweep.force=0.001,0");
+  EXPECT_EQ(f0.rc, 2) << f0.out;
+  EXPECT_NE(f0.out.find("sweep.force: '0' is not a positive finite number (each entry is one point's perturbation.force"),
+            std::string::npos) << f0.out;
+  EXPECT_FALSE(std::filesystem::exists(d + "/s"));
+}
+
 TEST(Sweep, APointWhoseRunJsonCannotBeReadIsSetAsideAndRunAgain) {
   // a point's run.json cut short (or not a run record): the sweep moves the directory to stale/,
   // says which file and why, and runs the point again -- with or without --fresh; nothing is deleted

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,21 +33,23 @@ std::vector<double> parse_numbers(const std::string& s, const std::string& key, 
                                   const std::function<bool(double)>& accept) {
   std::vector<double> v;
   for (const std::string& w : split_list(s)) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(w, &used);
-    } catch (const std::exception&) {
-    }
-    if (used == 0 || used != w.size() || !std::isfinite(x) || (accept && !accept(x)))
-      throw Error(key + ": '" + w + "' is not " + requirement);
+    // strtod, not stod: a subnormal number (1e-320) is a number, as it is to the TOML reader of
+    // every other key (stod refuses it for its ERANGE); one that rounds to 0 is not taken as 0
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(w.c_str(), &end);
+    const bool underflow = errno == ERANGE && x == 0;
+    if (end == w.c_str() || end != w.c_str() + w.size() || !std::isfinite(x)) throw Error(key + ": '" + w + "' is not " + requirement);
+    if (underflow)
+      throw Error(key + ": '" + w + "' is below the smallest positive double (4.9e-324) and would be read as 0; write 0 if 0 is meant");
+    if (accept && !accept(x)) throw Error(key + ": '" + w + "' is not " + requirement);
     v.push_back(x);
   }
   return v;
 }
 
-std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive) {
-  const std::vector<double> v = parse_numbers(s, key, positive ? "a positive finite number" : "a non-negative finite number",
+std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive, const std::string& note) {
+  const std::vector<double> v = parse_numbers(s, key, (positive ? "a positive finite number" : "a non-negative finite number") + note,
                                               [positive](double x) { return positive ? x > 0 : x >= 0; });
   const std::vector<std::string> words = split_list(s);
   for (std::size_t k = 0; k < v.size(); ++k)
@@ -104,11 +107,15 @@ std::string got(const toml::node& node) {
   }
 }
 
+// whether V is in K's range (an "inf" bound means "unbounded", never infinity itself)
+bool in_range(const Key& k, double v) {
+  return (k.lo_open ? v > k.lo : v >= k.lo) && (k.hi_open ? v < k.hi : v <= k.hi) && std::isfinite(v);
+}
+
 void assign(const Key& k, const toml::node& node, const std::string& where) {
   const std::string pre = where + k.name + ": ";
   auto check_range = [&](double v) {
-    const bool ok = (k.lo_open ? v > k.lo : v >= k.lo) && (k.hi_open ? v < k.hi : v <= k.hi);
-    if (!ok || !std::isfinite(v)) {  // an "inf" bound means "unbounded", never infinity itself
+    if (!in_range(k, v)) {
       std::ostringstream o;
       o << pre << "value " << v << " is out of range; allowed: " << range_text(k) << " (" << k.help << ")";
       throw Error(o.str());
@@ -186,9 +193,35 @@ std::pair<std::string, std::string> override_parts(const std::string& kv) {
   return {trim(kv.substr(0, eq)), trim(kv.substr(eq + 1))};
 }
 
+// A sweep list whose every entry becomes the key POINT_KEY of one point: each entry is checked
+// against that key's range, so that a point is never started with a value its run refuses
+std::vector<double> sweep_list(const Config& c, const std::string& list_key, const std::string& point_key, bool positive,
+                               const std::string& note) {
+  const std::string& text = list_key == "sweep.friction" ? c.sweep.friction : c.sweep.force;
+  const std::vector<double> v = parse_number_list(text, list_key, positive, note);
+  const std::vector<std::string> words = split_list(text);
+  Config scratch;
+  for (const Key& k : schema(scratch))
+    if (k.name == point_key)
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!in_range(k, v[i]))
+          throw Error(list_key + ": the entry '" + words[i] + "' is out of range: each entry is one point's " + point_key +
+                      ", which allows " + range_text(k) + " (" + k.help + ")");
+  return v;
+}
+
 }  // namespace
 
 std::string override_key(const std::string& kv) { return override_parts(kv).first; }
+
+std::vector<double> sweep_frictions(const Config& c) {
+  return sweep_list(c, "sweep.friction", "contact.friction", false, "");
+}
+
+std::vector<double> sweep_forces(const Config& c) {
+  return sweep_list(c, "sweep.force", "perturbation.force", true,
+                    " (each entry is one point's perturbation.force, the F_app it is run at; a sweep's points need one above 0)");
+}
 
 Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
   return load(path, overrides, Config());
@@ -220,8 +253,8 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
   }
   for (const auto& o : overrides) c.set(o);
   // the sweep's lists are checked whatever the command, so that a wrong one is an error at once
-  parse_number_list(c.sweep.friction, "sweep.friction", false);
-  parse_number_list(c.sweep.force, "sweep.force", true);
+  sweep_frictions(c);
+  sweep_forces(c);
   return c;
 }
 

@@ -18,8 +18,15 @@ std::vector<std::string> split_list(const std::string& s);
 std::vector<double> parse_numbers(const std::string& s, const std::string& key, const std::string& requirement,
                                   const std::function<bool(double)>& accept = {});
 // A sweep's list ("0 0.05, 10" -> {0, 0.05, 10}): non-negative, or positive, finite numbers, none
-// listed twice, at least one; errors name the key.
-std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive);
+// listed twice, at least one; errors name the key (NOTE, if any, follows the requirement).
+std::vector<double> parse_number_list(const std::string& s, const std::string& key, bool positive, const std::string& note = "");
+
+struct Config;
+// The sweep's grid: sweep.friction's entries, each one point's contact.friction, and sweep.force's,
+// each one point's perturbation.force (above 0); every entry also in the range of the key it
+// becomes. Errors name the list and the entry (and the point's key and its range).
+std::vector<double> sweep_frictions(const Config& c);
+std::vector<double> sweep_forces(const Config& c);
 
 // The key of a --set's "KEY=VALUE", spaces trimmed as Config::set reads it ("" when there is no '=').
 std::string override_key(const std::string& kv);

@@ -322,8 +322,8 @@ bool gather_ranks(const Ranks& ranks, const fs::path& root, std::size_t points, 
 int sweep_command(const std::string& config, const std::vector<std::string>& overrides, const std::string& out_dir, int jobs,
                   bool fresh, bool dry_run) {
   const Config cfg = Config::load(config, overrides);
-  const auto mus = parse_number_list(cfg.sweep.friction, "sweep.friction", false);
-  const auto forces = parse_number_list(cfg.sweep.force, "sweep.force", true);
+  const auto mus = sweep_frictions(cfg);
+  const auto forces = sweep_forces(cfg);
   {
     // every setting is checked before the first point starts, as each point's run checks it
     Config first = cfg;
