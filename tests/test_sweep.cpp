@@ -342,6 +342,25 @@ TEST(Summary, CombineKeepsTheLargerBoxAndFitsTheUnion) {
   EXPECT_EQ(none.rc, 2);
   EXPECT_NE(none.out.find("summary.json"), std::string::npos) << none.out;
   EXPECT_FALSE(std::filesystem::exists(base + "/y"));
+  // inputs of different physics (here a kept summary's sweep.toml naming another contact law, or
+  // another perturbation) are refused, naming the key; the same law written out is not a difference
+  std::filesystem::create_directories(base + "/hertz");
+  std::filesystem::copy_file(large + "/summary.json", base + "/hertz/summary.json");
+  std::ofstream(small + "/sweep.toml") << "[packing]\nphi = 0.742\n";  // the defaults: swelling, hooke
+  for (const auto& [toml, refused] : {std::pair{"[contact]\nlaw = \"hertz\"\n", "contact.law (hooke against hertz)"},
+                                      {"[perturbation]\nkind = \"point_force\"\n", "perturbation.kind (swelling against point_force)"},
+                                      {"[contact]\nlaw = \"hooke\"\n", ""}}) {
+    std::ofstream(base + "/hertz/sweep.toml") << toml;
+    std::filesystem::remove_all(base + "/z");
+    const test::Cli mixed = test::run_cli("combine " + small + " " + base + "/hertz -o " + base + "/z");
+    if (std::string(refused).empty()) {
+      EXPECT_EQ(mixed.rc, 0) << mixed.out;
+      continue;
+    }
+    EXPECT_EQ(mixed.rc, 2) << mixed.out;
+    EXPECT_NE(mixed.out.find(refused), std::string::npos) << mixed.out;
+    EXPECT_FALSE(std::filesystem::exists(base + "/z"));
+  }
 }
 
 // The collapse window goes by the F_app a point was calibrated to: a point of target 0.05 that

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include <nlohmann/json.hpp>
+#include <toml++/toml.h>
 
 #include "pipeline/commands.hpp"
 #include "pipeline/analysis_step.hpp"
@@ -441,6 +442,53 @@ int report_command(const std::string& dir) {
   return 0;
 }
 
+namespace {
+
+// The keys whose values make two sweeps' points different physics, not the same points in
+// another box or at other settings of the method: combine refuses inputs that differ in them.
+// A key a configuration leaves out has its default (the two whose default is text).
+const std::vector<std::pair<std::string, std::string>> physics_keys = {
+    {"perturbation.kind", "swelling"}, {"contact.law", "hooke"}, {"contact.kn", ""}, {"contact.kt_over_kn", ""},
+    {"contact.restitution", ""}, {"contact.gammat_over_gamman", ""}, {"packing.phi", ""}, {"packing.protocol", ""}};
+
+// Those keys of a sweep directory (sweep.json's config) or of a kept summary (sweep.toml beside
+// it); empty when it has neither, or a key is absent with no default
+std::map<std::string, std::string> physics_of(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  auto text_of = [](double v) { return shortest_decimal(v); };
+  if (fs::exists(dir / "sweep.json")) {
+    const nlohmann::json j = read_json_file((dir / "sweep.json").string(), "sweep.json");
+    if (!j.contains("config") || !j["config"].is_object()) return out;
+    for (const auto& [key, def] : physics_keys) {
+      const auto dot = key.find('.');
+      const nlohmann::json& c = j["config"];
+      const std::string s = key.substr(0, dot), k = key.substr(dot + 1);
+      if (c.contains(s) && c[s].is_object() && c[s].contains(k)) {
+        const nlohmann::json& v = c[s][k];
+        out[key] = v.is_string() ? v.get<std::string>() : v.is_number() ? text_of(v.get<double>()) : v.dump();
+      } else if (!def.empty()) {
+        out[key] = def;
+      }
+    }
+  } else if (fs::exists(dir / "sweep.toml")) {
+    toml::table t;
+    try {
+      t = toml::parse_file((dir / "sweep.toml").string());
+    } catch (const toml::parse_error& e) {
+      throw Error("combine: " + (dir / "sweep.toml").string() + ": " + std::string(e.description()));
+    }
+    for (const auto& [key, def] : physics_keys) {
+      const toml::node_view<toml::node> v = t.at_path(key);
+      if (auto s = v.value<std::string>(); s && v.is_string()) out[key] = *s;
+      else if (auto d = v.value<double>()) out[key] = text_of(*d);
+      else if (!def.empty()) out[key] = def;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 int combine_command(const std::vector<std::string>& inputs, const std::string& out_dir) {
   // OUT gets only files that combine writes: new, empty, or an earlier combine's (combined.json);
   // never a sweep or run directory, and never one of the inputs
@@ -465,6 +513,22 @@ int combine_command(const std::vector<std::string>& inputs, const std::string& o
     read.push_back({summary_input_name(in), in, read_sweep_summary(in)});
     const auto [it, fresh] = names.emplace(read.back().name, in);
     if (!fresh) throw Error("combine: " + it->second + " and " + in + " have the same name, " + it->first + ", which the points' dir would not tell apart; rename one");
+  }
+  // one physics: the inputs may differ in box size and in the method's settings, not in the
+  // perturbation, the contact law or the packing (their points would be fitted as one series)
+  std::map<std::string, std::pair<std::string, std::string>> seen;  // key -> (value, input)
+  for (const std::string& in : inputs) {
+    const auto keys = physics_of(in);
+    if (keys.empty())
+      std::fprintf(stderr, "greenpack: warning: combine: %s has no sweep.json or sweep.toml, so its perturbation, contact law and "
+                   "packing cannot be checked against the other inputs'\n", in.c_str());
+    for (const auto& [key, value] : keys) {
+      const auto [it, fresh] = seen.emplace(key, std::pair{value, in});
+      if (!fresh && it->second.first != value)
+        throw Error("combine: " + it->second.second + " and " + in + " differ in " + key + " (" + it->second.first + " against " +
+                    value + "): their points are different physics, not the same points in another box; combine inputs of one " +
+                    key);
+    }
   }
   fs::create_directories(out);
   const SweepSummary sum = combine_summaries(read, out_dir);
