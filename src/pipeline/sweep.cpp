@@ -511,6 +511,8 @@ int combine_command(const std::vector<std::string>& inputs, const std::string& o
   std::map<std::string, std::string> names;
   for (const std::string& in : inputs) {
     read.push_back({summary_input_name(in), in, read_sweep_summary(in)});
+    for (SummaryPoint& p : read.back().summary.points)  // a summary from before R_s's flag (scan limit L/2)
+      if (!p.R_s_box_limited) set_R_s_box_limited(p, 0.5 * p.box_length);
     const auto [it, fresh] = names.emplace(read.back().name, in);
     if (!fresh) throw Error("combine: " + it->second + " and " + in + " have the same name, " + it->first + ", which the points' dir would not tell apart; rename one");
   }

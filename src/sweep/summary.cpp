@@ -428,7 +428,6 @@ SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const st
     for (SummaryPoint p : in.summary.points) {
       p.dir = in.name + "/" + p.dir;
       p.in_fit.clear();  // the combined fits set their own
-      if (!p.R_s_box_limited) set_R_s_box_limited(p, 0.5 * p.box_length);  // a summary from before R_s's flag (scan limit L/2)
       const auto key = std::make_pair(p.friction, p.force_target);
       const auto it = best.find(key);
       if (it == best.end() || p.particles > it->second.particles) best[key] = std::move(p);
