@@ -478,6 +478,49 @@ TEST(HostileIo, NonNumericCountInALammpsDumpNamesTheFileAndLine) {
   }
 }
 
+// cg --lammps: a non-periodic box, and a contact listed twice, refused naming the file and line
+TEST(HostileIo, NonPeriodicLammpsDumpsAndDuplicatedContactRowsAreRefused) {
+  const std::string d = test::temp_dir("lammps_periodic");
+  auto [atoms, contacts] = lammps_dumps();
+  auto error_of = [&](const std::string& a, const std::string& c) {
+    put(d + "/atoms.dump", a);
+    put(d + "/contacts.dump", c);
+    try {
+      Box box;
+      read_lammps_contacts(d + "/atoms.dump", d + "/contacts.dump", &box);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto swap = [](std::string s, const std::string& from, const std::string& to) { return s.replace(s.find(from), from.size(), to); };
+  ASSERT_EQ(error_of(atoms, contacts), "no error");
+  const std::string allowed = "the box is not periodic in every direction; greenpack reads periodic boxes only, "
+                              "'ITEM: BOX BOUNDS pp pp pp' (LAMMPS's boundary p p p)";
+  for (const std::string flags : {"ff ff ff", "ff pp pp", "pp pp fm", "pp pp", "pp pp pp pp", ""}) {
+    const std::string line = "ITEM: BOX BOUNDS" + std::string(flags.empty() ? "" : " ") + flags;
+    EXPECT_EQ(error_of(swap(atoms, "ITEM: BOX BOUNDS pp pp pp", line), contacts),
+              "LAMMPS dump " + d + "/atoms.dump, line 5: '" + line + "': " + allowed);
+    EXPECT_EQ(error_of(atoms, swap(contacts, "ITEM: BOX BOUNDS pp pp pp", line)),
+              "LAMMPS dump " + d + "/contacts.dump, line 5: '" + line + "': " + allowed);
+  }
+  // a contact row twice (the count raised with it), or its pair the other way round
+  EXPECT_EQ(error_of(atoms, swap(swap(contacts, "ENTRIES\n6\n", "ENTRIES\n7\n"), "3 4 -0.375 0.5 0.25\n", "3 4 -0.375 0.5 0.25\n3 4 -0.375 0.5 0.25\n")),
+            "LAMMPS dump " + d + "/contacts.dump, line 14: the pair of atoms 3 and 4 is listed again (first at line 13); each pair "
+            "may appear once in a snapshot, as compute pair/local writes it");
+  EXPECT_EQ(error_of(atoms, swap(swap(contacts, "ENTRIES\n6\n", "ENTRIES\n7\n"), "7 8 -0.25 0.125 0.0625\n", "7 8 -0.25 0.125 0.0625\n2 1 0.5 -0.125 -0.25\n")),
+            "LAMMPS dump " + d + "/contacts.dump, line 16: the pair of atoms 2 and 1 is listed again (first at line 10); each pair "
+            "may appear once in a snapshot, as compute pair/local writes it");
+  // the atoms dump of greenpack's own LAMMPS engine too
+  put(d + "/final.dump", swap(atoms, "pp pp pp", "ff ff ff"));
+  try {
+    read_lammps_dump(d + "/final.dump");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "LAMMPS dump " + d + "/final.dump, line 5: 'ITEM: BOX BOUNDS ff ff ff': " + allowed);
+  }
+}
+
 TEST(HostileIo, FailedWritesLeaveNoTempFileAndTheOldFileWhole) {
   const std::string d = test::temp_dir("failed_writes");
   const Packing pk = test::random_packing(3, 0.6, 0.05, 0.1, 3);

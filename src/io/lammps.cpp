@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 #include <sstream>
+#include <map>
 #include <unordered_map>
 
 #include "core/error.hpp"
@@ -62,6 +63,7 @@ struct DumpSnapshot {
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
+  std::uint64_t first_row_line = 0;  // the file's line of rows[0] (row k: first_row_line + k)
 };
 
 // A LAMMPS text dump read line by line, counting lines for the messages.
@@ -111,6 +113,7 @@ class DumpLines {
     throw Error("LAMMPS dump " + path_ + ", line " + std::to_string(number_) + ": " + why);
   }
   std::uint64_t bytes() const { return bytes_; }
+  std::uint64_t line_number() const { return number_; }
 
  private:
   std::string path_;
@@ -136,6 +139,14 @@ DumpSnapshot read_last_snapshot(const std::string& path, const std::string& coun
       in.value_line(line.substr(6));
     } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
       if (line.find(" xy") != std::string::npos) in.fail("a triclinic box (" + line + "); greenpack reads orthogonal boxes");
+      {  // the boundary flags: periodic in every direction (LAMMPS's boundary p p p), as the box greenpack coarse-grains is
+        std::istringstream f(line.substr(16));
+        std::vector<std::string> flags;
+        for (std::string w; f >> w;) flags.push_back(w);
+        if (flags.size() != 3 || flags[0] != "pp" || flags[1] != "pp" || flags[2] != "pp")
+          in.fail("'" + line + "': the box is not periodic in every direction; greenpack reads periodic boxes only, "
+                  "'ITEM: BOX BOUNDS pp pp pp' (LAMMPS's boundary p p p)");
+      }
       std::vector<double> b;
       for (int d = 0; d < 3; ++d) {
         line = in.value_line("BOX BOUNDS");
@@ -153,6 +164,7 @@ DumpSnapshot read_last_snapshot(const std::string& path, const std::string& coun
       std::istringstream h(line.substr(6 + rows_item.size()));
       for (std::string c; h >> c;) cur.columns.push_back(c);
       if (cur.columns.empty()) in.fail("'ITEM: " + rows_item + "' names no columns");
+      cur.first_row_line = in.line_number() + 1;
       for (std::size_t k = 0; k < cur.rows.size(); ++k) {
         if (!in.next(line))
           throw Error("LAMMPS dump " + path + " is truncated (" + std::to_string(k) + " of " + std::to_string(cur.rows.size()) + " rows)");
@@ -231,7 +243,19 @@ std::vector<ContactRecord> read_lammps_contacts(const std::string& atoms_dump, c
     throw Error("LAMMPS dump " + contacts_dump + " has " + std::to_string(nc) +
                 " columns; expected 5 (id_i id_j fx fy fz) or 8 (id_i id_j fx fy fz ftx fty ftz)");
   std::vector<ContactRecord> out;
-  for (const auto& r : local.rows) {
+  // each pair once (compute pair/local writes one row per pair): the line where each was first seen
+  std::map<std::pair<long long, long long>, std::uint64_t> seen_pairs;
+  for (std::size_t k = 0; k < local.rows.size(); ++k) {
+    const auto& r = local.rows[k];
+    const std::uint64_t line = local.first_row_line + k;
+    {
+      const long long a = atom_id(r[0], contacts_dump, id_limit), b_id = atom_id(r[1], contacts_dump, id_limit);
+      const auto [at, fresh] = seen_pairs.emplace(std::pair{std::min(a, b_id), std::max(a, b_id)}, line);
+      if (!fresh)
+        throw Error("LAMMPS dump " + contacts_dump + ", line " + std::to_string(line) + ": the pair of atoms " + std::to_string(a) +
+                    " and " + std::to_string(b_id) + " is listed again (first at line " + std::to_string(at->second) +
+                    "); each pair may appear once in a snapshot, as compute pair/local writes it");
+    }
     Vec3 f{r[2], r[3], r[4]};
     const Vec3 ft = nc == 8 ? Vec3{r[5], r[6], r[7]} : Vec3{};
     if (f == Vec3{} && ft == Vec3{}) continue;
