@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -357,6 +359,44 @@ TEST(HostileTable, ZeroTangentialStiffnessIsRefusedAndDivergencesNameTheirLikely
   EXPECT_EQ(rho.rc, 6) << rho.out;
   EXPECT_NE(rho.out.find("likely causes, most likely first: 1) the time step against the damping"), std::string::npos) << rho.out;
   EXPECT_NE(rho.out.find("contact.density"), std::string::npos) << rho.out;
+}
+
+// A Hertz divergence was blamed on the Hooke numbers (dt sqrt(kn/m) = 7.07 for a contact far softer
+// at the packing's overlap), and a point force's divergence never named perturbation.force.
+TEST(HostileTable, DivergenceHintsUseTheLawsStiffnessAndNameThePointForce) {
+  const std::string d = test::temp_dir("hostile_table_divergence_law");
+  const test::Cli h = test::run_cli("run -o " + d + "/hertz" + small + " --set contact.law=hertz --set contact.kn=1e4");
+  ASSERT_EQ(h.rc, 6) << h.out;
+  EXPECT_EQ(h.out.find("7.07"), std::string::npos) << h.out;
+  EXPECT_EQ(h.out.find("28.3"), std::string::npos) << h.out;
+  // the numbers: dt sqrt(k / m_eff), k = (3/2) kn sqrt(R_eff delta) at the mean overlap the message names
+  double spring = 0, damping = 0, k = 0, delta = 0, reff = 0;
+  const std::size_t at = h.out.find("integration.dt * sqrt(k / m_eff) = ");
+  ASSERT_NE(at, std::string::npos) << h.out;
+  ASSERT_EQ(std::sscanf(h.out.c_str() + at, "integration.dt * sqrt(k / m_eff) = %lf with k = %lf", &spring, &k), 2) << h.out;
+  const std::size_t ov = h.out.find("at the packing's mean overlap ", at);
+  ASSERT_NE(ov, std::string::npos) << h.out;
+  ASSERT_EQ(std::sscanf(h.out.c_str() + ov, "at the packing's mean overlap %lf (R_eff %lf)", &delta, &reff), 2) << h.out;
+  const std::size_t dm = h.out.find("integration.dt * gamma_n sqrt(R_eff delta) / m_eff = ");
+  ASSERT_NE(dm, std::string::npos) << h.out;
+  ASSERT_EQ(std::sscanf(h.out.c_str() + dm, "integration.dt * gamma_n sqrt(R_eff delta) / m_eff = %lf", &damping), 1) << h.out;
+  EXPECT_NE(h.out.find("contact.law = hertz's normal tangent stiffness (3/2) kn sqrt(R_eff delta)"), std::string::npos) << h.out;
+  EXPECT_NEAR(reff, 0.25, 1e-3);                         // unit spheres
+  EXPECT_GT(delta, 5e-4);
+  EXPECT_LT(delta, 2e-3);  // the lattice's overlap (0.00068), the swollen source's few contacts in the mean
+  EXPECT_NEAR(k, 1.5e4 * std::sqrt(reff * delta), 0.01 * k);
+  EXPECT_NEAR(spring, 0.05 * std::sqrt(k / 0.5), 0.01 * spring);  // m_eff: half the unit sphere's mass
+  EXPECT_LT(spring, 2.0);
+  EXPECT_LT(damping, 2.0);
+  // a point force far above the contact forces is named first, by its key
+  for (const char* force : {"10", "1e+10"}) {
+    const test::Cli p = test::run_cli("run -o " + d + "/point" + force + small + " --set perturbation.kind=point_force --set perturbation.force=" + force);
+    ASSERT_EQ(p.rc, 6) << p.out;
+    EXPECT_NE(p.out.find(std::string("likely causes, most likely first: 1) the point force: perturbation.force = ") + force + " is "), std::string::npos)
+        << p.out;
+    EXPECT_NE(p.out.find("times the packing's mean contact force"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("lower perturbation.force"), std::string::npos) << p.out;
+  }
 }
 
 // Case 13: raw exception text with status 3 for a read-only sweep directory, -o onto an

@@ -34,6 +34,8 @@ struct HertzScaling {
   // dF_n/d delta = (3/2) kn sqrt(reff delta); dF_t/ds = kt sqrt(reff delta)
   static double normal_stiffness(const ContactParams& p, double delta, double reff) { return 1.5 * p.kn * std::sqrt(delta * reff); }
   static double tangential_stiffness(const ContactParams& p, double delta, double reff) { return p.kt * std::sqrt(delta * reff); }
+  // the factor every force (spring and damping) carries at an overlap: g = sqrt(reff delta)
+  static double scale_at(double delta, double reff) { return std::sqrt(delta * reff); }
 };
 
 using HertzHistory = GranularHistory<HertzScaling>;

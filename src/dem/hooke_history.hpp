@@ -102,6 +102,8 @@ struct HookeScaling {
   }
   static double normal_stiffness(const ContactParams& p, double /*delta*/, double /*reff*/) { return p.kn; }
   static double tangential_stiffness(const ContactParams& p, double /*delta*/, double /*reff*/) { return p.kt; }
+  // the factor every force (spring and damping) carries at an overlap: none
+  static double scale_at(double /*delta*/, double /*reff*/) { return 1.0; }
 };
 
 template <class Scaling>

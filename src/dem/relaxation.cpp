@@ -29,6 +29,7 @@ RelaxRecord begin_relaxation(System& s, const RelaxParams& params) {
   if (s.needs_setup()) s.setup();
   s.check_finite();
   rec.initial_overlap = s.max_overlap_ratio();
+  s.note_divergence_background();  // what the divergence hints evaluate the contact law at
   rec.initial_residual = residual_force(s);
   rec.threshold = params.relative ? params.tolerance * rec.initial_residual : params.tolerance;
   return rec;

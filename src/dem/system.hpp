@@ -133,6 +133,10 @@ class System {
   // against the stiffness and against the damping (for the lightest particle), and the overlaps the
   // run started from (when INITIAL_OVERLAP is known).
   std::string divergence_causes(double initial_overlap) const;
+  // Takes the present (sound) state's contacts as the background the divergence hints evaluate the
+  // contact law at: their mean overlap, effective radius, sum of the radii and elastic normal force.
+  // A relaxation takes it when it begins (no effect on the dynamics).
+  void note_divergence_background();
   // Largest overlap of a listed pair, (R_i + R_j - r) / (R_i + R_j); 0 when none touch.
   double max_overlap_ratio() const;
 
@@ -180,6 +184,10 @@ class System {
   std::vector<std::uint8_t> image_op_;
   std::vector<Vec3> image_shift_;  // multiple of L added to c0 + g (x_owner - c0)
   std::optional<ExternalForce> external_;
+  // note_divergence_background's means over the closed contacts (NaN: not taken, or none touched)
+  struct DivergenceBackground {
+    double overlap = std::numeric_limits<double>::quiet_NaN(), reff = overlap, radsum = overlap, normal_force = overlap;
+  } background_;
 };
 
 }  // namespace greenpack

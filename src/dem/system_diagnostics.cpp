@@ -16,34 +16,106 @@
 
 namespace greenpack {
 
+void System::note_divergence_background() {
+  double overlap = 0, reff = 0, radsum = 0;
+  std::size_t n = 0;
+  const ContactList& L = list_;
+  for (std::size_t k = 0; k < L.pair_count(); ++k) {
+    const std::int32_t i = L.owner_[k], j = L.partner_[k];
+    const double ri = p_.radius[i], rj = p_.radius[j], rs = ri + rj;
+    const double delta = rs - norm(box_.min_image(p_.position[i], p_.position[j]));
+    if (!(delta > 0)) continue;
+    overlap += delta, reff += ri * rj / rs, radsum += rs, ++n;
+  }
+  background_ = DivergenceBackground{};
+  if (n == 0) return;
+  background_.overlap = overlap / double(n), background_.reff = reff / double(n), background_.radsum = radsum / double(n);
+  background_.normal_force = with_contact_law(params_.contact, [&](const auto law) {
+    using S = typename decltype(law)::scaling;
+    return law.p.kn * S::scale_at(background_.overlap, background_.reff) * background_.overlap;
+  });
+}
+
 std::string System::divergence_causes(double initial_overlap) const {
   const ContactParams& c = params_.contact;
   double m_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p_.size(); ++i) m_min = std::min(m_min, p_.mass[i]);
   const double m_eff = 0.5 * m_min;  // two of the lightest particles in contact
-  const double spring = c.dt * std::sqrt(c.kn / m_eff), damping = c.dt * c.gamman / m_eff;
   auto num = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", v);
     return std::string(b);
   };
+  // the law's tangent stiffnesses and its force factor at the background overlap (Hooke: kn, kt and 1
+  // at any overlap; Hertz: (3/2) kn g, kt g and g, g = sqrt(R_eff delta))
+  const bool hooke = c.law == ContactLaw::hooke;
+  const bool known = std::isfinite(background_.overlap);
+  double k_n = c.kn, k_t = c.kt, g = 1;
+  if (!hooke && known)
+    with_contact_law(c, [&](const auto law) {
+      using S = typename decltype(law)::scaling;
+      k_n = S::normal_stiffness(c, background_.overlap, background_.reff);
+      k_t = S::tangential_stiffness(c, background_.overlap, background_.reff);
+      g = S::scale_at(background_.overlap, background_.reff);
+    });
+  const bool tangential = k_t > k_n;
+  const double stiffness = tangential ? k_t : k_n;
+  const double spring = c.dt * std::sqrt(stiffness / m_eff), damping = c.dt * g * c.gamman / m_eff;
   // each cause with how far its own number is past where it starts to break the integration
   struct Cause {
     double severity;
     std::string text;
   };
+  std::string spring_text, damping_text;
+  const std::string at_background = known ? "at the packing's mean overlap " + num(background_.overlap) + " (R_eff " + num(background_.reff) + ")" : "";
+  if (hooke) {
+    spring_text = "the time step against the stiffness: integration.dt * sqrt(" + std::string(tangential ? "kt" : "kn") + " / m_eff) = " + num(spring) +
+                  " (stable well below 1; integration.dt = " + num(c.dt) + ", contact.kn = " + num(c.kn) +
+                  (tangential ? ", kt = contact.kt_over_kn * kn = " + num(c.kt) : std::string()) +
+                  ", the lightest particle's mass " + num(m_min) + " from contact.density and its radius)";
+    damping_text = "the time step against the damping: integration.dt * gamma_n / m_eff = " + num(damping) + " (stable below 2; gamma_n = " +
+                   num(c.gamman) + " from contact.restitution, against the lightest mass " + num(m_min) + ")";
+  } else if (known) {
+    const std::string law = contact_law_name(c.law);
+    spring_text = "the time step against the stiffness: integration.dt * sqrt(k / m_eff) = " + num(spring) + " with k = " + num(stiffness) +
+                  ", contact.law = " + law + "'s " + (tangential ? "tangential" : "normal") + " tangent stiffness " +
+                  (tangential ? "kt sqrt(R_eff delta)" : "(3/2) kn sqrt(R_eff delta)") + " " + at_background +
+                  " (stable well below 1; integration.dt = " + num(c.dt) + ", contact.kn = " + num(c.kn) + ", the lightest particle's mass " +
+                  num(m_min) + " from contact.density and its radius)";
+    damping_text = "the time step against the damping: integration.dt * gamma_n sqrt(R_eff delta) / m_eff = " + num(damping) + " " + at_background +
+                   " (stable below 2; gamma_n = " + num(c.gamman) + " from contact.restitution, against the lightest mass " + num(m_min) + ")";
+  } else {  // no background taken: the law's stiffness is not known here
+    spring_text = "the time step against the stiffness: contact.law = " + std::string(contact_law_name(c.law)) +
+                  "'s stiffness grows with the overlap, (3/2) kn sqrt(R_eff delta) (integration.dt = " + num(c.dt) + ", contact.kn = " + num(c.kn) +
+                  ", the lightest particle's mass " + num(m_min) + ")";
+    damping_text = "the time step against the damping: gamma_n sqrt(R_eff delta), gamma_n = " + num(c.gamman) + " from contact.restitution";
+  }
   std::vector<Cause> causes = {
-      {spring, "the time step against the stiffness: integration.dt * sqrt(kn / m_eff) = " + num(spring) +
-                   " (stable well below 1; integration.dt = " + num(c.dt) + ", contact.kn = " + num(c.kn) +
-                   ", the lightest particle's mass " + num(m_min) + " from contact.density and its radius)"},
-      {0.5 * damping, "the time step against the damping: integration.dt * gamma_n / m_eff = " + num(damping) +
-                          " (stable below 2; gamma_n = " + num(c.gamman) + " from contact.restitution, against the lightest mass " +
-                          num(m_min) + ")"},
+      {hooke || known ? spring : 0.0, spring_text},
+      {hooke || known ? 0.5 * damping : 0.0, damping_text},
       {std::isnan(initial_overlap) ? -1.0 : initial_overlap / 0.2, "the starting overlaps: the largest was " + num(initial_overlap) +
                                   " of the sum of the radii when the run began (a large perturbation.swelling or packing.phi "
                                   "pushes particles apart faster than the damping takes the energy out)"},
   };
   if (std::isnan(initial_overlap)) causes.pop_back();  // not known here
+  // a point force (perturbation.kind = point_force): against what the packing's contacts carry
+  if (external_ && external_->one_id >= 0 && norm(external_->on_one) > 0) {
+    const double F = norm(external_->on_one);
+    std::string text = "the point force: perturbation.force = " + num(F);
+    double severity = 0;
+    if (known && background_.normal_force > 0) {
+      // the overlap one contact of the law would need to carry F alone, against the sum of the radii
+      const double reff = background_.reff;
+      const double delta_F = hooke ? F / c.kn : std::cbrt(F * F / (c.kn * c.kn * reff));
+      severity = delta_F / background_.radsum / 0.2;
+      text += " is " + num(F / background_.normal_force) + " times the packing's mean contact force " + num(background_.normal_force) +
+              "; one contact would carry it at an overlap of " + num(delta_F / background_.radsum) +
+              " of the sum of the radii (the run stops at 0.5): lower perturbation.force";
+    } else {
+      text += " (lower it if it is large against the contact forces, contact.kn times the overlaps)";
+    }
+    causes.push_back({severity, text});
+  }
   std::stable_sort(causes.begin(), causes.end(), [](const Cause& a, const Cause& b) { return a.severity > b.severity; });
   std::string out = "likely causes, most likely first: ";
   for (std::size_t k = 0; k < causes.size(); ++k) out += (k ? "; " : "") + std::to_string(k + 1) + ") " + causes[k].text;

@@ -192,6 +192,7 @@ int simulate_command(const std::string& config_path, const std::vector<std::stri
   if (access(dir.c_str(), W_OK) != 0) throw Error("cannot write in the output directory " + out_dir);
   if (sys.needs_setup()) sys.setup();
   const double initial_overlap = sys.max_overlap_ratio();
+  sys.note_divergence_background();
   const auto t_setup = clock::now();
 
   const std::int64_t steps = cfg.simulate.steps;
