@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <unistd.h>
@@ -15,7 +16,10 @@
 #include <nlohmann/json.hpp>
 
 #include "helpers.hpp"
+#include "io/csv.hpp"
 #include "io/field_file.hpp"
+#include "records/run_record.hpp"
+#include "sweep/summary.hpp"
 
 using namespace greenpack;
 namespace fs = std::filesystem;
@@ -221,6 +225,81 @@ TEST(LammpsEngine, FailuresAreClear) {
   r = test::run_cli("export lammps " + point + " --set perturbation.force=0.06 -o " + base + "/cal");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.out.find("engine.name=lammps"), std::string::npos) << r.out;
+}
+
+// LAMMPS keeps no record of which contacts reached the Coulomb limit during the relaxation (and at
+// rest its final contacts are all below it): the run says the sliding was not recorded -- null in
+// run.json, NaN in the tables and the summary, "not recorded" in the report -- never 0 slid. The
+// parts of the record the end states give (opened and closed contacts, the final contacts per
+// bin) are compared with the native engine's, the reference, on the same point.
+TEST(LammpsEngine, SlidingIsRecordedAsNotRecordedNeverAsZero) {
+  if (!have("lmp")) GTEST_SKIP() << "lmp (LAMMPS) is not installed: `make deps` installs it";
+  const std::string base = test::temp_dir("lmp_sliding");
+  const std::string p = "run --quiet --set packing.cells=6 --set contact.friction=0.01 --set integration.threads=1 ";
+  const std::string native = base + "/native", lammps = base + "/lammps";
+  for (const auto& [dir, extra] : {std::pair{native, std::string()}, {lammps, std::string("--set engine.name=lammps ")}}) {
+    fs::remove_all(dir);
+    const test::Cli r = test::run_cli(p + extra + "-o " + dir);
+    ASSERT_EQ(r.rc, 0) << r.out;
+  }
+  const nlohmann::json a = run_json(native), b = run_json(lammps);
+  // the reference: this point slides (the native engine's record)
+  ASSERT_TRUE(a["slid_contacts"].is_number());
+  EXPECT_GT(a["slid_contacts"].get<long>(), 1000);
+  EXPECT_TRUE(a["R_s"].is_number());
+  EXPECT_GT(a["sliding"]["slid_fraction"].get<double>(), 0.5);
+  EXPECT_FALSE(a["sliding"].contains("slid_note"));
+  // LAMMPS: unknown, not zero
+  EXPECT_TRUE(b["slid_contacts"].is_null()) << b["slid_contacts"];
+  EXPECT_TRUE(b["R_s"].is_null());
+  EXPECT_TRUE(b["R_s50"].is_null());
+  EXPECT_TRUE(b["sliding"]["slid_fraction"].is_null());
+  EXPECT_TRUE(b["sliding"]["slid_radius_max"].is_null());
+  ASSERT_TRUE(b["sliding"]["slid_note"].is_string());
+  EXPECT_EQ(b["sliding"]["slid_note"].get<std::string>().rfind("not recorded (engine.name = lammps)", 0), 0u);
+  EXPECT_TRUE(!b["analysis"].contains("R_s_box_limited") || b["analysis"]["R_s_box_limited"].is_null());
+  // what the end states give agrees with the reference
+  EXPECT_EQ(a["opened_contacts"], b["opened_contacts"]);
+  EXPECT_EQ(a["closed_contacts"], b["closed_contacts"]);
+  EXPECT_EQ(a["sliding"]["contacts_initial"], b["sliding"]["contacts_initial"]);
+  EXPECT_EQ(a["sliding"]["contacts_final"], b["sliding"]["contacts_final"]);
+  // the tables, as run wrote them and as analyze writes them again
+  auto check_tables = [&](const std::string& when) {
+    const CsvTable sa = read_csv(native + "/analysis/shells.csv"), sb = read_csv(lammps + "/analysis/shells.csv");
+    ASSERT_EQ(sa.rows(), sb.rows()) << when;
+    int finite_native = 0;
+    for (std::size_t i = 0; i < sb.rows(); ++i) {
+      finite_native += std::isfinite(sa["slid_fraction"][i]) && sa["slid_fraction"][i] > 0;
+      EXPECT_TRUE(std::isnan(sb["slid_fraction"][i])) << when << ": shells.csv row " << i << ": " << sb["slid_fraction"][i];
+    }
+    EXPECT_GT(finite_native, 0) << when;
+    const CsvTable ma = read_csv(native + "/analysis/rho_z_map.csv"), mb = read_csv(lammps + "/analysis/rho_z_map.csv");
+    ASSERT_EQ(ma.rows(), mb.rows()) << when;
+    double slid_native = 0;
+    for (std::size_t i = 0; i < mb.rows(); ++i) {
+      EXPECT_EQ(ma["final_contacts"][i], mb["final_contacts"][i]) << when << ": rho_z_map.csv row " << i;
+      EXPECT_TRUE(std::isnan(mb["slid_contacts"][i])) << when << ": rho_z_map.csv row " << i;
+      slid_native += ma["slid_contacts"][i];
+    }
+    EXPECT_GT(slid_native, 0) << when;
+  };
+  check_tables("run");
+  ASSERT_EQ(test::run_cli("analyze " + lammps).rc, 0);
+  check_tables("analyze");
+  EXPECT_TRUE(run_json(lammps)["slid_contacts"].is_null());
+  EXPECT_TRUE(run_json(lammps)["R_s"].is_null());
+  // the summary: NaN; the report: says so
+  const SummaryPoint row = summary_point(read_run_record(lammps), lammps);
+  EXPECT_TRUE(std::isnan(row.slid_contacts));
+  EXPECT_TRUE(std::isnan(row.R_s));
+  EXPECT_EQ(row.opened_contacts, a["opened_contacts"].get<double>());
+  EXPECT_EQ(summary_point(read_run_record(native), native).slid_contacts, a["slid_contacts"].get<double>());
+  const test::Cli rep = test::run_cli("report " + lammps);
+  ASSERT_EQ(rep.rc, 0) << rep.out;
+  std::ifstream html(lammps + "/report/index.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("sliding not recorded (engine.name = lammps"), std::string::npos);
+  EXPECT_NE(page.find("<td>not recorded</td>"), std::string::npos);
 }
 
 // a sweep whose points run in LAMMPS, two at a time, each calibrated through its own LAMMPS runs

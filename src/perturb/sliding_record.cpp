@@ -153,7 +153,17 @@ SlidingRecord sliding_record(const WeightedContactSource& initial, const Weighte
   return r;
 }
 
+void mark_slid_not_recorded(SlidingRecord& r, const std::string& why) {
+  r.slid_not_recorded = why.empty() ? "not recorded" : why;
+  r.slid = 0;
+  r.R_s = r.R_s50 = std::numeric_limits<double>::quiet_NaN();
+  std::fill(r.slid_flag.begin(), r.slid_flag.end(), std::uint8_t(0));
+  r.slid_radius.clear();
+  r.slid_weight.clear();
+}
+
 double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t den) {
+  if (!r.slid_not_recorded.empty()) return std::numeric_limits<double>::quiet_NaN();
   const std::size_t n = r.slid_weight.empty() ? r.slid_radius.size() : r.slid;
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
   const std::size_t k = std::max<std::size_t>(1, (num * n + den - 1) / den);  // ceil(n num / den), exact
@@ -181,7 +191,7 @@ std::vector<double> slid_fraction(const SlidingRecord& r, const std::vector<doub
   out.reserve(shell_centres.size());
   for (double centre : shell_centres) {
     const bool any = shell_at_centre(centre, width, all.size(), &i) && all[i] > 0;
-    out.push_back(any ? double(slid[i]) / double(all[i]) : std::numeric_limits<double>::quiet_NaN());
+    out.push_back(any && r.slid_not_recorded.empty() ? double(slid[i]) / double(all[i]) : std::numeric_limits<double>::quiet_NaN());
   }
   return out;
 }
@@ -218,6 +228,7 @@ void contacts_per_rho_z_bin(const SlidingRecord& r, const RhoZBins& b, std::vect
   contacts->assign(n, 0.0);
   slid->assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) (*contacts)[i] = double(all[i]) / order, (*slid)[i] = double(hit[i]) / order;
+  if (!r.slid_not_recorded.empty()) slid->assign(n, std::numeric_limits<double>::quiet_NaN());
 }
 
 void tangential_change_per_shell(const SlidingRecord& r, const std::vector<double>& shell_centres, double width,

@@ -17,6 +17,7 @@
 //   smallest slid-contact radius; NaN (null in JSON) when nothing slid.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/box.hpp"
@@ -29,6 +30,10 @@ struct SlidingRecord {
   std::size_t contacts_initial = 0, contacts_final = 0;
   std::size_t slid = 0, opened = 0, closed = 0;
   double R_s = 0, R_s50 = 0;            // NaN when nothing slid
+  // empty: the slid flags are the engine's record; else why there is none (engine.name = lammps:
+  // LAMMPS keeps no such flag), and every slid-derived value (slid, R_s, slid fractions) is unknown:
+  // NaN or null, never 0 (mark_slid_not_recorded). Opened and closed come from the end states alone.
+  std::string slid_not_recorded;
   // Per entry of the final state: one a contact, or, from a symmetry-reduced state, one a wedge
   // row, standing for `weight` contacts of the full box that are its images (empty: 1 each).
   std::vector<double> radius;           // per entry (list order): midpoint distance from c0
@@ -71,6 +76,15 @@ inline SlidingRecord sliding_record(const std::vector<ContactRecord>& initial, c
                                     Vec3 c0, const Box& box, bool with_forces = false) {
   return sliding_record(source_of(initial), source_of(final_state), c0, box, with_forces);
 }
+
+// Marks R's slid flags as not recorded (WHY: the reason, for run.json): slid = 0 internally, R_s and
+// R_s50 NaN, every flag cleared; slid_fraction and contacts_per_rho_z_bin's slid counts are then NaN.
+void mark_slid_not_recorded(SlidingRecord& r, const std::string& why);
+// run.json's sliding.slid_note for a run relaxed by LAMMPS
+inline constexpr const char* lammps_slid_note =
+    "not recorded (engine.name = lammps): LAMMPS keeps no per-contact record of reaching the Coulomb limit, and its dumps hold "
+    "the end states' forces only (at rest the final contacts are below the limit even where they slid during the relaxation), "
+    "so slid_contacts, R_s, R_s50 and the slid fractions are unknown (null, NaN), not 0";
 
 // The smallest radius within which at least num/den of the slid contacts lie (NaN if none slid).
 double slid_radius_quantile(const SlidingRecord& r, std::size_t num, std::size_t den);

@@ -458,16 +458,18 @@ AnalysisRecord analysis_step(const AnalysisInput& in, const AnalysisParams& p, c
 }
 
 void record_sliding(RunRecord& run, const SlidingRecord& r) {
-  run.slid_contacts = r.slid;
+  const bool recorded = r.slid_not_recorded.empty();
+  run.slid_contacts = recorded ? std::optional<std::size_t>(r.slid) : std::nullopt;
   run.opened_contacts = r.opened;
   run.closed_contacts = r.closed;
   run.R_s = std::isfinite(r.R_s) ? std::optional<double>(r.R_s) : std::nullopt;
   run.R_s50 = std::isfinite(r.R_s50) ? std::optional<double>(r.R_s50) : std::nullopt;
   run.sliding = {{"contacts_initial", r.contacts_initial},
                  {"contacts_final", r.contacts_final},
-                 {"slid_fraction", r.contacts_final ? double(r.slid) / double(r.contacts_final) : 0.0},
+                 {"slid_fraction", !recorded ? nlohmann::json(nullptr) : nlohmann::json(r.contacts_final ? double(r.slid) / double(r.contacts_final) : 0.0)},
                  {"slid_radius_max", r.slid_radius.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.slid_radius.back())},
                  {"position", "midpoint of the final-state branch, minimum-image distance from c0"}};
+  if (!recorded) run.sliding["slid_note"] = r.slid_not_recorded;
 }
 
 }  // namespace greenpack

@@ -177,6 +177,11 @@ AnalysisRecord analyze_run_directory(const std::string& run_dir, const std::stri
         throw Error(run_dir + ": " + name + " has the box length " + shortest_decimal(b) + ", run.json's box_length is " +
                     shortest_decimal(j.box_length) + ": the files are of different runs, or one was edited");
     if (flags_i && flags_f) sliding = sliding_record(ini, fin, {c0[0], c0[1], c0[2]}, box, true);
+    // a run whose engine kept no slid record (engine.name = lammps): its files' flags are all 0, which is not "nothing slid"
+    if (sliding && !j.slid_contacts)
+      mark_slid_not_recorded(*sliding, j.sliding.is_object() && j.sliding.contains("slid_note") && j.sliding["slid_note"].is_string()
+                                           ? j.sliding["slid_note"].get<std::string>()
+                                           : std::string(lammps_slid_note));
   }
   AnalysisInput in{grid, FieldView(grid, sigma_zz), {c0[0], c0[1], c0[2]}, j.cluster_radius, j.apparent_force};
   in.unperturbed_stress = j.background_stress;

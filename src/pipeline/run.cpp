@@ -184,6 +184,7 @@ ResponseStages response_stages(const Config& cfg, const RunSettings& settings, P
   // pairs of both states would be 32 B a contact; the group places their images in (rho, z))
   out.sliding = sliding_record(r.initial.weighted_contact_source(), r.final_state.weighted_contact_source(), c0, r.box,
                                cfg.output.contacts, group ? &group->group : nullptr);
+  if (cfg.engine.name == "lammps") mark_slid_not_recorded(out.sliding, std::string(lammps_slid_note));
   auto release = [&] {
     r.initial.release_contacts();
     r.final_state.release_contacts();

@@ -156,7 +156,8 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
   }
   if (j.contains("analysis") && !j["analysis"].is_null()) x.analysis = AnalysisRecord::from_json(j["analysis"], where);
   if (j.contains("analysis_config")) x.analysis_config = j["analysis_config"];
-  x.slid_contacts = r.count("slid_contacts");
+  x.slid_contacts = j.contains("slid_contacts") && j["slid_contacts"].is_null() ? std::nullopt
+                                                                                 : std::optional<std::size_t>(r.count("slid_contacts"));
   x.opened_contacts = r.count("opened_contacts");
   x.closed_contacts = r.count("closed_contacts");
   x.R_s = r.number_or_null("R_s");
@@ -226,7 +227,7 @@ nlohmann::json RunRecord::to_json() const {
   for (const char* k : {"xi_mu", "theta_mu", "response", "fwhm_ratio", "xi_half", "xi_cross", "theta_first", "box_limited"})
     j[k] = analysis ? j["analysis"][k] : nlohmann::json(nullptr);
   if (!analysis_config.is_null()) j["analysis_config"] = analysis_config;
-  j["slid_contacts"] = slid_contacts;
+  j["slid_contacts"] = slid_contacts ? nlohmann::json(*slid_contacts) : nlohmann::json(nullptr);
   j["opened_contacts"] = opened_contacts;
   j["closed_contacts"] = closed_contacts;
   j["R_s"] = optional_number(R_s);

@@ -91,8 +91,10 @@ struct RunRecord {
   Vec3 centre_position;
   std::optional<AnalysisRecord> analysis;         // null without a sigma_zz field
   nlohmann::json analysis_config = nullptr;       // the analysis.* keys of the last `greenpack analyze`
-  // the sliding record (perturb/sliding_record); R_s and R_s50 null when nothing slid
-  std::size_t slid_contacts = 0, opened_contacts = 0, closed_contacts = 0;
+  // the sliding record (perturb/sliding_record); R_s and R_s50 null when nothing slid; slid_contacts,
+  // R_s and R_s50 null too where the engine kept no slid record (engine.name = lammps: sliding.slid_note says so)
+  std::optional<std::size_t> slid_contacts = 0;
+  std::size_t opened_contacts = 0, closed_contacts = 0;
   std::optional<double> R_s, R_s50;
   nlohmann::json sliding = nlohmann::json::object();
   struct CalibrationStep {

@@ -390,7 +390,8 @@ namespace {
 bool has_slid_contacts(const CsvTable& t) {
   if (std::find(t.names.begin(), t.names.end(), "slid_contacts") == t.names.end()) return false;
   const auto& c = t["final_contacts"];
-  return std::any_of(c.begin(), c.end(), [](double v) { return v > 0; });
+  const auto& s = t["slid_contacts"];  // NaN: not recorded (engine.name = lammps)
+  return std::any_of(c.begin(), c.end(), [](double v) { return v > 0; }) && std::all_of(s.begin(), s.end(), [](double v) { return std::isfinite(v); });
 }
 
 // The contacts of a (rho, z) map in blocks of K x K of its bins (width BIN): summed, since one bin
@@ -421,18 +422,27 @@ void Report::fig22_slid_map() {
   const double F = fmax();
   Figure f{22, "fig22_slid_map", "where the contacts slid, over the (rho, z) map of r^2 sigma_zz / F_app (not in the paper)", "", ""};
   // Fig. 6's points with friction that have their contacts per bin; mu = 0 apart (every contact slides there)
-  std::vector<const Point*> pick, frictionless;
+  std::vector<const Point*> pick, frictionless, unrecorded;
   std::map<const Point*, CsvTable> table;
   for (const Point* p : rho_z_pick()) {
+    if (p->slid_not_recorded()) {
+      unrecorded.push_back(p);
+      continue;
+    }
     CsvTable t = read_csv((p->dir / "analysis" / "rho_z_map.csv").string());
     if (!has_slid_contacts(t)) continue;
     (p->mu > 0 ? pick : frictionless).push_back(p);
     table[p] = std::move(t);
   }
+  const std::string unrecorded_note =
+      unrecorded.empty() ? std::string() : std::string(" Not drawn, ") + slid_not_recorded_text + ": " + point_list(unrecorded) + ".";
+  if (pick.empty() && frictionless.empty() && !unrecorded.empty())
+    return missing(f, std::string(slid_not_recorded_text) + " (" + point_list(unrecorded) + ")");
   if (pick.empty())
-    return missing(f, frictionless.empty() ? "no point at the largest F_app has its contacts per (rho, z) bin (rho_z_map.csv's slid_contacts: "
-                                             "analysed by an older greenpack, or without the run's contact lists)"
-                                           : "only mu = 0 has its contacts per (rho, z) bin, and there every contact is free to slide");
+    return missing(f, (frictionless.empty() ? "no point at the largest F_app has its contacts per (rho, z) bin (rho_z_map.csv's slid_contacts: "
+                                              "analysed by an older greenpack, or without the run's contact lists)"
+                                            : "only mu = 0 has its contacts per (rho, z) bin, and there every contact is free to slide") +
+                          (unrecorded.empty() ? std::string() : ";" + unrecorded_note.substr(0, unrecorded_note.size() - 1)));
   // blocks of k x k bins, about 12 across the map's half-width
   const CsvTable& t0 = table[pick[0]];
   const double bin = 2 * t0["rho"][0], reach = *std::max_element(t0["rho"].begin(), t0["rho"].end()) + 0.5 * bin;
@@ -468,7 +478,7 @@ void Report::fig22_slid_map() {
                             }
                           }));
     per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + fmt(slid, 9) + " of the " + fmt(all, 9) + " contacts in the map's bins (rho < L/2) slid (" +
-           fmt(double(p.run.slid_contacts), 9) + " in the box), R_s " + (std::isfinite(rs) ? "= " + fmt(rs) + " d" : std::string("undefined"));
+           fmt(double(p.run.slid_contacts.value_or(0)), 9) + " in the box), R_s " + (std::isfinite(rs) ? "= " + fmt(rs) + " d" : std::string("undefined"));
   }
   RhoZOverlay overlay;
   overlay.columns = 2;  // titles with R_s too
@@ -485,7 +495,7 @@ void Report::fig22_slid_map() {
   const RhoZMaps m = rho_z_maps(f.name, pick, measured_map, "r^2 (" + zz_label_ + ") / F_{app} (dimensionless)", "r^2 sigma_zz / F_app", true, nullptr, &overlay);
   std::string zero;
   for (const Point* p : frictionless)
-    zero += std::string(zero.empty() ? "" : "; ") + plain(*p) + ": " + fmt(double(p->run.slid_contacts), 9) + " slid contacts" +
+    zero += std::string(zero.empty() ? "" : "; ") + plain(*p) + ": " + fmt(double(p->run.slid_contacts.value_or(0)), 9) + " slid contacts" +
             (is_number(p->run.sliding, "slid_fraction") ? ", a fraction " + fmt(p->run.sliding["slid_fraction"].get<double>()) + " of the final contacts"
                                                           : std::string());
   f.caption = "Where the contacts slid, against the stress response: Fig. 6's panels with friction (F_app = " + fmt(F) +
@@ -497,7 +507,8 @@ void Report::fig22_slid_map() {
               "Green: R_s, the radius about the source holding 90 % of the slid contacts; dashed: the r_min circle (r < r_min masked), the xi_mu arc "
               "and the +-theta_mu rays where the point has them. A figure of its own rather than panels beside Fig. 6, so that Fig. 6 stays "
               "unobstructed. " + per + "." +
-              (zero.empty() ? std::string("") : " mu = 0 is not drawn: without friction every contact is free to slide, so the circles would fill the map (" + zero + ").");
+              (zero.empty() ? std::string("") : " mu = 0 is not drawn: without friction every contact is free to slide, so the circles would fill the map (" + zero + ").") +
+              unrecorded_note;
   render(f, m.width, m.height, Print::double_column, m.body);
   files.insert(files.begin(), m.files.begin(), m.files.end());
   use(f, files);

@@ -16,15 +16,19 @@ void Report::fig15_xi_vs_sliding_radius() {
   Figure f{15, "fig15_xi_vs_sliding_radius", "xi_mu, xi_half and xi_cross against the sliding radius R_s (not in the paper)", "", ""};
   // mu = 0 is drawn apart: every contact is free to slide there, so its R_s measures the
   // extent of the response, not a friction's reach (its xi are lines across the panels)
-  std::vector<const Point*> drawn, none_slid, frictionless;
-  for (const auto& p : points_) (p.mu == 0 ? frictionless : p.run.R_s ? drawn : none_slid).push_back(&p);
+  std::vector<const Point*> drawn, none_slid, frictionless, unrecorded;
+  for (const auto& p : points_) (p.slid_not_recorded() ? unrecorded : p.mu == 0 ? frictionless : p.run.R_s ? drawn : none_slid).push_back(&p);
   std::string left_out;
   if (!none_slid.empty()) left_out += " Not drawn, nothing slid (R_s undefined): " + point_list(none_slid) + ".";
+  if (!unrecorded.empty()) left_out += std::string(" Not drawn, ") + slid_not_recorded_text + ", so R_s is unknown: " + point_list(unrecorded) + ".";
   if (points_.empty()) {
     missing(f, "no point in the sweep");
   } else if (drawn.empty()) {
-    missing(f, none_slid.empty() ? "only mu = 0 points, where every contact is free to slide and R_s is not a friction's reach"
-                                 : "no point with friction has slid contacts, so R_s is undefined throughout (" + point_list(none_slid) + ")");
+    missing(f, !unrecorded.empty() && none_slid.empty() && frictionless.empty()
+                   ? std::string(slid_not_recorded_text) + " at every point, so R_s is unknown (" + point_list(unrecorded) + ")"
+               : (none_slid.empty() ? std::string("only mu = 0 points, where every contact is free to slide and R_s is not a friction's reach")
+                                    : "no point with friction has slid contacts, so R_s is undefined throughout (" + point_list(none_slid) + ")") +
+                     (unrecorded.empty() ? std::string() : std::string("; ") + slid_not_recorded_text + ": " + point_list(unrecorded)));
   } else {
     struct Est {
       std::string key, box, ylabel;
@@ -232,8 +236,15 @@ void Report::fig16_slid_fraction() {
   if (points_.empty()) {
     missing(f, "no point in the sweep");
   } else if (!most) {
-    missing(f, "no point of the sweep has a slid fraction (no slid_fraction column in analysis/shells.csv, or only NaN: analysed before "
-               "greenpack recorded sliding, or from contact files without the slid flag; rerun the points)");
+    std::vector<const Point*> unrecorded;
+    for (const Point* p : without)
+      if (p->slid_not_recorded()) unrecorded.push_back(p);
+    if (unrecorded.size() == without.size())
+      missing(f, std::string("no point of the sweep has a slid fraction: ") + slid_not_recorded_text + " (" + point_list(unrecorded) + ")");
+    else
+      missing(f, "no point of the sweep has a slid fraction (no slid_fraction column in analysis/shells.csv, or only NaN: analysed before "
+                 "greenpack recorded sliding, or from contact files without the slid flag; rerun the points)" +
+                     (unrecorded.empty() ? std::string() : std::string("; ") + slid_not_recorded_text + ": " + point_list(unrecorded)));
   } else {
     // mu = 0 apart (every contact is free to slide: a grey line, not one of the friction series)
     std::vector<const Point*> pts, frictionless;
@@ -304,7 +315,7 @@ void Report::fig16_slid_fraction() {
       if (std::isfinite(rs)) rs_marks += nan_or(rs) + " " + rgb_number(rgb) + "\n";
       per += std::string(per.empty() ? "" : "; ") + "mu = " + fmt(p.mu) + ": " + xtext + ", R_s " +
              (std::isfinite(rs) ? "= " + fmt(rs) + " d" : std::string("undefined (nothing slid)")) +
-             ", " + fmt(double(p.run.slid_contacts), 9) + " slid contacts";
+             ", " + fmt(double(p.run.slid_contacts.value_or(0)), 9) + " slid contacts";
     }
     // the marks' legend across the top (the curves carry their frictions as labels)
     std::vector<LegendEntry> legend;
@@ -328,9 +339,9 @@ void Report::fig16_slid_fraction() {
     if (!legend.empty()) body += legend_across_top(legend, width, height, em, &legend_px);
     body += curve_labels(labels, {width, height, em, -0.04, 1.1, legend_px}) + "plot " + items + "\n";
     const double w = setting(*pts[0], "shell_width");
-    std::string others;
+    std::string others, unrecorded;
     for (const Point* p : without)
-      if (p->force == Fs) others += (others.empty() ? "" : "; ") + plain(*p);
+      if (p->force == Fs) (p->slid_not_recorded() ? unrecorded : others) += std::string((p->slid_not_recorded() ? unrecorded : others).empty() ? "" : "; ") + plain(*p);
     f.caption = "The slid fraction (slid contacts over all contacts of the final state whose branch midpoint lies in the layer) in "
                 "radial layers of " + fmt(w) + " d about the source, against their distance r, at F_app = " + fmt(Fs) +
                 " (the F_app with the most points that have a slid fraction: " + std::to_string(pts.size()) +
@@ -342,7 +353,8 @@ void Report::fig16_slid_fraction() {
                                         "fraction is not a friction's reach and it has no R_s to compare.") +
                 (r_min > 0 ? " Shaded: r < r_min = " + fmt(r_min) + " d, the source and the layers next to it, which the analysis leaves out." : "") +
                 (others.empty() ? "" : " Not drawn at this F_app, no slid fraction in shells.csv (analysed before the sliding record): " +
-                                           others + ".");
+                                           others + ".") +
+                (unrecorded.empty() ? "" : std::string(" Not drawn at this F_app, ") + slid_not_recorded_text + ": " + unrecorded + ".");
     render(f, width, height, Print::single_column, body);
     use(f, files);
   }

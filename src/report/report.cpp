@@ -236,7 +236,7 @@ ReportResult Report::write_index() {
       << (p.row.response ? html_escape(*p.row.response) : "") << "</td><td>"
       << (p.row.spans_domain.value_or(false) ? "spans (" + cell(p.row.xi_mu) + ")" : length(p.row.xi_mu, "box_limited")) << "</td><td>"
       << length(p.row.xi_cross, "xi_cross_box_limited") << "</td><td>" << length(p.row.theta_mu, "theta_box_limited") << "</td><td>"
-      << cell(p.row.R_s) << (row_flag(p, "R_s_box_limited") ? "*" : "") << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
+      << (p.slid_not_recorded() ? std::string("not recorded") : cell(p.row.R_s)) << (row_flag(p, "R_s_box_limited") ? "*" : "") << "</td><td>" << cell(p.row.fwhm_ratio) << "</td></tr>\n";
   }
   h << "</table>\n";
   // the contents: every figure by its heading, drawn or not

@@ -37,7 +37,12 @@ struct Point {
   SummaryPoint row;  // the summary row
   RunRecord run;     // run.json (the report keeps only analysed points)
   const AnalysisRecord& analysis() const { return *run.analysis; }
+  // the engine kept no slid record (engine.name = lammps): slid counts, R_s and slid fractions unknown
+  bool slid_not_recorded() const { return !run.slid_contacts; }
 };
+
+// what the report says of points whose sliding was not recorded
+inline const char* slid_not_recorded_text = "sliding not recorded (engine.name = lammps: LAMMPS keeps no record of which contacts slid)";
 
 struct Figure {
   int number;

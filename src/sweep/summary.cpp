@@ -78,7 +78,7 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
     v.xi_mu = v.xi_mu_over_L = v.xi_half = v.xi_cross = v.theta_mu = v.theta_first = v.ell_mu = v.fwhm_ratio = v.dilatation_l2 = nan;
   }
   // the sliding record (R_s NaN when nothing slid)
-  v.slid_contacts = double(j.slid_contacts);
+  v.slid_contacts = j.slid_contacts ? double(*j.slid_contacts) : nan;  // NaN: not recorded (engine.name = lammps)
   v.opened_contacts = double(j.opened_contacts);
   v.closed_contacts = double(j.closed_contacts);
   v.R_s = j.R_s.value_or(nan);
