@@ -415,8 +415,14 @@ TEST(HostileTable, DivergenceHintsUseTheLawsStiffnessAndNameThePointForce) {
   EXPECT_NEAR(spring, 0.05 * std::sqrt(k / 0.5), 0.01 * spring);  // m_eff: half the unit sphere's mass
   EXPECT_LT(spring, 2.0);
   EXPECT_LT(damping, 2.0);
-  // a point force far above the contact forces is named first, by its key
+  // a point force far above the contact forces is named first, by its key (from contact.kn on,
+  // 10 and 1e10 here, it is refused before any work)
   for (const char* force : {"10", "1e+10"}) {
+    const test::Cli p = test::run_cli("run -o " + d + "/refused" + force + small + " --set perturbation.kind=point_force --set perturbation.force=" + force);
+    EXPECT_EQ(p.rc, 2) << p.out;
+    EXPECT_NE(p.out.find("at least contact.kn"), std::string::npos) << p.out;
+  }
+  for (const char* force : {"0.9", "0.95"}) {
     const test::Cli p = test::run_cli("run -o " + d + "/point" + force + small + " --set perturbation.kind=point_force --set perturbation.force=" + force);
     ASSERT_EQ(p.rc, 6) << p.out;
     EXPECT_NE(p.out.find(std::string("likely causes, most likely first: 1) the point force: perturbation.force = ") + force + " is "), std::string::npos)
