@@ -757,6 +757,13 @@ TEST(Report, OneRunDirectoryGetsTheFiguresOnePointAllowsAndOtherDirectoriesAreRe
     EXPECT_NE(f.find("<img"), std::string::npos) << k;
   }
   EXPECT_NE(figure_section(html, 12).find("Not drawn: needs a sweep"), std::string::npos);
+  // a fixed swelling has no target F_app: the figures name the one it measured, never "F_app = 0"
+  EXPECT_EQ(html.find("F_app = 0 "), std::string::npos);
+  EXPECT_EQ(html.find("F_app = 0,"), std::string::npos);
+  const double measured = nlohmann::json::parse(test::slurp(run + "/run.json"))["apparent_force"].get<double>();
+  char label[64];
+  std::snprintf(label, sizeof label, "F_app = %.3g", measured);
+  EXPECT_NE(html.find(label), std::string::npos) << label;
   EXPECT_NE(html.find("<p>Run <code>"), std::string::npos);
   EXPECT_NE(html.find("href=\"../run.json\""), std::string::npos);
   // a run directory gets no sweep files

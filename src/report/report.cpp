@@ -58,7 +58,9 @@ Report::Report(const fs::path& root, SweepSummary summary, bool single_run)
   for (const SummaryPoint& r : summary_.points) {
     Point p;
     p.mu = r.friction;
-    p.force = r.force_target;
+    // the F_app a point is labelled and grouped by: its target, or, at a fixed swelling (no
+    // target), the F_app it measured
+    p.force = r.force_target > 0 || !std::isfinite(r.apparent_force) ? r.force_target : r.apparent_force;
     p.row = r;
     if (combined_) {
       const std::size_t slash = r.dir.find('/');
