@@ -301,6 +301,14 @@ TEST(HostileTable, FieldsThatHoldNoResponseAreSaidToAndImpossibleKernelsAreRefus
   EXPECT_NE(fine.out.find("no layer scanned"), std::string::npos) << fine.out;
   EXPECT_NE(fine.out.find("analysis.angle_bin = 2"), std::string::npos) << fine.out;
   EXPECT_EQ(tree(nb), nb_before);
+  // no layer centre between r_min and the scan limit (the window [2.6, 3.1] d, centres 2.5 and 3.5 d):
+  // the message names the radial keys, not the angle bin
+  const test::Cli window = test::run_cli("analyze " + nb + " --set analysis.shell_width=1 --set analysis.r_min_offset=" +
+                                         std::to_string(2.6 - json_of(nb + "/run.json")["analysis"]["source_radius"].get<double>()) +
+                                         " --set analysis.scan_limit=3.6");
+  EXPECT_EQ(window.rc, 7) << window.out;
+  EXPECT_NE(window.out.find("no layer centre"), std::string::npos) << window.out;
+  EXPECT_EQ(tree(nb), nb_before);
   const test::Cli rn = test::run_cli("run -o " + d + "/nolayer" + small + " --set analysis.angle_bin=2");
   EXPECT_EQ(rn.rc, 7) << rn.out;
   EXPECT_EQ(json_of(d + "/nolayer/run.json")["error"]["kind"], "no_layer_scanned");

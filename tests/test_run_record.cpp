@@ -93,6 +93,22 @@ TEST(RunRecord, ReadsBackExactlyWhatItWrote) {
   EXPECT_FALSE(f.to_json().contains("swelling"));
 }
 
+// A LAMMPS-engine record written before its sliding was marked "not recorded" holds a false 0
+// slid contacts: read back, it is not recorded (and R_s with it)
+TEST(RunRecord, AnOlderLammpsEngineRecordsZeroSlidIsReadAsNotRecorded) {
+  RunRecord r = sample_record();
+  r.config["engine"] = {{"name", "lammps"}};
+  r.slid_contacts = 0;
+  r.R_s = 3.5;
+  const RunRecord back = RunRecord::from_json(nlohmann::json::parse(r.to_json().dump()), "run.json");
+  EXPECT_FALSE(back.slid_contacts.has_value());
+  EXPECT_FALSE(back.R_s.has_value());
+  r.config["engine"] = {{"name", "native"}};
+  const RunRecord native = RunRecord::from_json(nlohmann::json::parse(r.to_json().dump()), "run.json");
+  ASSERT_TRUE(native.slid_contacts.has_value());
+  EXPECT_EQ(*native.slid_contacts, 0u);
+}
+
 TEST(RunRecord, AnotherSchemaIsRefusedSayingWhatToDo) {
   nlohmann::json j = sample_record().to_json();
   j.erase("schema");

@@ -108,6 +108,16 @@ void refuse_empty_scan(const std::vector<ShellResult*>& scan, const AnalysisPara
     return;
   }
   char b[640];
+  bool in_range = false;
+  for (const ShellResult& s : res.shells) in_range = in_range || (s.r >= res.r_min && s.r + 0.5 * p.shell_width <= B.limit);
+  if (!in_range) {
+    std::snprintf(b, sizeof b,
+                  "no layer scanned: no layer centre ((k + 1/2) analysis.shell_width, w = %g d) lies between r_min = %.4g d "
+                  "(R_c + analysis.r_min_offset) and the scan limit %.4g d less half a layer; use a smaller "
+                  "analysis.shell_width or analysis.r_min_offset, a larger box, or a smaller source",
+                  p.shell_width, res.r_min, B.limit);
+    throw NoResponseError(b, "no_layer_scanned");
+  }
   std::snprintf(b, sizeof b,
                 "no layer scanned: every layer of the angular scan from r_min = %.4g d to the scan limit %.4g d has an "
                 "angle bin holding no grid node (analysis.angle_bin = %g degrees, analysis.shell_width = %g d, grid "

@@ -163,6 +163,12 @@ RunRecord RunRecord::from_json(const nlohmann::json& j, const std::string& where
   x.closed_contacts = r.count("closed_contacts");
   x.R_s = r.number_or_null("R_s");
   x.R_s50 = r.number_or_null("R_s50");
+  // a LAMMPS-engine record from before its sliding was marked not recorded holds a false 0
+  const nlohmann::json* engine = j.contains("config") && j["config"].is_object() && j["config"].contains("engine") ? &j["config"]["engine"] : nullptr;
+  if (engine && engine->is_object() && engine->contains("name") && (*engine)["name"] == "lammps") {
+    x.slid_contacts = std::nullopt;
+    x.R_s = x.R_s50 = std::nullopt;
+  }
   x.sliding = r.object("sliding").json();
   for (const auto& c : r.array("calibration")) {
     const JsonReader cr(c, where + ": an entry of \"calibration\"");

@@ -31,9 +31,11 @@ std::vector<Report::BoxRow> Report::box_rows(std::string* source) const {
     for (const auto& k : box_columns)
       if (std::find(t.names.begin(), t.names.end(), k) == t.names.end())
         throw Error(all.string() + ": no column " + k + " (remake it with greenpack combine)");
+    const bool rs_flag = std::find(t.names.begin(), t.names.end(), "R_s_box_limited") != t.names.end();  // from 0.2.0
     for (std::size_t i = 0; i < t.rows(); ++i) {
       BoxRow r{t["friction"][i], t["force_target"][i], int(t["input"][i]), {}};
       for (const auto& k : box_columns) r.v[k] = t[k][i];
+      r.v["R_s_box_limited"] = rs_flag ? t["R_s_box_limited"][i] : 0.0;
       rows.push_back(std::move(r));
     }
     *source = std::string(all_points_file) + " (every input's points, as greenpack combine kept them)";
@@ -41,6 +43,7 @@ std::vector<Report::BoxRow> Report::box_rows(std::string* source) const {
     for (const SummaryPoint& p : summary_.points) {
       BoxRow r{p.friction, p.force_target, 0, {}};
       for (const auto& k : box_columns) r.v[k] = p.column(k);
+      r.v["R_s_box_limited"] = p.column("R_s_box_limited");
       rows.push_back(std::move(r));
     }
     *source = combined_ ? "summary.csv (this combine has no " + std::string(all_points_file) + ": run greenpack combine again to keep the smaller boxes' points)"
@@ -86,7 +89,7 @@ void Report::fig23_box_size() {
                                      {"xi_half", "xi_half_box_limited", "ξ_{half} (d)", "xi_half"},
                                      {"xi_cross", "xi_cross_box_limited", "ξ_{cross} (d)", "xi_cross"},
                                      {"theta_mu", "theta_box_limited", "θ_μ (degrees)", "theta_mu"},
-                                     {"R_s", "", "R_s (d)", "R_s"}};
+                                     {"R_s", "R_s_box_limited", "R_s (d)", "R_s"}};
   std::vector<double> series_forces;  // the symbol of each series: its F_app
   for (const auto& s : series) series_forces.push_back(s.first.second);
   std::sort(series_forces.begin(), series_forces.end());
@@ -179,7 +182,7 @@ void Report::fig23_box_size() {
   }
   f.caption = "Each (mu, F_app) the report's points hold at two or more box sizes N (read from " + source +
               "), its xi_mu, xi_half, xi_cross, theta_mu and R_s against the box side L (log axis), one colour per (mu, F_app), the symbol by F_app; "
-              "open: box-limited by the value's own flag (theta_mu by theta_box_limited; R_s has none), filled: not. Points: " + list +
+              "open: box-limited by the value's own flag (theta_mu by theta_box_limited, R_s by R_s_box_limited), filled: not. Points: " + list +
               ". Where N repeats among the inputs, the first input listed is drawn. An isotropic point (xi = 0) and a point where nothing slid "
               "(R_s undefined) are not drawn." +
               (change.empty() ? std::string() : " The largest change from the second largest box to the largest, over the series: " + change + ".") +

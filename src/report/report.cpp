@@ -68,7 +68,10 @@ Report::Report(const fs::path& root, SweepSummary summary, bool single_run)
         throw Error((root / "summary.json").string() + ": a point whose dir is not INPUT/a plain directory name");
       ++combined_points_;
       const auto it = input_roots.find(r.dir.substr(0, slash));
-      if (it == input_roots.end()) continue;
+      if (it == input_roots.end()) {
+        summary_points_.push_back(std::move(p));  // drawn by the figures of the summary alone
+        continue;
+      }
       for (const fs::path& in : it->second)
         if (fs::exists(in / "points" / r.dir.substr(slash + 1) / "run.json")) {
           p.dir = in / "points" / r.dir.substr(slash + 1);

@@ -86,6 +86,7 @@ SummaryPoint summary_point(const RunRecord& j, const std::string& dir) {
   v.R_s50 = j.R_s50.value_or(nan);
   if (a) v.R_s_box_limited = a->R_s_box_limited;
   if (a && !a->detail.contains("R_s_box_limited")) set_R_s_box_limited(v, a->scan_limit);  // a run.json from before the flag
+  if (!a) set_R_s_box_limited(v, 0.5 * j.box_length);  // no analysis: the default scan limit
   v.full_shell_radial_force = j.full_shell_radial_force;
   v.particles = double(j.particles);
   v.box_length = j.box_length;
