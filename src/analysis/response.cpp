@@ -72,7 +72,7 @@ AnalysisResult analyze_response(const AnalysisInput& in, const AnalysisParams& p
   B.sub = p.subtract_background ? res.background : 0.0;
   const Histograms H = histogram_pass(in, p, B);
   res.scan_limit = B.limit;
-  if (std::isfinite(in.sliding_radius)) res.R_s_box_limited = in.sliding_radius >= p.R_s_box_limited_fraction * B.limit;
+  if (std::isfinite(in.sliding_radius)) res.R_s_box_limited = sliding_radius_box_limited(in.sliding_radius, B.limit, p);
   rho_z_map(H, B, res);
   for (std::size_t l = 0; l < p.layer_depths.size(); ++l) res.layers.push_back(layer(in, p, B, l, res.delta_b_over_z));
   bottom_references(in, res);

@@ -44,6 +44,11 @@ struct AnalysisParams {
   int threads = 0;
 };
 
+// R_s is box-limited from this fraction of the scan limit on (AnalysisParams::R_s_box_limited_fraction)
+inline bool sliding_radius_box_limited(double R_s, double scan_limit, const AnalysisParams& p) {
+  return R_s >= p.R_s_box_limited_fraction * scan_limit;
+}
+
 struct AnalysisInput {
   CgGrid grid;
   FieldView sigma_zz;                 // on grid (whole, or an octant: cg/field_view.hpp)

@@ -80,7 +80,7 @@ std::vector<ShellResult*> angular_scan(const AnalysisInput& in, const AnalysisPa
     s.r = res.shell_r[is];
     const double* y = res.scan_mean.data() + std::size_t(is) * nangle;
     const double* se = res.scan_stderr.data() + std::size_t(is) * nangle;
-    s.valid = s.r >= res.r_min && s.r + 0.5 * p.shell_width <= B.limit;
+    s.valid = in_scan_window(s.r, res.r_min, p, B);
     for (int ia = 0; ia < nangle && s.valid; ++ia) s.valid = H.scan_count[std::size_t(is) * nangle + ia] > 0;
     if (s.valid) shell_peaks(y, se, res.angle_centres, p, B, s);
     res.shells.push_back(s);
@@ -104,12 +104,12 @@ void refuse_empty_scan(const std::vector<ShellResult*>& scan, const AnalysisPara
   if (!scan.empty()) {
     res.scan_start = scan.front()->r;
     for (const ShellResult& s : res.shells)
-      res.layers_without_nodes += s.r >= res.r_min && s.r + 0.5 * p.shell_width <= B.limit && !s.valid && s.r < res.scan_start;
+      res.layers_without_nodes += in_scan_window(s.r, res.r_min, p, B) && !s.valid && s.r < res.scan_start;
     return;
   }
   char b[640];
   bool in_range = false;
-  for (const ShellResult& s : res.shells) in_range = in_range || (s.r >= res.r_min && s.r + 0.5 * p.shell_width <= B.limit);
+  for (const ShellResult& s : res.shells) in_range = in_range || in_scan_window(s.r, res.r_min, p, B);
   if (!in_range) {
     std::snprintf(b, sizeof b,
                   "no layer scanned: no layer centre ((k + 1/2) analysis.shell_width, w = %g d) lies between r_min = %.4g d "

@@ -61,6 +61,10 @@ LayerResult layer(const AnalysisInput& in, const AnalysisParams& p, const Binnin
 void bottom_references(const AnalysisInput& in, AnalysisResult& res);
 
 // scan stages (response_scan.cpp)
+// a layer centred at R lies in the scan: from r_min, and wholly inside the scan limit
+inline bool in_scan_window(double r, double r_min, const AnalysisParams& p, const Binning& B) {
+  return r >= r_min && r + 0.5 * p.shell_width <= B.limit;
+}
 std::vector<ShellResult*> angular_scan(const AnalysisInput& in, const AnalysisParams& p, const Binning& B,
                                        const Histograms& H, AnalysisResult& res);
 // throws NoResponseError (no_layer_scanned) when SCAN is empty; sets scan_start otherwise

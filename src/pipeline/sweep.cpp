@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 
@@ -454,35 +455,40 @@ const std::vector<std::pair<std::string, std::string>> physics_keys = {
 // Those keys of a sweep directory (sweep.json's config) or of a kept summary (sweep.toml beside
 // it); empty when it has neither, or a key is absent with no default
 std::map<std::string, std::string> physics_of(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  auto text_of = [](double v) { return shortest_decimal(v); };
+  // a key's value as text (numbers in their shortest decimal), none when the source lacks it
+  std::function<std::optional<std::string>(const std::string&)> value_of;
+  nlohmann::json config;
+  toml::table t;
   if (fs::exists(dir / "sweep.json")) {
     const nlohmann::json j = read_json_file((dir / "sweep.json").string(), "sweep.json");
-    if (!j.contains("config") || !j["config"].is_object()) return out;
-    for (const auto& [key, def] : physics_keys) {
+    if (!j.contains("config") || !j["config"].is_object()) return {};
+    config = j["config"];
+    value_of = [&config](const std::string& key) -> std::optional<std::string> {
       const auto dot = key.find('.');
-      const nlohmann::json& c = j["config"];
       const std::string s = key.substr(0, dot), k = key.substr(dot + 1);
-      if (c.contains(s) && c[s].is_object() && c[s].contains(k)) {
-        const nlohmann::json& v = c[s][k];
-        out[key] = v.is_string() ? v.get<std::string>() : v.is_number() ? text_of(v.get<double>()) : v.dump();
-      } else if (!def.empty()) {
-        out[key] = def;
-      }
-    }
+      if (!config.contains(s) || !config[s].is_object() || !config[s].contains(k)) return std::nullopt;
+      const nlohmann::json& v = config[s][k];
+      return v.is_string() ? v.get<std::string>() : v.is_number() ? shortest_decimal(v.get<double>()) : v.dump();
+    };
   } else if (fs::exists(dir / "sweep.toml")) {
-    toml::table t;
     try {
       t = toml::parse_file((dir / "sweep.toml").string());
     } catch (const toml::parse_error& e) {
       throw Error("combine: " + (dir / "sweep.toml").string() + ": " + std::string(e.description()));
     }
-    for (const auto& [key, def] : physics_keys) {
+    value_of = [&t](const std::string& key) -> std::optional<std::string> {
       const toml::node_view<toml::node> v = t.at_path(key);
-      if (auto s = v.value<std::string>(); s && v.is_string()) out[key] = *s;
-      else if (auto d = v.value<double>()) out[key] = text_of(*d);
-      else if (!def.empty()) out[key] = def;
-    }
+      if (auto s = v.value<std::string>(); s && v.is_string()) return *s;
+      if (auto d = v.value<double>()) return shortest_decimal(*d);
+      return std::nullopt;
+    };
+  } else {
+    return {};
+  }
+  std::map<std::string, std::string> out;
+  for (const auto& [key, def] : physics_keys) {
+    if (auto v = value_of(key)) out[key] = *v;
+    else if (!def.empty()) out[key] = def;
   }
   return out;
 }

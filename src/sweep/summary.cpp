@@ -419,7 +419,7 @@ std::string summary_input_name(const std::string& dir) {
 }
 
 void set_R_s_box_limited(SummaryPoint& p, double scan_limit) {
-  if (std::isfinite(p.R_s) && scan_limit > 0) p.R_s_box_limited = p.R_s >= AnalysisParams{}.R_s_box_limited_fraction * scan_limit;
+  if (std::isfinite(p.R_s) && scan_limit > 0) p.R_s_box_limited = sliding_radius_box_limited(p.R_s, scan_limit, AnalysisParams{});
 }
 
 SweepSummary combine_summaries(const std::vector<NamedSummary>& inputs, const std::string& out_dir) {
